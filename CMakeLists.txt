@@ -1,0 +1,120 @@
+cmake_minimum_required(VERSION 3.25)
+project(meihua VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(MEIHUA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(MEIHUA_WITH_RENDER "Build the Vulkan renderer" ON)
+option(MEIHUA_WITH_UI "Build the ImGui editor (needs the renderer)" ON)
+
+find_package(Threads REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(GTest CONFIG REQUIRED)
+find_package(benchmark CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# Our own code: warnings on and fatal. Third-party headers come in as SYSTEM.
+add_library(meihua_warnings INTERFACE)
+target_compile_options(meihua_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wnull-dereference -Werror)
+target_compile_definitions(meihua_warnings INTERFACE GLM_FORCE_XYZW_ONLY
+  GLM_ENABLE_EXPERIMENTAL GLM_FORCE_DEPTH_ZERO_TO_ONE)
+if(MEIHUA_SANITIZE)
+  target_compile_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(meihua_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- core: C++20 + GLM only (no Vulkan, no ImGui, no GLFW) -------------------
+file(GLOB MEIHUA_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(meihua_core STATIC ${MEIHUA_CORE_SOURCES})
+target_include_directories(meihua_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(meihua_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE meihua_warnings)
+target_compile_definitions(meihua_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
+  GLM_FORCE_DEPTH_ZERO_TO_ONE MEIHUA_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  MEIHUA_VERSION="${PROJECT_VERSION}")
+# The core's hot loops (easing, IK, FK, skinning) are written to vectorise.
+target_compile_options(meihua_core PRIVATE -O3)
+
+# Shipped data files (graphs) are embedded so the binary runs from anywhere.
+file(GLOB MEIHUA_DATA_FILES CONFIGURE_DEPENDS data/*.json)
+set(MEIHUA_EMBED_CPP ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
+add_custom_command(OUTPUT ${MEIHUA_EMBED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${MEIHUA_EMBED_CPP} "-DFILES=${MEIHUA_DATA_FILES}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${MEIHUA_DATA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding data/*.json")
+target_sources(meihua_core PRIVATE ${MEIHUA_EMBED_CPP})
+
+# ---- render: Vulkan backend + GLSL compiled to SPIR-V at build time ----------
+if(MEIHUA_WITH_RENDER)
+  find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+  file(GLOB MEIHUA_SHADERS CONFIGURE_DEPENDS shaders/*.comp shaders/*.vert shaders/*.frag)
+  file(GLOB MEIHUA_SHADER_HEADERS CONFIGURE_DEPENDS shaders/*.h shaders/*.glsl)
+  set(MEIHUA_SPIRV_HEADERS)
+  foreach(src ${MEIHUA_SHADERS})
+    get_filename_component(name ${src} NAME)
+    string(REPLACE "." "_" var ${name})
+    set(out ${CMAKE_BINARY_DIR}/generated/shaders/${name}.h)
+    # --vn writes a C array, so SPIR-V is embedded in the binary and never committed.
+    add_custom_command(OUTPUT ${out}
+      COMMAND Vulkan::glslangValidator -V --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders
+              --vn spv_${var} -o ${out} ${src}
+      DEPENDS ${src} ${MEIHUA_SHADER_HEADERS}
+      COMMENT "glslang ${name}")
+    list(APPEND MEIHUA_SPIRV_HEADERS ${out})
+  endforeach()
+  add_custom_target(meihua_shaders DEPENDS ${MEIHUA_SPIRV_HEADERS})
+
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  file(GLOB MEIHUA_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+  if(NOT MEIHUA_RENDER_SOURCES)
+    set(MEIHUA_WITH_RENDER OFF)
+  endif()
+endif()
+if(MEIHUA_WITH_RENDER)
+  add_library(meihua_render STATIC ${MEIHUA_RENDER_SOURCES})
+  add_dependencies(meihua_render meihua_shaders)
+  target_include_directories(meihua_render PUBLIC src shaders ${CMAKE_BINARY_DIR}/generated)
+  target_link_libraries(meihua_render PUBLIC meihua_core Vulkan::Vulkan PkgConfig::STB
+    PRIVATE meihua_warnings)
+endif()
+
+# ---- ui: ImGui editor --------------------------------------------------------
+if(MEIHUA_WITH_RENDER AND MEIHUA_WITH_UI)
+  add_subdirectory(third_party)
+  file(GLOB MEIHUA_UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)
+endif()
+if(MEIHUA_UI_SOURCES)
+  add_library(meihua_ui STATIC ${MEIHUA_UI_SOURCES})
+  target_include_directories(meihua_ui PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(meihua_ui PUBLIC meihua_render meihua_imgui PRIVATE meihua_warnings)
+endif()
+
+# ---- the meihua executable ---------------------------------------------------
+# Subcommands register themselves (src/app/cmd_*.cpp), so app sources are linked
+# directly into the executable, never through a library that could drop them.
+file(GLOB MEIHUA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(meihua ${MEIHUA_APP_SOURCES})
+target_link_libraries(meihua PRIVATE meihua_core CLI11::CLI11 meihua_warnings)
+if(TARGET meihua_render)
+  target_link_libraries(meihua PRIVATE meihua_render)
+  target_compile_definitions(meihua PRIVATE MEIHUA_HAS_RENDER=1)
+endif()
+if(TARGET meihua_ui)
+  target_link_libraries(meihua PRIVATE meihua_ui)
+  target_compile_definitions(meihua PRIVATE MEIHUA_HAS_UI=1)
+endif()
+
+# ---- tests and benchmarks ----------------------------------------------------
+enable_testing()
+include(GoogleTest)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,62 @@
+// meihua core: closed-form 7-DOF limb IK (SPEC §5, seed eq. 5.1, after Tolani, Goswami
+// & Badler 2000, "IKAN"). Never iterative.
+//
+//   M_goal = R_root · T_root · R_mid · T_mid · R_end
+//
+// Spaces: every input and output position/rotation is in *model* space of the current
+// pose unless said otherwise; the solved rotations are written as *local* rotations
+// (relative to each joint's parent) into the caller's pose. Units: metres, radians.
+#pragma once
+
+#include "core/rig.h"
+
+#include <optional>
+#include <span>
+
+namespace meihua {
+
+// Joint limits of one limb. Angles are radians, measured from the bind pose in the
+// parent's frame. Defaults (limits_for()) are human ranges for a lion dancer.
+struct JointLimits {
+  float swivel_min = -kPi;   // allowed swivel angle phi, relative to the pole direction
+  float swivel_max = kPi;
+  float mid_flex_max = deg_to_rad(150.0f);  // elbow/knee flexion from straight
+  // Root (shoulder/hip) and end (wrist/ankle) as swing-twist bounds relative to bind:
+  float root_swing_max = deg_to_rad(170.0f);  // angle of the bone direction from bind
+  float root_twist_min = -deg_to_rad(90.0f), root_twist_max = deg_to_rad(90.0f);
+  float end_swing_max = deg_to_rad(80.0f);
+  float end_twist_min = -deg_to_rad(80.0f), end_twist_max = deg_to_rad(80.0f);
+};
+JointLimits limits_for(Limb limb);
+
+struct IkResult {
+  bool reached = false;   // FK of the solution meets the goal position (within 1e-5 m)
+  float shortfall = 0.0f; // metres the goal lies outside the reachable shell, 0 if reached
+  bool limited = false;   // no swivel kept every angle inside its limits (least violation used)
+  float swivel = 0.0f;    // the swivel angle phi actually used, radians from the pole
+  glm::vec3 effector{0.0f};  // model-space end-joint position of the solution
+};
+
+// Solve one limb. Writes the local rotations of the limb's root, mid and end joints into
+// `pose` (translations are left as they are: bones never stretch).
+struct LimbIkJob {
+  const Skeleton* skeleton = nullptr;  // required
+  Limb limb = Limb::left_arm;
+  glm::mat4 parent_model{1.0f};        // model matrix of limb_joints(limb).parent in this pose
+  glm::vec3 goal_position{0.0f};       // model space, where the end joint (wrist/ankle) goes
+  glm::quat goal_rotation = glm::identity<glm::quat>();  // model space, end joint orientation
+  std::optional<glm::vec3> pole;       // model-space direction the mid joint should point to;
+                                       // default: knees forward, elbows down and slightly out
+  float swivel = 0.0f;                 // requested phi, radians, added around the root->end axis
+  bool apply_limits = true;
+  const JointLimits* limits = nullptr; // nullptr: limits_for(limb)
+  std::span<Transform> pose;           // in/out: local transforms, size kJointCount
+  IkResult* result = nullptr;          // optional output
+
+  bool validate() const;
+  // False (and nothing written) when validate() fails: no skeleton, pose too small,
+  // or a non-finite input.
+  bool run() const;
+};
+
+}  // namespace meihua

@@ -1,0 +1,41 @@
+// meihua core: rigid transforms and small math helpers shared by every job.
+// Space conventions: right-handed, +Y up, metres, radians. The performer faces +Z in
+// its bind pose and its left side is +X (glTF).
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+
+namespace meihua {
+
+// A rigid transform: rotate, then translate. Identity by default.
+struct Transform {
+  glm::vec3 translation{0.0f};
+  glm::quat rotation = glm::identity<glm::quat>();
+
+  // The 4x4 matrix M with M * p = rotation * p + translation.
+  glm::mat4 matrix() const;
+};
+
+// A * B as transforms (apply B first).
+Transform compose(const Transform& a, const Transform& b);
+// The inverse transform.
+Transform inverse(const Transform& t);
+// Rotation part and translation of a rigid 4x4 matrix (no scale).
+Transform from_matrix(const glm::mat4& m);
+
+// The shortest-arc rotation taking unit vector `from` to unit vector `to`; robust when
+// they are opposite (rotates by pi about an axis perpendicular to `from`).
+glm::quat rotation_between(const glm::vec3& from, const glm::vec3& to);
+
+// True when every component is finite.
+bool is_finite(const glm::vec3& v);
+bool is_finite(const glm::quat& q);
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float deg_to_rad(float d) { return d * (kPi / 180.0f); }
+constexpr float rad_to_deg(float r) { return r * (180.0f / kPi); }
+
+}  // namespace meihua

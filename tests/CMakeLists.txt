@@ -1,0 +1,42 @@
+# One test executable per *_tests.cc file (a test file per job), registered with ctest.
+# Render and UI tests run on lavapipe with the validation layers on.
+set(MEIHUA_TEST_ENV
+  "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/xdg-cache"
+  "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg-runtime"
+  "MEIHUA_VALIDATE=1"
+  "MEIHUA_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+  "MEIHUA_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg-runtime ${CMAKE_BINARY_DIR}/xdg-cache)
+
+function(meihua_add_tests dir libs)
+  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_tests.cc)
+  foreach(f ${files})
+    get_filename_component(stem ${f} NAME_WE)
+    set(exe test_${dir}_${stem})
+    add_executable(${exe} ${f})
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${exe} PRIVATE ${libs} GTest::gtest GTest::gtest_main GTest::gmock meihua_warnings)
+    target_compile_definitions(${exe} PRIVATE
+      MEIHUA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      MEIHUA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      MEIHUA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(${exe} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "${MEIHUA_TEST_ENV}")
+  endforeach()
+endfunction()
+
+meihua_add_tests(core meihua_core)
+if(TARGET meihua_render)
+  meihua_add_tests(render meihua_render)
+endif()
+if(TARGET meihua_ui)
+  meihua_add_tests(ui meihua_ui)
+endif()
+
+# Command-line tests: each tests/cli/*.cmake adds plain add_test() calls against
+# $<TARGET_FILE:meihua>; MEIHUA_CLI_ENV is their environment.
+set(MEIHUA_CLI_ENV ${MEIHUA_TEST_ENV})
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
+foreach(f ${cli_tests})
+  include(${f})
+endforeach()
