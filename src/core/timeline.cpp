@@ -2,6 +2,7 @@
 #include "core/performance.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace meihua {
 namespace {
@@ -54,6 +55,43 @@ size_t Timeline::key_count() const {
 int find_segment(std::span<const Key> keys, double t) {
   const auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const Key& k) { return v < k.time; });
   return static_cast<int>(it - keys.begin()) - 1;
+}
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g) {
+  TrackValue out;
+  if (keys.empty()) return out;
+  const int i = find_segment(keys, t);
+  if (i < 0 || i + 1 >= static_cast<int>(keys.size()) || keys[static_cast<size_t>(i)].interp == Interp::hold) {
+    const Key& k = keys[static_cast<size_t>(std::max(i, 0))];
+    out.position = k.position;
+    out.yaw = k.yaw;
+    out.segment = i;
+    return out;
+  }
+  const Key& a = keys[static_cast<size_t>(i)];
+  const Key& b = keys[static_cast<size_t>(i) + 1];
+  const double span = b.time - a.time;
+  const double u = span > 0.0 ? std::clamp((t - a.time) / span, 0.0, 1.0) : 1.0;
+  float yaw_delta = b.yaw - a.yaw;
+  // Shorter way round.
+  yaw_delta = std::remainder(yaw_delta, 2.0f * 3.14159265358979f);
+  out.segment = i;
+  if (a.interp == Interp::ballistic) {
+    // p(tau) = p0 + v tau + a tau^2 / 2 with v chosen so p(span) = p1.
+    const double tau = u * span;
+    const glm::dvec3 p0(a.position), p1(b.position);
+    const glm::dvec3 acc(0.0, -g, 0.0);
+    const glm::dvec3 v = span > 0.0 ? (p1 - p0) / span - acc * (0.5 * span) : glm::dvec3(0.0);
+    out.position = glm::vec3(p0 + v * tau + acc * (0.5 * tau * tau));
+    out.fraction = static_cast<float>(u);
+    out.yaw = a.yaw + yaw_delta * static_cast<float>(u);
+    return out;
+  }
+  const float f = ease(a.ease, static_cast<float>(u));
+  out.fraction = f;
+  out.position = a.position + (b.position - a.position) * f;
+  out.yaw = a.yaw + yaw_delta * f;
+  return out;
 }
 
 std::string_view routine_kind_name(RoutineItem::Kind kind) {

@@ -92,4 +92,18 @@ struct Timeline {
 // Index of the last key with time <= t (binary search), or -1 before the first key.
 int find_segment(std::span<const Key> keys, double t);
 
+// A track's value at one time.
+struct TrackValue {
+  glm::vec3 position{0.0f};  // same space as the track's keys
+  float yaw = 0.0f;          // radians
+  int segment = -1;          // key index at or before t (-1 before the first key)
+  float fraction = 0.0f;     // eased fraction within the segment, 0 at a key
+};
+// Value of `keys` at time t: before the first key its value, after the last key the last
+// value; between keys by the left key's interp (bezier: its Ease over the interval; hold:
+// the left value; ballistic: projectile flight under gravity g (m/s², along -Y) that leaves
+// the left key and lands on the right key after the interval, horizontal motion uniform).
+// Yaw takes the shorter way round. Empty keys give the default value.
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g);
+
 }  // namespace meihua
