@@ -8,6 +8,10 @@
 // control points along the time axis and the curve keeps its shape.
 #pragma once
 
+#include <glm/vec2.hpp>
+
+#include <array>
+
 namespace meihua {
 
 struct Ease {
@@ -30,5 +34,17 @@ struct Ease {
 // Eased fraction at time fraction u (clamped to [0,1]): y(s) where x(s) = u, solved by
 // Newton's method with a bisection fallback to within 1e-7 in s. Exact at u = 0 and 1.
 float ease(const Ease& e, float u);
+
+// One key interval as the curve editor draws it: time t0 -> t1 (seconds), value v0 -> v1.
+struct EaseInterval {
+  float t0 = 0.0f, t1 = 1.0f;  // key times, seconds; t1 > t0 for a usable interval
+  float v0 = 0.0f, v1 = 1.0f;  // key values (any unit)
+};
+// Absolute control points P0..P3 as (time, value) of `e` drawn on `interval`.
+std::array<glm::vec2, 4> ease_control_points(const Ease& e, const EaseInterval& interval);
+// Inverse of ease_control_points: the Ease whose inner points on `interval` are p1, p2 (x clamped to [0,1]); a flat (v0 == v1) or zero-length interval keeps `keep`'s y resp. x.
+Ease ease_from_control_points(glm::vec2 p1, glm::vec2 p2, const EaseInterval& interval, const Ease& keep = {});
+// Value at absolute time t (clamped to the interval): v0 + (v1 - v0) * ease(e, (t - t0) / (t1 - t0)).
+float ease_value(const Ease& e, const EaseInterval& interval, float t);
 
 }  // namespace meihua
