@@ -50,7 +50,7 @@ add_custom_command(OUTPUT ${MEIHUA_EMBED_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${MEIHUA_EMBED_CPP} "-DFILES=${MEIHUA_DATA_FILES}"
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${MEIHUA_DATA_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding data/*.json")
+  COMMENT "Embedding data/*.json" VERBATIM)
 target_sources(meihua_core PRIVATE ${MEIHUA_EMBED_CPP})
 
 # ---- render: Vulkan backend + GLSL compiled to SPIR-V at build time ----------
