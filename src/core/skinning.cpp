@@ -1,0 +1,264 @@
+#include "core/skinning.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+
+// The fast path is compiled for AVX2 + FMA per function and chosen at run time, so the
+// library still runs on any x86-64 (and builds anywhere else, scalar only).
+#if (defined(__x86_64__) || defined(_M_X64)) && (defined(__GNUC__) || defined(__clang__))
+#define MEIHUA_SKIN_X86 1
+#include <immintrin.h>
+#define MEIHUA_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#else
+#define MEIHUA_SKIN_X86 0
+#endif
+
+namespace meihua {
+namespace {
+
+constexpr size_t kMaxJoints = 256;  // joint indices are 8 bit
+
+// ---- scalar paths (the reference) --------------------------------------------------
+
+void lbs_scalar(const SkinningJob& job, size_t begin, size_t end) {
+  const bool with_normals = !job.normals.empty();
+  for (size_t i = begin; i < end; ++i) {
+    const glm::u8vec4 j = job.joints[i];
+    const glm::vec4 w = job.weights[i];
+    glm::mat4 m = job.palette[j.x] * w.x;
+    for (int k = 1; k < 4; ++k) {
+      if (w[k] != 0.0f) m += job.palette[j[k]] * w[k];
+    }
+    const glm::vec3 p = job.positions[i];
+    job.out_positions[i] = glm::vec3(m[0]) * p.x + glm::vec3(m[1]) * p.y + glm::vec3(m[2]) * p.z + glm::vec3(m[3]);
+    if (with_normals) {
+      const glm::vec3 n = job.normals[i];
+      const glm::vec3 r = glm::vec3(m[0]) * n.x + glm::vec3(m[1]) * n.y + glm::vec3(m[2]) * n.z;
+      const float len2 = glm::dot(r, r);
+      job.out_normals[i] = len2 > 1e-30f ? r * (1.0f / std::sqrt(len2)) : glm::vec3(0.0f);
+    }
+  }
+}
+
+// A unit dual quaternion: real part (x, y, z, w) then dual part (x, y, z, w).
+struct alignas(32) DualQuat {
+  float v[8];
+};
+
+DualQuat to_dual_quat(const glm::mat4& m) {
+  glm::mat3 r(m);
+  // Drop scale so quat_cast sees a rotation.
+  for (int c = 0; c < 3; ++c) {
+    const float len = glm::length(r[c]);
+    if (len > 0.0f) r[c] /= len;
+  }
+  glm::quat q = glm::normalize(glm::quat_cast(r));
+  const glm::vec3 t(m[3]);
+  const glm::quat d = glm::quat(0.0f, t.x, t.y, t.z) * q * 0.5f;
+  return {{q.x, q.y, q.z, q.w, d.x, d.y, d.z, d.w}};
+}
+
+void dqs_scalar(const SkinningJob& job, const DualQuat* dq, size_t begin, size_t end) {
+  const bool with_normals = !job.normals.empty();
+  for (size_t i = begin; i < end; ++i) {
+    const glm::u8vec4 j = job.joints[i];
+    const glm::vec4 w = job.weights[i];
+    const float* q0 = dq[j.x].v;
+    float b[8];
+    for (int c = 0; c < 8; ++c) b[c] = q0[c] * w.x;
+    for (int k = 1; k < 4; ++k) {
+      if (w[k] == 0.0f) continue;
+      const float* q = dq[j[k]].v;
+      const float hemi = q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3];
+      const float wk = hemi < 0.0f ? -w[k] : w[k];
+      for (int c = 0; c < 8; ++c) b[c] += q[c] * wk;
+    }
+    const float len2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3];
+    const float inv = len2 > 1e-30f ? 1.0f / std::sqrt(len2) : 0.0f;
+    const glm::vec3 rv = glm::vec3(b[0], b[1], b[2]) * inv;
+    const float rw = len2 > 1e-30f ? b[3] * inv : 1.0f;
+    const glm::vec3 dv = glm::vec3(b[4], b[5], b[6]) * inv;
+    const float dw = b[7] * inv;
+    const glm::vec3 p = job.positions[i];
+    const glm::vec3 t = 2.0f * (rw * dv - dw * rv + glm::cross(rv, dv));
+    job.out_positions[i] = p + 2.0f * glm::cross(rv, glm::cross(rv, p) + rw * p) + t;
+    if (with_normals) {
+      const glm::vec3 n = job.normals[i];
+      const glm::vec3 r = n + 2.0f * glm::cross(rv, glm::cross(rv, n) + rw * n);
+      const float l2 = glm::dot(r, r);
+      job.out_normals[i] = l2 > 1e-30f ? r * (1.0f / std::sqrt(l2)) : glm::vec3(0.0f);
+    }
+  }
+}
+
+// ---- AVX2 + FMA paths ---------------------------------------------------------------
+#if MEIHUA_SKIN_X86
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+
+// One vertex per iteration, the blended matrix held as two 8-wide registers (glm's
+// column-major mat4: columns 0-1 and 2-3), so a 4-influence blend is 8 FMAs. Inputs
+// are read 16 bytes at a time and outputs written 16 bytes at a time: the 4th lane
+// spills into the next vertex, which is why the caller keeps the last vertex for the
+// scalar loop.
+template <bool kNormals>
+MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
+  const float* pal = &job.palette[0][0][0];
+  const float* pos = &job.positions[0].x;
+  const float* nrm = kNormals ? &job.normals[0].x : nullptr;
+  const uint8_t* jnt = &job.joints[0].x;
+  const float* wgt = &job.weights[0].x;
+  float* out_pos = &job.out_positions[0].x;
+  float* out_nrm = kNormals ? &job.out_normals[0].x : nullptr;
+  const __m256i idx_xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  const __m256i idx_z = _mm256_set1_epi32(2);
+  const __m256 one_hi = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m128 tiny = _mm_set1_ps(1e-30f);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 three_halves = _mm_set1_ps(1.5f);
+  for (size_t i = 0; i < count; ++i) {
+    const float* w = wgt + 4 * i;
+    uint32_t jj;
+    std::memcpy(&jj, jnt + 4 * i, 4);
+    const float* m0 = pal + 16 * (jj & 0xFFu);
+    const __m256 w0 = _mm256_broadcast_ss(w);
+    __m256 c01 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0));
+    __m256 c23 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0 + 8));
+    if (w[1] != 0.0f) {
+      const float* m = pal + 16 * ((jj >> 8) & 0xFFu);
+      const __m256 wk = _mm256_broadcast_ss(w + 1);
+      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
+      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
+    }
+    if (w[2] != 0.0f) {
+      const float* m = pal + 16 * ((jj >> 16) & 0xFFu);
+      const __m256 wk = _mm256_broadcast_ss(w + 2);
+      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
+      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
+    }
+    if (w[3] != 0.0f) {
+      const float* m = pal + 16 * (jj >> 24);
+      const __m256 wk = _mm256_broadcast_ss(w + 3);
+      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
+      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
+    }
+    const __m256 p = _mm256_castps128_ps256(_mm_loadu_ps(pos + 3 * i));
+    const __m256 pxy = _mm256_permutevar8x32_ps(p, idx_xy);
+    const __m256 pz1 = _mm256_blend_ps(_mm256_permutevar8x32_ps(p, idx_z), one_hi, 0xF0);
+    const __m256 sp = _mm256_fmadd_ps(c23, pz1, _mm256_mul_ps(c01, pxy));
+    _mm_storeu_ps(out_pos + 3 * i, _mm_add_ps(_mm256_castps256_ps128(sp), _mm256_extractf128_ps(sp, 1)));
+    if constexpr (kNormals) {
+      const __m256 n = _mm256_castps128_ps256(_mm_loadu_ps(nrm + 3 * i));
+      const __m256 nxy = _mm256_permutevar8x32_ps(n, idx_xy);
+      const __m256 nz0 = _mm256_blend_ps(_mm256_permutevar8x32_ps(n, idx_z), zero, 0xF0);
+      const __m256 sn = _mm256_fmadd_ps(c23, nz0, _mm256_mul_ps(c01, nxy));
+      const __m128 r = _mm_add_ps(_mm256_castps256_ps128(sn), _mm256_extractf128_ps(sn, 1));
+      const __m128 d = _mm_max_ps(_mm_dp_ps(r, r, 0x7F), tiny);
+      __m128 y = _mm_rsqrt_ps(d);
+      // One Newton step: rsqrt's 12 bits become ~23.
+      y = _mm_mul_ps(y, _mm_fnmadd_ps(_mm_mul_ps(half, d), _mm_mul_ps(y, y), three_halves));
+      _mm_storeu_ps(out_nrm + 3 * i, _mm_mul_ps(r, y));
+    }
+  }
+}
+
+#endif
+
+void lbs(const SkinningJob& job) {
+  const size_t n = job.positions.size();
+#if MEIHUA_SKIN_X86
+  if (job.path == SkinningPath::fastest && n > 1 && cpu_has_avx2()) {
+    if (job.normals.empty()) {
+      lbs_avx2<false>(job, n - 1);
+    } else {
+      lbs_avx2<true>(job, n - 1);
+    }
+    lbs_scalar(job, n - 1, n);
+    return;
+  }
+#endif
+  lbs_scalar(job, 0, n);
+}
+
+void dqs(const SkinningJob& job) {
+  std::array<DualQuat, kMaxJoints> dq;
+  for (size_t j = 0; j < job.palette.size(); ++j) dq[j] = to_dual_quat(job.palette[j]);
+  dqs_scalar(job, dq.data(), 0, job.positions.size());
+}
+
+template <typename A, typename B>
+bool overlaps(std::span<A> a, std::span<B> b) {
+  if (a.empty() || b.empty()) return false;
+  const auto* a0 = reinterpret_cast<const unsigned char*>(a.data());
+  const auto* b0 = reinterpret_cast<const unsigned char*>(b.data());
+  return a0 < b0 + b.size_bytes() && b0 < a0 + a.size_bytes();
+}
+
+}  // namespace
+
+bool skinning_has_simd() {
+#if MEIHUA_SKIN_X86
+  return cpu_has_avx2();
+#else
+  return false;
+#endif
+}
+
+bool SkinningPaletteJob::validate() const {
+  return !model.empty() && inverse_bind.size() == model.size() && palette.size() >= model.size();
+}
+
+bool SkinningPaletteJob::run() const {
+  if (!validate()) return false;
+  for (size_t j = 0; j < model.size(); ++j) palette[j] = model[j] * inverse_bind[j];
+  return true;
+}
+
+bool SkinningJob::validate() const {
+  const size_t n = positions.size();
+  if (palette.empty() || palette.size() > kMaxJoints) return false;
+  if (method != SkinningMethod::lbs && method != SkinningMethod::dqs) return false;
+  if (joints.size() != n || weights.size() != n || out_positions.size() < n) return false;
+  if (!normals.empty() && (normals.size() != n || out_normals.size() < n)) return false;
+  if (overlaps(out_positions.first(std::min(out_positions.size(), n)), positions) ||
+      overlaps(out_positions, normals) || overlaps(out_positions, joints) || overlaps(out_positions, weights) ||
+      overlaps(out_positions, palette)) {
+    return false;
+  }
+  if (!normals.empty()) {
+    const auto out_n = out_normals.first(n);
+    if (overlaps(out_n, positions) || overlaps(out_n, normals) || overlaps(out_n, joints) ||
+        overlaps(out_n, weights) || overlaps(out_n, palette) || overlaps(out_n, out_positions.first(n))) {
+      return false;
+    }
+  }
+  // Every slot must address the palette, even under a zero weight, so the contract does
+  // not depend on the weights. A max over bytes vectorises: a fraction of a pass.
+  if (joints.empty()) return true;
+  const uint8_t* bytes = &joints.data()->x;
+  const size_t count = joints.size() * 4;
+  uint8_t max_index = 0;
+  for (size_t k = 0; k < count; ++k) max_index = std::max(max_index, bytes[k]);
+  return max_index < palette.size();
+}
+
+bool SkinningJob::run() const {
+  if (!validate()) return false;
+  if (positions.empty()) return true;
+  if (method == SkinningMethod::lbs) {
+    lbs(*this);
+  } else {
+    dqs(*this);
+  }
+  return true;
+}
+
+}  // namespace meihua
