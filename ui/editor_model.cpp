@@ -1,5 +1,7 @@
 #include "ui/editor_model.h"
 
+#include "core/jump.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -97,49 +99,38 @@ JumpStatus compute_jump_status(const Performance& doc, const JumpSpan& span) {
     s.problem = "jump has no routine item or pole (regenerate the keys from the routine)";
     return s;
   }
-  const double g = doc.g;
   s.v0 = item->jump.v0;
   s.high_arc = item->jump.high_arc;
-  s.distance = glm::length(glm::dvec2(to->ground - from->ground));
-  s.rise = static_cast<double>(to->height) - static_cast<double>(from->height);
-  const double R = s.distance, dh = s.rise, v = s.v0, v2 = v * v;
-  // Least launch speed: V0² = g(Δh + √(R² + Δh²)) (SPEC §6).
-  s.least_v0 = std::sqrt(std::max(0.0, g * (dh + std::sqrt(R * R + dh * dh))));
-  char buf[200];
-  if (!(v > 0.0) || !(g > 0.0)) {
-    s.problem = "V0 and g must be > 0";
+  // The centre of mass flies (jump.h): between the pelvis keys at takeoff and landing
+  // when the timeline has them, else between the pole tops.
+  glm::dvec3 a(from->top()), b(to->top());
+  const auto& pelvis = doc.timeline.track(TrackId::pelvis).keys;
+  const int ia = find_segment(pelvis, span.takeoff + 1e-6);
+  const int ib = find_segment(pelvis, span.landing + 1e-6);
+  if (ia >= 0 && ib > ia && std::abs(pelvis[static_cast<size_t>(ia)].time - span.takeoff) < 1e-6 &&
+      std::abs(pelvis[static_cast<size_t>(ib)].time - span.landing) < 1e-6) {
+    a = glm::dvec3(pelvis[static_cast<size_t>(ia)].position);
+    b = glm::dvec3(pelvis[static_cast<size_t>(ib)].position);
+  }
+  s.distance = glm::length(glm::dvec2(b.x - a.x, b.z - a.z));
+  s.rise = b.y - a.y;
+  JumpSolution solution;
+  const JumpJob job{s.distance, s.rise, s.v0, doc.g, &solution};
+  if (!job.validate()) {
+    s.problem = "jump: V0 and g must be numbers > 0";
     return s;
   }
-  if (R < 1e-6) {
-    // Straight up: Δh = V0 T − g T²/2, landing on the way down.
-    const double disc = v2 - 2.0 * g * dh;
-    if (disc < 0.0) {
-      std::snprintf(buf, sizeof buf, "pole %d is out of reach from pole %d: V0 %.2f m/s, least V0 %.2f m/s",
-                    to->id, from->id, v, s.least_v0);
-      s.problem = buf;
-      return s;
-    }
-    s.theta = 0.5 * 3.14159265358979323846;
-    s.flight_time = (v + std::sqrt(disc)) / g;
-    s.apex = v2 / (2.0 * g);
-    s.reachable = true;
+  job.run();
+  s.least_v0 = solution.least_v0;
+  if (!solution.reachable) {
+    s.problem = unreachable_jump_message(from->id, to->id, s.distance, s.rise, s.v0, doc.g);
     return s;
   }
-  const double disc = v2 * v2 - g * (g * R * R + 2.0 * dh * v2);
-  if (disc < 0.0) {
-    std::snprintf(buf, sizeof buf, "pole %d is out of reach from pole %d (R %.2f m): V0 %.2f m/s, least V0 %.2f m/s",
-                  to->id, from->id, R, v, s.least_v0);
-    s.problem = buf;
-    return s;
-  }
-  const double root = std::sqrt(disc);
-  const double tan_theta = (v2 + (s.high_arc ? root : -root)) / (g * R);
-  s.theta = std::atan(tan_theta);
-  s.flight_time = R / (v * std::cos(s.theta));
-  const double sin_theta = std::sin(s.theta);
-  s.apex = v2 * sin_theta * sin_theta / (2.0 * g);
-  s.reachable = std::isfinite(s.flight_time) && s.flight_time > 0.0;
-  if (!s.reachable) s.problem = "no finite flight time";
+  const JumpArc& arc = s.high_arc ? solution.high : solution.low;
+  s.reachable = true;
+  s.theta = arc.theta;
+  s.apex = arc.apex;
+  s.flight_time = arc.flight_time;
   return s;
 }
 
