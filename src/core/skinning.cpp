@@ -103,11 +103,58 @@ bool cpu_has_avx2() {
   return has;
 }
 
-// One vertex per iteration, the blended matrix held as two 8-wide registers (glm's
-// column-major mat4: columns 0-1 and 2-3), so a 4-influence blend is 8 FMAs. Inputs
-// are read 16 bytes at a time and outputs written 16 bytes at a time: the 4th lane
-// spills into the next vertex, which is why the caller keeps the last vertex for the
-// scalar loop.
+#define MEIHUA_INLINE_AVX2 __attribute__((target("avx2,fma"), always_inline)) inline
+
+// The blended matrix of one vertex in two 8-wide registers: glm's column-major mat4 as
+// columns 0-1 and columns 2-3, so a 4-influence blend is 8 FMAs. Slots 2 and 3 are
+// skipped together when both weights are zero: one well-predicted branch, since most
+// vertices of a mesh take one or two bones. (A branch per slot mispredicts on meshes
+// mixing 1, 2 and 3 influences and was measured slower than no branch at all; a zero
+// weight times a valid palette entry adds nothing.)
+MEIHUA_INLINE_AVX2 void blend_add(const float* pal, uint8_t j, const float* w, __m256& c01, __m256& c23) {
+  const float* m = pal + (static_cast<size_t>(j) << 4);
+  const __m256 wk = _mm256_broadcast_ss(w);
+  c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
+  c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
+}
+
+MEIHUA_INLINE_AVX2 void blend_matrix(const float* pal, const uint8_t* j, const float* w, __m256& c01, __m256& c23) {
+  const float* m0 = pal + (static_cast<size_t>(j[0]) << 4);
+  const __m256 w0 = _mm256_broadcast_ss(w);
+  c01 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0));
+  c23 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0 + 8));
+  blend_add(pal, j[1], w + 1, c01, c23);
+  uint64_t w23;
+  std::memcpy(&w23, w + 2, sizeof(w23));
+  if (w23 != 0) {
+    blend_add(pal, j[2], w + 2, c01, c23);
+    blend_add(pal, j[3], w + 3, c01, c23);
+  }
+}
+
+// M * (v, h) for h = 1 (points) or 0 (vectors), before the final add of the halves:
+// [c0 * x + c2 * z | c1 * y + c3 * h]. `v` points at x, y, z of a vec3; 16 bytes are
+// read (the 4th lane belongs to the next vertex and is never used).
+MEIHUA_INLINE_AVX2 __m256 transform_halves(__m256 c01, __m256 c23, const float* v, __m256 h_hi) {
+  const __m256i idx_xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  const __m256 xy = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm_loadu_ps(v)), idx_xy);
+  const __m256 zh = _mm256_blend_ps(_mm256_broadcast_ss(v + 2), h_hi, 0xF0);
+  return _mm256_fmadd_ps(c23, zh, _mm256_mul_ps(c01, xy));
+}
+
+// Per 128-bit lane: r / |r.xyz| (r.xyz = 0 gives 0).
+MEIHUA_INLINE_AVX2 __m256 normalize_lanes(__m256 r) {
+  const __m256 d = _mm256_max_ps(_mm256_dp_ps(r, r, 0x7F), _mm256_set1_ps(1e-30f));
+  __m256 y = _mm256_rsqrt_ps(d);
+  // One Newton step: rsqrt's 12 bits become ~23.
+  y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), d), _mm256_mul_ps(y, y), _mm256_set1_ps(1.5f)));
+  return _mm256_mul_ps(r, y);
+}
+
+// Two vertices per iteration so the halves of both fold in one add and both normals
+// normalise in one go. Outputs are written 16 bytes at a time: the 4th lane spills
+// into the next vertex (rewritten right after), which is why the caller keeps the
+// last vertex for the scalar loop.
 template <bool kNormals>
 MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
   const float* pal = &job.palette[0][0][0];
@@ -117,55 +164,36 @@ MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
   const float* wgt = &job.weights[0].x;
   float* out_pos = &job.out_positions[0].x;
   float* out_nrm = kNormals ? &job.out_normals[0].x : nullptr;
-  const __m256i idx_xy = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
-  const __m256i idx_z = _mm256_set1_epi32(2);
   const __m256 one_hi = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
   const __m256 zero = _mm256_setzero_ps();
-  const __m128 tiny = _mm_set1_ps(1e-30f);
-  const __m128 half = _mm_set1_ps(0.5f);
-  const __m128 three_halves = _mm_set1_ps(1.5f);
-  for (size_t i = 0; i < count; ++i) {
-    const float* w = wgt + 4 * i;
-    uint32_t jj;
-    std::memcpy(&jj, jnt + 4 * i, 4);
-    const float* m0 = pal + 16 * (jj & 0xFFu);
-    const __m256 w0 = _mm256_broadcast_ss(w);
-    __m256 c01 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0));
-    __m256 c23 = _mm256_mul_ps(w0, _mm256_loadu_ps(m0 + 8));
-    if (w[1] != 0.0f) {
-      const float* m = pal + 16 * ((jj >> 8) & 0xFFu);
-      const __m256 wk = _mm256_broadcast_ss(w + 1);
-      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
-      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
-    }
-    if (w[2] != 0.0f) {
-      const float* m = pal + 16 * ((jj >> 16) & 0xFFu);
-      const __m256 wk = _mm256_broadcast_ss(w + 2);
-      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
-      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
-    }
-    if (w[3] != 0.0f) {
-      const float* m = pal + 16 * (jj >> 24);
-      const __m256 wk = _mm256_broadcast_ss(w + 3);
-      c01 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m), c01);
-      c23 = _mm256_fmadd_ps(wk, _mm256_loadu_ps(m + 8), c23);
-    }
-    const __m256 p = _mm256_castps128_ps256(_mm_loadu_ps(pos + 3 * i));
-    const __m256 pxy = _mm256_permutevar8x32_ps(p, idx_xy);
-    const __m256 pz1 = _mm256_blend_ps(_mm256_permutevar8x32_ps(p, idx_z), one_hi, 0xF0);
-    const __m256 sp = _mm256_fmadd_ps(c23, pz1, _mm256_mul_ps(c01, pxy));
-    _mm_storeu_ps(out_pos + 3 * i, _mm_add_ps(_mm256_castps256_ps128(sp), _mm256_extractf128_ps(sp, 1)));
+  size_t i = 0;
+  for (; i + 1 < count; i += 2) {
+    __m256 a01, a23, b01, b23;
+    blend_matrix(pal, jnt + 4 * i, wgt + 4 * i, a01, a23);
+    blend_matrix(pal, jnt + 4 * i + 4, wgt + 4 * i + 4, b01, b23);
+    const __m256 pa = transform_halves(a01, a23, pos + 3 * i, one_hi);
+    const __m256 pb = transform_halves(b01, b23, pos + 3 * i + 3, one_hi);
+    const __m256 p = _mm256_add_ps(_mm256_permute2f128_ps(pa, pb, 0x20), _mm256_permute2f128_ps(pa, pb, 0x31));
+    _mm_storeu_ps(out_pos + 3 * i, _mm256_castps256_ps128(p));
+    _mm_storeu_ps(out_pos + 3 * i + 3, _mm256_extractf128_ps(p, 1));
     if constexpr (kNormals) {
-      const __m256 n = _mm256_castps128_ps256(_mm_loadu_ps(nrm + 3 * i));
-      const __m256 nxy = _mm256_permutevar8x32_ps(n, idx_xy);
-      const __m256 nz0 = _mm256_blend_ps(_mm256_permutevar8x32_ps(n, idx_z), zero, 0xF0);
-      const __m256 sn = _mm256_fmadd_ps(c23, nz0, _mm256_mul_ps(c01, nxy));
-      const __m128 r = _mm_add_ps(_mm256_castps256_ps128(sn), _mm256_extractf128_ps(sn, 1));
-      const __m128 d = _mm_max_ps(_mm_dp_ps(r, r, 0x7F), tiny);
-      __m128 y = _mm_rsqrt_ps(d);
-      // One Newton step: rsqrt's 12 bits become ~23.
-      y = _mm_mul_ps(y, _mm_fnmadd_ps(_mm_mul_ps(half, d), _mm_mul_ps(y, y), three_halves));
-      _mm_storeu_ps(out_nrm + 3 * i, _mm_mul_ps(r, y));
+      const __m256 na = transform_halves(a01, a23, nrm + 3 * i, zero);
+      const __m256 nb = transform_halves(b01, b23, nrm + 3 * i + 3, zero);
+      const __m256 n = normalize_lanes(
+          _mm256_add_ps(_mm256_permute2f128_ps(na, nb, 0x20), _mm256_permute2f128_ps(na, nb, 0x31)));
+      _mm_storeu_ps(out_nrm + 3 * i, _mm256_castps256_ps128(n));
+      _mm_storeu_ps(out_nrm + 3 * i + 3, _mm256_extractf128_ps(n, 1));
+    }
+  }
+  for (; i < count; ++i) {
+    __m256 a01, a23;
+    blend_matrix(pal, jnt + 4 * i, wgt + 4 * i, a01, a23);
+    const __m256 pa = transform_halves(a01, a23, pos + 3 * i, one_hi);
+    _mm_storeu_ps(out_pos + 3 * i, _mm_add_ps(_mm256_castps256_ps128(pa), _mm256_extractf128_ps(pa, 1)));
+    if constexpr (kNormals) {
+      const __m256 na = transform_halves(a01, a23, nrm + 3 * i, zero);
+      const __m256 n = normalize_lanes(_mm256_castps128_ps256(_mm_add_ps(_mm256_castps256_ps128(na), _mm256_extractf128_ps(na, 1))));
+      _mm_storeu_ps(out_nrm + 3 * i, _mm256_castps256_ps128(n));
     }
   }
 }

@@ -1,0 +1,123 @@
+// CPU skinning speed: LBS and DQS on 1 M vertices with 4 influences each (positions +
+// normals), one core; items_per_second is vertices per second. Also the performer mesh
+// at its largest detail (~205 k vertices, mostly 1-2 influences).
+#include "core/mesh.h"
+#include "core/rig.h"
+#include "core/skinning.h"
+
+#include <benchmark/benchmark.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <random>
+#include <vector>
+
+namespace {
+
+using namespace meihua;
+
+struct Data {
+  std::vector<glm::mat4> palette;
+  std::vector<glm::vec3> positions, normals, out_positions, out_normals;
+  std::vector<glm::u8vec4> joints;
+  std::vector<glm::vec4> weights;
+};
+
+// 1 M vertices, 4 random influences each over the 21-joint palette of a posed skeleton.
+const Data& four_influences() {
+  static const Data data = [] {
+    Data d;
+    const Skeleton sk;
+    std::vector<Transform> pose = bind_pose(sk);
+    for (size_t j = 1; j < pose.size(); ++j) pose[j].rotation = glm::angleAxis(0.3f, glm::normalize(glm::vec3(1.0f, 0.5f * static_cast<float>(j), 0.2f)));
+    std::vector<glm::mat4> model(kJointCount);
+    LocalToModelJob{sk.parents(), pose, glm::mat4(1.0f), model}.run();
+    d.palette.resize(kJointCount);
+    SkinningPaletteJob{model, sk.inverse_bind_model(), d.palette}.run();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::uniform_int_distribution<int> pick(0, kJointCount - 1);
+    const size_t n = 1 << 20;
+    for (size_t i = 0; i < n; ++i) {
+      d.positions.push_back(glm::vec3(u(rng), u(rng) + 1.0f, u(rng)));
+      d.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(1e-3f)));
+      glm::vec4 w(0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)));
+      w /= w.x + w.y + w.z + w.w;
+      d.weights.push_back(w);
+      d.joints.push_back(glm::u8vec4(pick(rng), pick(rng), pick(rng), pick(rng)));
+    }
+    d.out_positions.resize(n);
+    d.out_normals.resize(n);
+    return d;
+  }();
+  return data;
+}
+
+void skin(benchmark::State& state, const Data& d, SkinningMethod method, SkinningPath path) {
+  SkinningJob job;
+  job.method = method;
+  job.path = path;
+  job.palette = d.palette;
+  job.positions = d.positions;
+  job.normals = d.normals;
+  job.joints = d.joints;
+  job.weights = d.weights;
+  job.out_positions = const_cast<std::vector<glm::vec3>&>(d.out_positions);
+  job.out_normals = const_cast<std::vector<glm::vec3>&>(d.out_normals);
+  for (auto _ : state) {
+    if (!job.run()) state.SkipWithError("skinning job refused its input");
+    benchmark::DoNotOptimize(job.out_positions.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(d.positions.size()));
+}
+
+void BM_LbsFast1M(benchmark::State& s) { skin(s, four_influences(), SkinningMethod::lbs, SkinningPath::fastest); }
+void BM_LbsScalar1M(benchmark::State& s) { skin(s, four_influences(), SkinningMethod::lbs, SkinningPath::scalar); }
+void BM_Dqs1M(benchmark::State& s) { skin(s, four_influences(), SkinningMethod::dqs, SkinningPath::fastest); }
+BENCHMARK(BM_LbsFast1M)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LbsScalar1M)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Dqs1M)->Unit(benchmark::kMillisecond);
+
+const Data& performer() {
+  static const Data data = [] {
+    Data d;
+    const Skeleton sk;
+    MeshDetail detail;
+    detail.segments = 110;
+    SkinnedMesh m = build_performer_mesh(sk, detail);
+    d.palette = four_influences().palette;
+    d.positions = std::move(m.positions);
+    d.normals = std::move(m.normals);
+    d.joints = std::move(m.joints);
+    d.weights = std::move(m.weights);
+    d.out_positions.resize(d.positions.size());
+    d.out_normals.resize(d.positions.size());
+    return d;
+  }();
+  return data;
+}
+
+void BM_LbsPerformer(benchmark::State& s) { skin(s, performer(), SkinningMethod::lbs, SkinningPath::fastest); }
+void BM_DqsPerformer(benchmark::State& s) { skin(s, performer(), SkinningMethod::dqs, SkinningPath::fastest); }
+BENCHMARK(BM_LbsPerformer)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DqsPerformer)->Unit(benchmark::kMillisecond);
+
+void BM_BuildPerformerMesh(benchmark::State& state) {
+  const Skeleton sk;
+  MeshDetail detail;
+  detail.segments = static_cast<int>(state.range(0));
+  size_t vertices = 0;
+  for (auto _ : state) {
+    SkinnedMesh m = build_performer_mesh(sk, detail);
+    vertices = m.vertex_count();
+    benchmark::DoNotOptimize(m.positions.data());
+  }
+  state.counters["vertices"] = static_cast<double>(vertices);
+}
+BENCHMARK(BM_BuildPerformerMesh)->Arg(18)->Arg(32)->Arg(110)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
