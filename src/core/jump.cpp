@@ -68,14 +68,17 @@ bool JumpJob::run() const {
   return true;
 }
 
-std::string unreachable_jump_message(int from_pole, int to_pole, double distance, double rise, double v0,
-                                     double g) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "jump from pole %d to pole %d (distance %.2f m, rise %.2f m) is out of reach at v0 %.2f m/s: "
-                "least v0 %.2f m/s",
-                from_pole, to_pole, distance, rise, v0, least_launch_speed(distance, rise, g));
-  return buf;
+std::string unreachable_jump_message(std::string_view from, std::string_view to, double distance, double rise,
+                                     double v0, double g) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, " (distance %.2f m, rise %.2f m) is out of reach at v0 %.2f m/s: least v0 %.2f m/s",
+                distance, rise, v0, least_launch_speed(distance, rise, g));
+  return "jump from " + std::string(from) + " to " + std::string(to) + buf;
+}
+
+std::string unreachable_jump_message(int from_pole, int to_pole, double distance, double rise, double v0, double g) {
+  return unreachable_jump_message("pole " + std::to_string(from_pole), "pole " + std::to_string(to_pole), distance,
+                                  rise, v0, g);
 }
 
 }  // namespace meihua

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace meihua {
 
@@ -51,8 +52,11 @@ struct JumpJob {
 };
 
 // The one-line message of an unreachable jump, e.g. "jump from pole 3 to pole 7
-// (distance 3.00 m, rise 0.00 m) is out of reach at v0 4.00 m/s: least v0 5.42 m/s".
-std::string unreachable_jump_message(int from_pole, int to_pole, double distance, double rise, double v0,
-                                     double g);
+// (distance 3.00 m, rise 0.00 m) is out of reach at v0 4.00 m/s: least v0 5.42 m/s";
+// `from` / `to` describe the take-off and landing poles ("pole 3", "poles 3 and 4").
+std::string unreachable_jump_message(std::string_view from, std::string_view to, double distance, double rise,
+                                     double v0, double g);
+// The same with single poles: "jump from pole 3 to pole 7 ...".
+std::string unreachable_jump_message(int from_pole, int to_pole, double distance, double rise, double v0, double g);
 
 }  // namespace meihua

@@ -89,10 +89,12 @@ TEST(JumpJob, UnreachableGivesTheLeastSpeed) {
   EXPECT_FALSE(ok);
   EXPECT_FALSE(s.reachable);
   EXPECT_NEAR(s.least_v0, std::sqrt(kG * 3.0), 1e-12);
-  const std::string msg = unreachable_jump_message(3, 7, 3.0, 0.0, 4.0, kG);
+  const std::string msg = unreachable_jump_message("pole 3", "poles 7 and 8", 3.0, 0.0, 4.0, kG);
   EXPECT_NE(msg.find("pole 3"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("pole 7"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("to poles 7 and 8"), std::string::npos) << msg;
   EXPECT_NE(msg.find("least v0 5.42 m/s"), std::string::npos) << msg;
+  EXPECT_EQ(unreachable_jump_message(3, 7, 3.0, 0.0, 4.0, kG),
+            "jump from pole 3 to pole 7 (distance 3.00 m, rise 0.00 m) is out of reach at v0 4.00 m/s: least v0 5.42 m/s");
   // With a rise: the least speed is sqrt(g (dh + sqrt(R² + dh²))) - just below fails,
   // just above reaches with both roots together.
   const double r = 1.7, rise = 0.5;
