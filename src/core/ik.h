@@ -28,6 +28,13 @@ struct JointLimits {
   float end_twist_min = -deg_to_rad(80.0f), end_twist_max = deg_to_rad(80.0f);
 };
 JointLimits limits_for(Limb limb);
+// Right-side limits are the mirror image of the left: twist bounds negated and swapped.
+// Twist is the swing-twist twist about the bind bone axis (root: T1 = mid's bind offset; end: the same axis, bind limbs are straight).
+
+// Elbow/knee hinge axis in the mid joint's (bind) frame: +Z left arm, -Z right arm, +X legs, so flexion > 0 folds the shin backward and the forearm up from the T-pose.
+glm::vec3 limb_hinge_axis(Limb limb);
+// Default pole (parent space) for a unit root->end axis: legs cross(axis, +X) + 0.1 +Z (knee forward, smooth as the leg swings), arms (±0.3, -1, -0.5) (down, slightly out and back).
+glm::vec3 default_pole(Limb limb, const glm::vec3& axis);
 
 struct IkResult {
   bool reached = false;   // FK of the solution meets the goal position (within 1e-5 m)
@@ -39,6 +46,8 @@ struct IkResult {
 
 // Solve one limb. Writes the local rotations of the limb's root, mid and end joints into
 // `pose` (translations are left as they are: bones never stretch).
+// The bind pose's mid/end offsets must be collinear (straight limbs; validate() checks),
+// bind rotations identity, and pose's mid/end translations the bind ones.
 struct LimbIkJob {
   const Skeleton* skeleton = nullptr;  // required
   Limb limb = Limb::left_arm;
@@ -48,6 +57,7 @@ struct LimbIkJob {
   std::optional<glm::vec3> pole;       // model-space direction the mid joint should point to;
                                        // default: knees forward, elbows down and slightly out
   float swivel = 0.0f;                 // requested phi, radians, added around the root->end axis
+                                       // (positive swings the mid joint outward on either side)
   bool apply_limits = true;
   const JointLimits* limits = nullptr; // nullptr: limits_for(limb)
   std::span<Transform> pose;           // in/out: local transforms, size kJointCount
