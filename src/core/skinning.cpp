@@ -198,6 +198,135 @@ MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
   }
 }
 
+// ---- DQS, 8 vertices per iteration ----
+
+// The blended dual quaternion of one vertex (AoS, 8 lanes: real xyzw, dual xyzw). Each
+// influence's weight takes the sign of its real part's dot with the first influence's
+// (antipodality); slots 2-3 are skipped together as in LBS.
+MEIHUA_INLINE_AVX2 void dq_blend_add(const DualQuat* dq, uint8_t j, const float* w, __m128 q0_real, __m256& b) {
+  const __m256 q = _mm256_load_ps(dq[j].v);
+  const __m128 hemi = _mm_dp_ps(q0_real, _mm256_castps256_ps128(q), 0xF1);
+  const __m128 wk = _mm_xor_ps(_mm_load_ss(w), _mm_and_ps(hemi, _mm_set_ss(-0.0f)));
+  b = _mm256_fmadd_ps(_mm256_broadcastss_ps(wk), q, b);
+}
+
+MEIHUA_INLINE_AVX2 __m256 dq_blend(const DualQuat* dq, const uint8_t* j, const float* w) {
+  const __m256 q0 = _mm256_load_ps(dq[j[0]].v);
+  const __m128 q0_real = _mm256_castps256_ps128(q0);
+  __m256 b = _mm256_mul_ps(_mm256_broadcast_ss(w), q0);
+  dq_blend_add(dq, j[1], w + 1, q0_real, b);
+  uint64_t w23;
+  std::memcpy(&w23, w + 2, sizeof(w23));
+  if (w23 != 0) {
+    dq_blend_add(dq, j[2], w + 2, q0_real, b);
+    dq_blend_add(dq, j[3], w + 3, q0_real, b);
+  }
+  return b;
+}
+
+// 8 rows of 8 floats to 8 columns.
+MEIHUA_INLINE_AVX2 void transpose8(__m256 r[8]) {
+  const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+  const __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+  const __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+  const __m256 u0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)), u1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+  const __m256 u2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)), u3 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
+  const __m256 u4 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(1, 0, 1, 0)), u5 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(3, 2, 3, 2));
+  const __m256 u6 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(1, 0, 1, 0)), u7 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(3, 2, 3, 2));
+  r[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
+  r[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+  r[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
+  r[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+  r[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
+  r[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+  r[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
+  r[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
+}
+
+// 8 packed vec3 (24 floats) to x, y, z of 8 lanes, and back; exactly 24 floats are
+// read or written.
+MEIHUA_INLINE_AVX2 void load_soa3(const float* p, __m256& x, __m256& y, __m256& z) {
+  const __m256 m03 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
+  const __m256 m14 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
+  const __m256 m25 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 8)), _mm_loadu_ps(p + 20), 1);
+  const __m256 xy = _mm256_shuffle_ps(m14, m25, _MM_SHUFFLE(2, 1, 3, 2));
+  const __m256 yz = _mm256_shuffle_ps(m03, m14, _MM_SHUFFLE(1, 0, 2, 1));
+  x = _mm256_shuffle_ps(m03, xy, _MM_SHUFFLE(2, 0, 3, 0));
+  y = _mm256_shuffle_ps(yz, xy, _MM_SHUFFLE(3, 1, 2, 0));
+  z = _mm256_shuffle_ps(yz, m25, _MM_SHUFFLE(3, 0, 3, 1));
+}
+
+MEIHUA_INLINE_AVX2 void store_soa3(float* p, __m256 x, __m256 y, __m256 z) {
+  const __m256 rxy = _mm256_shuffle_ps(x, y, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 ryz = _mm256_shuffle_ps(y, z, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m256 rzx = _mm256_shuffle_ps(z, x, _MM_SHUFFLE(3, 1, 2, 0));
+  const __m256 r03 = _mm256_shuffle_ps(rxy, rzx, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 r14 = _mm256_shuffle_ps(ryz, rxy, _MM_SHUFFLE(3, 1, 2, 0));
+  const __m256 r25 = _mm256_shuffle_ps(rzx, ryz, _MM_SHUFFLE(3, 1, 3, 1));
+  _mm_storeu_ps(p, _mm256_castps256_ps128(r03));
+  _mm_storeu_ps(p + 4, _mm256_castps256_ps128(r14));
+  _mm_storeu_ps(p + 8, _mm256_castps256_ps128(r25));
+  _mm_storeu_ps(p + 12, _mm256_extractf128_ps(r03, 1));
+  _mm_storeu_ps(p + 16, _mm256_extractf128_ps(r14, 1));
+  _mm_storeu_ps(p + 20, _mm256_extractf128_ps(r25, 1));
+}
+
+// Rotates v by the unit quaternion (r, rw): v + 2 r x (r x v + rw v).
+MEIHUA_INLINE_AVX2 void rotate_soa(const __m256 r[3], __m256 rw, __m256& x, __m256& y, __m256& z) {
+  const __m256 cx = _mm256_fmadd_ps(rw, x, _mm256_fmsub_ps(r[1], z, _mm256_mul_ps(r[2], y)));
+  const __m256 cy = _mm256_fmadd_ps(rw, y, _mm256_fmsub_ps(r[2], x, _mm256_mul_ps(r[0], z)));
+  const __m256 cz = _mm256_fmadd_ps(rw, z, _mm256_fmsub_ps(r[0], y, _mm256_mul_ps(r[1], x)));
+  const __m256 two = _mm256_set1_ps(2.0f);
+  x = _mm256_fmadd_ps(two, _mm256_fmsub_ps(r[1], cz, _mm256_mul_ps(r[2], cy)), x);
+  y = _mm256_fmadd_ps(two, _mm256_fmsub_ps(r[2], cx, _mm256_mul_ps(r[0], cz)), y);
+  z = _mm256_fmadd_ps(two, _mm256_fmsub_ps(r[0], cy, _mm256_mul_ps(r[1], cx)), z);
+}
+
+template <bool kNormals>
+MEIHUA_TARGET_AVX2 size_t dqs_avx2(const SkinningJob& job, const DualQuat* dq) {
+  const size_t blocks = job.positions.size() / 8;
+  const float* pos = &job.positions[0].x;
+  const float* nrm = kNormals ? &job.normals[0].x : nullptr;
+  const uint8_t* jnt = &job.joints[0].x;
+  const float* wgt = &job.weights[0].x;
+  float* out_pos = &job.out_positions[0].x;
+  float* out_nrm = kNormals ? &job.out_normals[0].x : nullptr;
+  const __m256 tiny = _mm256_set1_ps(1e-30f);
+  const __m256 one = _mm256_set1_ps(1.0f);
+  for (size_t blk = 0; blk < blocks; ++blk) {
+    const size_t i0 = blk * 8;
+    __m256 b[8];
+    for (int v = 0; v < 8; ++v) b[v] = dq_blend(dq, jnt + 4 * (i0 + static_cast<size_t>(v)), wgt + 4 * (i0 + static_cast<size_t>(v)));
+    transpose8(b);  // b[c] = component c of the 8 blends
+    const __m256 len2 = _mm256_fmadd_ps(b[0], b[0], _mm256_fmadd_ps(b[1], b[1], _mm256_fmadd_ps(b[2], b[2], _mm256_mul_ps(b[3], b[3]))));
+    const __m256 valid = _mm256_cmp_ps(len2, tiny, _CMP_GT_OQ);
+    // 1 / sqrt exactly (as the scalar path), 0 for a vanishing blend.
+    const __m256 inv = _mm256_and_ps(valid, _mm256_div_ps(one, _mm256_sqrt_ps(len2)));
+    const __m256 r[3] = {_mm256_mul_ps(b[0], inv), _mm256_mul_ps(b[1], inv), _mm256_mul_ps(b[2], inv)};
+    const __m256 rw = _mm256_blendv_ps(one, _mm256_mul_ps(b[3], inv), valid);
+    const __m256 d[3] = {_mm256_mul_ps(b[4], inv), _mm256_mul_ps(b[5], inv), _mm256_mul_ps(b[6], inv)};
+    const __m256 dw = _mm256_mul_ps(b[7], inv);
+    // t = 2 (rw d - dw r + r x d)
+    const __m256 two = _mm256_set1_ps(2.0f);
+    const __m256 tx = _mm256_mul_ps(two, _mm256_fmadd_ps(rw, d[0], _mm256_fmsub_ps(r[1], d[2], _mm256_fmadd_ps(r[2], d[1], _mm256_mul_ps(dw, r[0])))));
+    const __m256 ty = _mm256_mul_ps(two, _mm256_fmadd_ps(rw, d[1], _mm256_fmsub_ps(r[2], d[0], _mm256_fmadd_ps(r[0], d[2], _mm256_mul_ps(dw, r[1])))));
+    const __m256 tz = _mm256_mul_ps(two, _mm256_fmadd_ps(rw, d[2], _mm256_fmsub_ps(r[0], d[1], _mm256_fmadd_ps(r[1], d[0], _mm256_mul_ps(dw, r[2])))));
+    __m256 x, y, z;
+    load_soa3(pos + 3 * i0, x, y, z);
+    rotate_soa(r, rw, x, y, z);
+    store_soa3(out_pos + 3 * i0, _mm256_add_ps(x, tx), _mm256_add_ps(y, ty), _mm256_add_ps(z, tz));
+    if constexpr (kNormals) {
+      load_soa3(nrm + 3 * i0, x, y, z);
+      rotate_soa(r, rw, x, y, z);
+      const __m256 n2 = _mm256_fmadd_ps(x, x, _mm256_fmadd_ps(y, y, _mm256_mul_ps(z, z)));
+      const __m256 ninv = _mm256_and_ps(_mm256_cmp_ps(n2, tiny, _CMP_GT_OQ), _mm256_div_ps(one, _mm256_sqrt_ps(n2)));
+      store_soa3(out_nrm + 3 * i0, _mm256_mul_ps(x, ninv), _mm256_mul_ps(y, ninv), _mm256_mul_ps(z, ninv));
+    }
+  }
+  return blocks * 8;
+}
+
 #endif
 
 void lbs(const SkinningJob& job) {
@@ -219,7 +348,13 @@ void lbs(const SkinningJob& job) {
 void dqs(const SkinningJob& job) {
   std::array<DualQuat, kMaxJoints> dq;
   for (size_t j = 0; j < job.palette.size(); ++j) dq[j] = to_dual_quat(job.palette[j]);
-  dqs_scalar(job, dq.data(), 0, job.positions.size());
+  size_t done = 0;
+#if MEIHUA_SKIN_X86
+  if (job.path == SkinningPath::fastest && cpu_has_avx2()) {
+    done = job.normals.empty() ? dqs_avx2<false>(job, dq.data()) : dqs_avx2<true>(job, dq.data());
+  }
+#endif
+  dqs_scalar(job, dq.data(), done, job.positions.size());
 }
 
 template <typename A, typename B>
