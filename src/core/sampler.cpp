@@ -1,0 +1,169 @@
+#include "core/sampler.h"
+
+#include <cmath>
+
+namespace meihua {
+namespace {
+
+constexpr float kPlantedHeightTolerance = 1e-3f;  // metres
+
+glm::quat yaw_rotation(float yaw) { return glm::angleAxis(yaw, glm::vec3(0.0f, 1.0f, 0.0f)); }
+
+const Track& track_of(const Performance& p, TrackId id) { return p.timeline.track(id); }
+
+// The pole a foot track rests on at its segment `seg` (see SamplePoseJob), or -1.
+int resting_pole(std::span<const Key> keys, int seg) {
+  if (keys.empty()) return -1;
+  if (seg < 0) return keys.front().pole;
+  const size_t i = static_cast<size_t>(seg);
+  const Key& a = keys[i];
+  if (i + 1 >= keys.size() || a.interp == Interp::hold) return a.pole;
+  const Key& b = keys[i + 1];
+  if (a.pole >= 0 && b.pole == a.pole && a.position == b.position) return a.pole;
+  return -1;
+}
+
+bool on_pole_top(const Pole& pole, const glm::vec3& sole) {
+  if (std::fabs(sole.y - pole.height) > kPlantedHeightTolerance) return false;
+  const glm::vec2 d = glm::vec2(sole.x, sole.z) - pole.ground;
+  return glm::dot(d, d) <= pole.radius * pole.radius;
+}
+
+}  // namespace
+
+glm::vec3 default_palm_position(const Skeleton& skeleton, Side side) {
+  const float s = skeleton.proportions().height / 1.70f;
+  return glm::vec3(side == Side::left ? 0.20f : -0.20f, 0.30f, 0.38f) * s;
+}
+
+glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& shoulder, const glm::vec3& palm) {
+  const glm::vec3 forward = heading * glm::vec3(0.0f, 0.0f, 1.0f);
+  const glm::vec3 left = heading * glm::vec3(1.0f, 0.0f, 0.0f);
+  // Fingers between the heading and the reach, so the wrist bends little however far
+  // out the hand swings; the palm faces the other hand.
+  glm::vec3 reach = palm - shoulder;
+  const float reach_len = glm::length(reach);
+  reach = reach_len > 1e-4f ? reach / reach_len : forward;
+  glm::vec3 fingers = forward + 0.5f * reach;
+  const float fl = glm::length(fingers);
+  fingers = fl > 1e-4f ? fingers / fl : forward;
+  const glm::vec3 inward = side == Side::left ? -left : left;
+  glm::vec3 palm_normal = inward - fingers * glm::dot(fingers, inward);
+  if (glm::dot(palm_normal, palm_normal) < 1e-6f) palm_normal = glm::cross(fingers, glm::vec3(0.0f, 1.0f, 0.0f));
+  palm_normal = glm::normalize(palm_normal);
+  // Bind hand: fingers along +X (left) / -X (right), palm facing -Y.
+  const glm::vec3 x = side == Side::left ? fingers : -fingers;
+  const glm::vec3 y = -palm_normal;
+  const glm::vec3 z = glm::cross(x, y);
+  return glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
+}
+
+bool SamplePoseJob::validate() const {
+  return performance != nullptr && skeleton != nullptr && output != nullptr && std::isfinite(time);
+}
+
+bool SamplePoseJob::run() const {
+  if (!validate()) return false;
+  const Performance& perf = *performance;
+  const Skeleton& skel = *skeleton;
+  PoseSample& out = *output;
+  out.time = time;
+  for (int t = 0; t < kTrackCount; ++t) {
+    out.tracks[static_cast<size_t>(t)] = evaluate_track(perf.timeline.tracks[static_cast<size_t>(t)].keys, time, perf.g);
+  }
+  auto value = [&](TrackId id) -> const TrackValue& { return out.tracks[static_cast<size_t>(id)]; };
+  auto has_keys = [&](TrackId id) { return !track_of(perf, id).keys.empty(); };
+
+  // Pelvis: its local transform is its world placement.
+  const glm::vec3 pelvis_pos = has_keys(TrackId::pelvis) ? value(TrackId::pelvis).position
+                                                         : glm::vec3(0.0f, skel.pelvis_height(), 0.0f);
+  const float pelvis_yaw = has_keys(TrackId::pelvis) ? value(TrackId::pelvis).yaw : perf.start_yaw;
+  const glm::quat heading = yaw_rotation(pelvis_yaw);
+
+  const auto bind = skel.bind_local();
+  for (size_t j = 0; j < static_cast<size_t>(kJointCount); ++j) out.local[j] = bind[j];
+  out.local[joint::pelvis] = {pelvis_pos, heading};
+
+  // The chain from the pelvis to both clavicles (the arms' IK parents).
+  const auto parents = skel.parents();
+  for (int j : {joint::pelvis, joint::spine, joint::chest, joint::left_clavicle, joint::right_clavicle}) {
+    const int p = parents[static_cast<size_t>(j)];
+    const glm::mat4 m = out.local[static_cast<size_t>(j)].matrix();
+    out.model[static_cast<size_t>(j)] = p < 0 ? m : out.model[static_cast<size_t>(p)] * m;
+  }
+
+  for (size_t li = 0; li < kLimbs.size(); ++li) {
+    const Limb limb = kLimbs[li];
+    const Side side = limb_side(limb);
+    const LimbJoints lj = limb_joints(limb);
+    LimbIkJob ik;
+    ik.skeleton = &skel;
+    ik.limb = limb;
+    ik.parent_model = out.model[static_cast<size_t>(lj.parent)];
+    ik.apply_limits = apply_limits;
+    ik.pose = out.local;
+    ik.result = &out.ik[li];
+    if (is_leg(limb)) {
+      const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
+      glm::vec3 sole;
+      float yaw;
+      if (has_keys(foot)) {
+        sole = value(foot).position;
+        yaw = value(foot).yaw;
+      } else {
+        const glm::vec3 bind_sole = skel.bind_position(lj.end) + skel.sole_offset();
+        sole = pelvis_pos + heading * (bind_sole - skel.bind_position(joint::pelvis));
+        yaw = pelvis_yaw;
+      }
+      // A flat foot turned to its yaw; the ankle sits above the sole point.
+      ik.goal_rotation = yaw_rotation(yaw);
+      ik.goal_position = sole - ik.goal_rotation * skel.sole_offset();
+      ik.swivel = value(side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
+    } else {
+      const TrackId hand = side == Side::left ? TrackId::left_hand : TrackId::right_hand;
+      const glm::vec3 palm_local = has_keys(hand) ? value(hand).position : default_palm_position(skel, side);
+      const glm::vec3 palm = pelvis_pos + heading * palm_local;
+      const glm::vec3 shoulder = glm::vec3(out.model[static_cast<size_t>(lj.parent)] *
+                                           glm::vec4(bind[static_cast<size_t>(lj.root)].translation, 1.0f));
+      ik.goal_rotation = grip_rotation(side, heading, shoulder, palm);
+      ik.goal_position = palm - ik.goal_rotation * skel.grip_offset(side);
+      ik.swivel = value(side == Side::left ? TrackId::left_arm_swivel : TrackId::right_arm_swivel).position.x;
+    }
+    if (!ik.run()) {
+      // Only a non-finite goal fails (the loader rejects those); keep the bind limb.
+      out.ik[li] = IkResult{};
+    }
+  }
+
+  LocalToModelJob fk;
+  fk.parents = parents;
+  fk.local = out.local;
+  fk.model = out.model;
+  fk.run();
+
+  out.lion_head = lion_head_frame(skel, out.model[joint::left_wrist], out.model[joint::right_wrist],
+                                  out.model[joint::chest]);
+
+  for (Side side : {Side::left, Side::right}) {
+    const size_t s = static_cast<size_t>(side);
+    const int ankle = side == Side::left ? joint::left_ankle : joint::right_ankle;
+    out.contacts[s] = glm::vec3(out.model[static_cast<size_t>(ankle)] * glm::vec4(skel.sole_offset(), 1.0f));
+    const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
+    const auto& keys = track_of(perf, foot).keys;
+    out.planted[s] = -1;
+    const int pole_id = resting_pole(keys, value(foot).segment);
+    if (pole_id >= 0) {
+      const Pole* pole = perf.find_pole(pole_id);
+      if (pole && on_pole_top(*pole, value(foot).position)) out.planted[s] = pole_id;
+    }
+  }
+  return true;
+}
+
+int frame_count(double duration, double fps) {
+  if (!(fps > 0.0) || !(duration >= 0.0) || !(duration * fps <= 1e9)) return 0;
+  // A frame that lands within a microsecond of the end counts (0.1 * 30 is 3.0000000004).
+  return static_cast<int>(std::floor(duration * fps + 1e-6)) + 1;
+}
+
+}  // namespace meihua
