@@ -1,0 +1,129 @@
+#include "core/demo_performance.h"
+
+#include "core/choreography.h"
+
+#include <initializer_list>
+#include <stdexcept>
+#include <utility>
+
+namespace meihua {
+namespace {
+
+struct PoleSpec {
+  int id;
+  float x, z, height;
+};
+
+// The stage, front (z = 0) to back. Zone A: a two-row ladder rising from 1.2 m;
+// zone B: a triangle for the triangle steps; zone C: tall poles reached by jumps.
+constexpr PoleSpec kStage[] = {
+    // Zone A: rows 0.7 m apart, 0.65 m between ranks.
+    {0, -0.35f, 0.00f, 1.20f}, {1, 0.35f, 0.00f, 1.25f},
+    {2, -0.35f, 0.65f, 1.35f}, {3, 0.35f, 0.65f, 1.40f},
+    {4, -0.35f, 1.30f, 1.50f}, {5, 0.35f, 1.30f, 1.45f},
+    {6, -1.05f, 1.30f, 1.55f},
+    // Zone B: the jump lands on 7 and 8; 7, 8 and 9 make the triangle.
+    {7, -0.35f, 2.60f, 1.75f}, {8, -1.05f, 2.60f, 1.70f}, {9, -0.70f, 3.25f, 1.85f},
+    {10, -1.55f, 3.35f, 1.80f},
+    // Zone C: tall poles.
+    {11, -0.70f, 4.60f, 2.20f},
+    {12, 0.10f, 5.35f, 2.45f}, {13, 0.85f, 5.35f, 2.40f},
+    {14, 1.20f, 6.80f, 2.00f}, {15, 1.95f, 6.80f, 2.05f},
+    {16, 1.55f, 7.55f, 2.25f},
+    {17, 0.00f, 7.40f, 1.60f}, {18, -0.70f, 7.40f, 1.65f},
+    {19, 0.05f, 8.05f, 1.45f}, {20, -0.65f, 8.05f, 1.35f},
+};
+
+RoutineItem action(const char* name, int left = -1, int right = -1,
+                   std::initializer_list<std::pair<const char*, float>> params = {}) {
+  RoutineItem it;
+  it.kind = RoutineItem::Kind::action;
+  it.name = name;
+  it.left_pole = left;
+  it.right_pole = right;
+  for (const auto& [k, v] : params) it.params[k] = v;
+  return it;
+}
+
+RoutineItem jump(const char* kind, int left, int right, float v0, bool high_arc = false,
+                 std::initializer_list<std::pair<const char*, float>> params = {}) {
+  RoutineItem it;
+  it.kind = RoutineItem::Kind::jump;
+  it.name = kind;
+  it.left_pole = left;
+  it.right_pole = right;
+  it.jump.v0 = v0;
+  it.jump.high_arc = high_arc;
+  for (const auto& [k, v] : params) it.params[k] = v;
+  return it;
+}
+
+RoutineItem gesture(const char* name, std::initializer_list<std::pair<const char*, float>> params = {}) {
+  RoutineItem it;
+  it.kind = RoutineItem::Kind::gesture;
+  it.name = name;
+  for (const auto& [k, v] : params) it.params[k] = v;
+  return it;
+}
+
+}  // namespace
+
+Performance make_demo_routine() {
+  Performance p;
+  p.name = "demo: plum-blossom poles";
+  p.fps = 30.0;
+  p.g = 9.81;
+  for (const PoleSpec& s : kStage) {
+    Pole pole;
+    pole.id = s.id;
+    pole.ground = {s.x, s.z};
+    pole.height = s.height;
+    pole.radius = 0.15f;
+    p.poles.push_back(pole);
+  }
+  p.start_left_pole = 1;
+  p.start_right_pole = 0;
+  p.start_yaw = 0.0f;
+  p.routine = {
+      gesture("HA2"),
+      action("AS1"),
+      action("AS2", -1, 2),
+      action("AS2", 3, -1),
+      gesture("HA3"),
+      action("AS2", -1, 4),
+      action("AS2", 5, -1, {{"lift", 0.36f}}),
+      gesture("HA4"),
+      action("AS5", 4, -1),
+      action("AS5", -1, 6),
+      jump("standing", 7, 8, 4.6f),
+      gesture("HA5"),
+      action("AS4", -1, 9),
+      action("AS4", 8, -1),
+      action("AS4", -1, 7),
+      gesture("HA3", {{"swing", 0.18f}}),
+      action("AS6", -1, 10),
+      jump("pole", 11, 11, 4.8f),
+      gesture("HA2"),
+      jump("pole", 12, 13, 4.6f, true),
+      action("AS1", -1, -1, {{"depth", 0.16f}}),
+      jump("pole", 14, 15, 5.2f),
+      gesture("HA4"),
+      jump("standing", 16, 16, 4.4f),
+      jump("pole", 17, 18, 5.0f, true),
+      gesture("HA5"),
+      action("AS2", 19, -1),
+      action("AS2", -1, 20),
+      action("AS3", 17, -1),
+      gesture("HA3"),
+      action("AS1"),
+  };
+  return p;
+}
+
+Performance make_demo_performance() {
+  Performance p = make_demo_routine();
+  if (auto err = generate_timeline(p)) throw std::logic_error("demo performance: " + err->message);
+  return p;
+}
+
+}  // namespace meihua

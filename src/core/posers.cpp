@@ -1,0 +1,481 @@
+#include "core/posers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace meihua {
+namespace {
+
+// Defaults for a 1.70 m performer: a deep horse stance, high knee lifts.
+constexpr PoserParam kPF1[] = {
+    {"clearance", 0.28f, 0.05f, 1.0f, "least horizontal distance of the free sole from the support sole, m"},
+    {"height", 0.15f, 0.0f, 1.0f, "clearance point height above the higher of the foot and the target top, m"},
+    {"max_extension", 0.95f, 0.3f, 0.97f, "the free leg is drawn in to at most this extension"},
+};
+constexpr PoserParam kPF2[] = {
+    {"lift", 0.30f, 0.0f, 0.8f, "how high the free foot is lifted, m"},
+    {"tuck", 0.35f, 0.0f, 1.0f, "fraction of the way the lifted foot is drawn in under its hip"},
+    {"min_extension", 0.45f, 0.2f, 0.9f, "the lift stops before the leg folds below this extension"},
+};
+constexpr PoserParam kPF3[] = {
+    {"spacing", 0.13f, 0.0f, 0.3f, "sole spacing when both feet share one pole top, m"},
+    {"max_extension", 0.97f, 0.3f, 0.99f, "a target farther than this extension is an error"},
+};
+constexpr PoserParam kPT1[] = {
+    {"shift", 0.35f, 0.0f, 1.0f, "fraction of the way from the feet's middle to the support sole (0: the middle)"},
+    {"extension", 0.88f, 0.4f, 0.97f, "support leg extension (0.88: horse stance)"},
+    {"free_extension", 0.95f, 0.4f, 0.97f, "the other leg's extension at most"},
+    {"min_extension", 0.70f, 0.3f, 0.95f, "the shift is reduced until the support leg is at least this extended"},
+};
+constexpr PoserParam kPT2[] = {
+    {"depth", 0.10f, 0.0f, 0.6f, "how far the pelvis lowers, m"},
+    {"min_extension", 0.55f, 0.2f, 0.9f, "no leg folds below this extension"},
+    {"reach_extension", 0.93f, 0.4f, 0.97f, "with a target pole: low enough that the free leg reaches it at this extension"},
+};
+constexpr PoserParam kPT3[] = {
+    {"extension", 0.93f, 0.4f, 0.97f, "support leg extension when risen"},
+    {"lean", 0.45f, 0.0f, 1.0f, "fraction of the way from the support sole towards the target sole"},
+    {"max_extension", 0.95f, 0.4f, 0.97f, "every other leg's extension at most"},
+    {"turn", 0.5f, 0.0f, 1.0f, "fraction of the turn to the target heading made at this key"},
+};
+constexpr PoserParam kPH1[] = {
+    {"width", 0.17f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
+    {"height", 0.78f, -0.2f, 1.2f, "palm height above the pelvis, m"},
+    {"forward", 0.24f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
+};
+constexpr PoserParam kPH2[] = {
+    {"width", 0.19f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
+    {"height", 0.32f, -0.2f, 1.2f, "palm height above the pelvis (the hold), m"},
+    {"forward", 0.36f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
+    {"drop", 0.0f, 0.0f, 0.5f, "how far below the hold the hands go, m"},
+};
+constexpr PoserParam kPH3[] = {
+    {"width", 0.18f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
+    {"height", 0.42f, -0.2f, 1.2f, "palm height above the pelvis, m"},
+    {"forward", 0.30f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
+    {"swing", 0.22f, 0.0f, 0.5f, "sideways travel of both hands, m"},
+    {"direction", 1.0f, -1.0f, 1.0f, "+1 swings to the left, -1 to the right"},
+};
+constexpr PoserParam kPH4[] = {
+    {"width", 0.15f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
+    {"height", 0.46f, -0.2f, 1.2f, "palm height above the pelvis, m"},
+    {"reach", 0.44f, 0.0f, 0.7f, "palm distance in front of the pelvis, m"},
+};
+
+constexpr float kMinLimbMargin = 0.02f;  // metres beyond |L1 - L2| a limb keeps folded
+
+std::string fmt(const char* format, double a = 0, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+const char* side_name(Side s) { return s == Side::left ? "left" : "right"; }
+
+glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
+
+float lerp_yaw(float a, float b, float f) { return a + std::remainder(b - a, 2.0f * kPi) * f; }
+
+const Pole* find(std::span<const Pole> poles, int id) {
+  for (const Pole& p : poles) {
+    if (p.id == id) return &p;
+  }
+  return nullptr;
+}
+
+// The lowest pelvis y keeping the leg at least `extension` long (pelvis above the ankle).
+float pelvis_floor_for(const Skeleton& sk, const glm::vec2& pelvis_xz, float yaw, Side side, const FootState& foot,
+                       float extension) {
+  const glm::vec3 hip = hip_position(sk, glm::vec3(pelvis_xz.x, 0.0f, pelvis_xz.y), yaw, side);
+  const glm::vec3 ankle = ankle_position(sk, foot.sole, foot.yaw);
+  const float r = extension * leg_length(sk);
+  const glm::vec2 d = xz(hip) - xz(ankle);
+  const float h2 = r * r - glm::dot(d, d);
+  return ankle.y - hip.y + (h2 > 0.0f ? std::sqrt(h2) : 0.0f);
+}
+
+}  // namespace
+
+std::span<const PoserParam> poser_params(Poser poser) {
+  switch (poser) {
+    case Poser::PF1: return kPF1;
+    case Poser::PF2: return kPF2;
+    case Poser::PF3: return kPF3;
+    case Poser::PT1: return kPT1;
+    case Poser::PT2: return kPT2;
+    case Poser::PT3: return kPT3;
+    case Poser::PH1: return kPH1;
+    case Poser::PH2: return kPH2;
+    case Poser::PH3: return kPH3;
+    case Poser::PH4: return kPH4;
+    case Poser::manual: break;
+  }
+  return {};
+}
+
+float poser_param(Poser poser, const PoserParams& params, std::string_view name) {
+  for (const PoserParam& p : poser_params(poser)) {
+    if (p.name != name) continue;
+    const auto it = params.find(std::string(name));
+    return it != params.end() ? it->second : p.value;
+  }
+  return std::nanf("");  // a programming error: checked names only
+}
+
+std::optional<std::string> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign) {
+  const auto list = poser_params(poser);
+  for (const auto& [name, value] : params) {
+    const PoserParam* found = nullptr;
+    for (const PoserParam& p : list) {
+      if (p.name == name) found = &p;
+    }
+    if (!found) {
+      if (allow_foreign) {
+        bool anywhere = false;
+        for (int q = 0; q < kPoserCount - 1 && !anywhere; ++q) {
+          for (const PoserParam& p : poser_params(static_cast<Poser>(q))) anywhere = anywhere || p.name == name;
+        }
+        if (anywhere) continue;
+      }
+      std::string known;
+      for (const PoserParam& p : list) known += (known.empty() ? "" : ", ") + std::string(p.name);
+      return std::string(poser_name(poser)) + ": unknown parameter \"" + name + "\" (known: " + known + ")";
+    }
+    if (!std::isfinite(value) || value < found->min || value > found->max) {
+      return std::string(poser_name(poser)) + ": parameter " + name + " = " + fmt("%g", value) +
+             " is out of range " + fmt("[%g, %g]", found->min, found->max);
+    }
+  }
+  return std::nullopt;
+}
+
+glm::vec3 rotate_yaw(float yaw, const glm::vec3& v) {
+  const float c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
+}
+
+float yaw_of(const glm::vec3& forward) { return std::atan2(forward.x, forward.z); }
+
+float leg_length(const Skeleton& sk) { return sk.bone_length(joint::left_knee) + sk.bone_length(joint::left_ankle); }
+float arm_length(const Skeleton& sk) { return sk.bone_length(joint::left_elbow) + sk.bone_length(joint::left_wrist); }
+
+glm::vec3 hip_position(const Skeleton& sk, const glm::vec3& pelvis, float yaw, Side side) {
+  const int hip = side == Side::left ? joint::left_hip : joint::right_hip;
+  return pelvis + rotate_yaw(yaw, sk.bind_position(hip) - sk.bind_position(joint::pelvis));
+}
+
+glm::vec3 ankle_position(const Skeleton& sk, const glm::vec3& sole, float yaw) {
+  return sole - rotate_yaw(yaw, sk.sole_offset());
+}
+
+float leg_distance(const Skeleton& sk, const glm::vec3& pelvis, float pelvis_yaw, Side side, const glm::vec3& sole,
+                   float foot_yaw) {
+  return glm::length(hip_position(sk, pelvis, pelvis_yaw, side) - ankle_position(sk, sole, foot_yaw));
+}
+
+glm::vec3 shoulder_in_heading_frame(const Skeleton& sk, Side side) {
+  const int j = side == Side::left ? joint::left_shoulder : joint::right_shoulder;
+  return sk.bind_position(j) - sk.bind_position(joint::pelvis);
+}
+
+std::optional<float> pelvis_height_for(const Skeleton& sk, const glm::vec2& pelvis_xz, float yaw, Side side,
+                                       const FootState& foot, float extension) {
+  const glm::vec3 hip = hip_position(sk, glm::vec3(pelvis_xz.x, 0.0f, pelvis_xz.y), yaw, side);
+  const glm::vec3 ankle = ankle_position(sk, foot.sole, foot.yaw);
+  const float r = extension * leg_length(sk);
+  const glm::vec2 d = xz(hip) - xz(ankle);
+  const float h2 = r * r - glm::dot(d, d);
+  if (h2 <= 0.0f) return std::nullopt;
+  return ankle.y - hip.y + std::sqrt(h2);
+}
+
+glm::vec3 sole_on_pole(const Pole& pole, Side side, const FootState& other, float yaw, float spacing) {
+  glm::vec3 sole = pole.top();
+  if (other.pole != pole.id) return sole;
+  const glm::vec3 left = rotate_yaw(yaw, {1.0f, 0.0f, 0.0f});
+  glm::vec3 p = other.sole + left * (side == Side::left ? spacing : -spacing);
+  glm::vec2 d = xz(p) - pole.ground;
+  const float inside = std::max(0.0f, pole.radius - 0.02f);
+  if (glm::length(d) > inside) d *= inside / glm::length(d);
+  return {pole.ground.x + d.x, pole.height, pole.ground.y + d.y};
+}
+
+bool on_pole_top(const Pole& pole, const glm::vec3& sole) {
+  if (std::fabs(sole.y - pole.height) > 1e-3f) return false;
+  const glm::vec2 d = xz(sole) - pole.ground;
+  return glm::dot(d, d) <= pole.radius * pole.radius;
+}
+
+bool PoserJob::validate() const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = std::string(poser_name(poser)) + ": " + why;
+    return false;
+  };
+  if (skeleton == nullptr || state == nullptr || key == nullptr || track == nullptr) {
+    return fail("missing skeleton, state or output");
+  }
+  if (poser == Poser::manual || static_cast<int>(poser) >= kPoserCount) return fail("not a poser");
+  const bool hand = poser >= Poser::PH1;
+  if (hand && !side) return fail("a hand poser needs the hand (side)");
+  if (params) {
+    if (auto bad = check_poser_params(poser, *params, true)) {
+      if (error) *error = *bad;
+      return false;
+    }
+  }
+  const bool needs_pole = poser == Poser::PF3;
+  if (needs_pole && target_pole < 0) return fail("needs a target pole");
+  if (target_pole >= 0 && !find(poles, target_pole)) return fail("unknown pole " + std::to_string(target_pole));
+  if (!is_finite(state->pelvis) || !std::isfinite(state->yaw) || !std::isfinite(time)) return fail("non-finite state");
+  for (const FootState& f : state->feet) {
+    if (!is_finite(f.sole) || !std::isfinite(f.yaw)) return fail("non-finite foot state");
+  }
+  if (target && !is_finite(*target)) return fail("non-finite target");
+  if (target_yaw && !std::isfinite(*target_yaw)) return fail("non-finite target heading");
+  return true;
+}
+
+bool PoserJob::run() const {
+  if (!validate()) return false;
+  static const PoserParams kNone;
+  const PoserParams& p = params ? *params : kNone;
+  auto param = [&](std::string_view name) { return poser_param(poser, p, name); };
+  auto fail = [&](const std::string& why) {
+    if (error) *error = std::string(poser_name(poser)) + ": " + why;
+    return false;
+  };
+  const Skeleton& sk = *skeleton;
+  const PoseState& s = *state;
+  const float L = leg_length(sk);
+  const float new_yaw = target_yaw.value_or(s.yaw);
+
+  Key k;
+  k.time = time;
+  k.poser = poser;
+  k.params = p;
+  for (const PoserParam& d : poser_params(poser)) k.params.try_emplace(std::string(d.name), d.value);
+  // Keep only this poser's parameters on the key.
+  for (auto it = k.params.begin(); it != k.params.end();) {
+    bool mine = false;
+    for (const PoserParam& d : poser_params(poser)) mine = mine || d.name == it->first;
+    it = mine ? std::next(it) : k.params.erase(it);
+  }
+
+  const Side foot_side = side.value_or(s.free_side());
+  const Side support = foot_side == Side::left ? Side::right : Side::left;
+  const FootState& foot = s.foot(foot_side);
+  const FootState& other = s.foot(support);
+  const Pole* target_p = target_pole >= 0 ? find(poles, target_pole) : nullptr;
+  auto track_of_foot = [](Side sd) { return sd == Side::left ? TrackId::left_foot : TrackId::right_foot; };
+
+  switch (poser) {
+    case Poser::PF1: {
+      *track = track_of_foot(foot_side);
+      if (target) {
+        k.position = *target;
+        k.yaw = target_yaw.value_or(foot.yaw);
+        for (const Pole& pole : poles) {
+          if (on_pole_top(pole, *target)) k.pole = pole.id;
+        }
+        break;
+      }
+      const glm::vec3 goal = target_p ? sole_on_pole(*target_p, foot_side, other, new_yaw, 0.13f) : foot.sole;
+      glm::vec2 mid = (xz(foot.sole) + xz(goal)) * 0.5f;
+      const glm::vec2 from_support = mid - xz(other.sole);
+      const float clearance = param("clearance");
+      if (glm::length(from_support) < clearance) {
+        glm::vec2 dir = glm::length(from_support) > 1e-4f
+                            ? glm::normalize(from_support)
+                            : xz(rotate_yaw(s.yaw, {foot_side == Side::left ? 1.0f : -1.0f, 0.0f, 0.0f}));
+        mid = xz(other.sole) + dir * clearance;
+      }
+      glm::vec3 sole(mid.x, std::max(foot.sole.y, goal.y + param("height")), mid.y);
+      k.yaw = lerp_yaw(foot.yaw, new_yaw, 0.5f);
+      // Draw the foot in along the hip->ankle line if the leg would over-reach.
+      const glm::vec3 hip = hip_position(sk, s.pelvis, s.yaw, foot_side);
+      glm::vec3 ankle = ankle_position(sk, sole, k.yaw);
+      const float d = glm::length(ankle - hip);
+      const float dmax = param("max_extension") * L;
+      const float dmin = std::fabs(sk.bone_length(joint::left_knee) - sk.bone_length(joint::left_ankle)) + 0.25f * L;
+      if (d > dmax || d < dmin) {
+        const glm::vec3 dir = d > 1e-5f ? (ankle - hip) / d : glm::vec3(0.0f, -1.0f, 0.0f);
+        ankle = hip + dir * std::clamp(d, dmin, dmax);
+        sole = ankle + rotate_yaw(k.yaw, sk.sole_offset());
+      }
+      k.position = sole;
+      break;
+    }
+    case Poser::PF2: {
+      *track = track_of_foot(foot_side);
+      const glm::vec3 hip = hip_position(sk, s.pelvis, s.yaw, foot_side);
+      const glm::vec2 under = xz(hip) + xz(rotate_yaw(foot.yaw, sk.sole_offset()));
+      const glm::vec2 pulled = xz(foot.sole) + (under - xz(foot.sole)) * param("tuck");
+      const float min_d = param("min_extension") * L;
+      // The lift fraction that keeps the leg from folding too far (distance falls with it).
+      float lift = param("lift");
+      for (int i = 0; i < 40; ++i) {
+        const glm::vec3 sole(pulled.x, foot.sole.y + lift, pulled.y);
+        if (glm::length(hip - ankle_position(sk, sole, foot.yaw)) >= min_d || lift <= 0.0f) break;
+        lift *= 0.9f;
+      }
+      k.position = glm::vec3(pulled.x, foot.sole.y + lift, pulled.y);
+      k.yaw = foot.yaw;
+      break;
+    }
+    case Poser::PF3: {
+      *track = track_of_foot(foot_side);
+      k.yaw = new_yaw;
+      k.position = sole_on_pole(*target_p, foot_side, other, new_yaw, param("spacing"));
+      k.pole = target_p->id;
+      const float d = leg_distance(sk, s.pelvis, s.yaw, foot_side, k.position, k.yaw);
+      if (d > param("max_extension") * L) {
+        return fail(std::string("pole ") + std::to_string(target_p->id) + " is out of reach of the " +
+                    side_name(foot_side) + fmt(" leg (hip to ankle %.2f m, the leg reaches %.2f m at extension %.2f)", d,
+                                               param("max_extension") * L, param("max_extension")));
+      }
+      break;
+    }
+    case Poser::PT1: {
+      *track = TrackId::pelvis;
+      const FootState& sup = s.foot(s.support);
+      const FootState& fr = s.foot(s.free_side());
+      const glm::vec2 mid = (xz(sup.sole) + xz(fr.sole)) * 0.5f;
+      // Shift as far as asked, but not so far that the far leg pulls the pelvis down
+      // until the support leg folds below `min_extension`.
+      std::optional<glm::vec3> best;
+      for (int i = 0; i <= 10 && !best; ++i) {
+        const float shift = param("shift") * (1.0f - static_cast<float>(i) / 10.0f);
+        const glm::vec2 at = mid + (xz(sup.sole) - mid) * shift;
+        const auto y1 = pelvis_height_for(sk, at, new_yaw, s.support, sup, param("extension"));
+        const auto y2 = pelvis_height_for(sk, at, new_yaw, s.free_side(), fr, param("free_extension"));
+        if (!y1 || !y2) continue;
+        const float y = std::min(*y1, *y2);
+        if (i < 10 && y < pelvis_floor_for(sk, at, new_yaw, s.support, sup, param("min_extension"))) continue;
+        best = glm::vec3(at.x, y, at.y);
+      }
+      if (!best) {
+        return fail(fmt("the feet are too far apart to stand on (soles %.2f m apart)",
+                        glm::length(xz(sup.sole) - xz(fr.sole))) +
+                    " between pole " + std::to_string(sup.pole) + " and pole " + std::to_string(fr.pole));
+      }
+      k.position = *best;
+      k.yaw = new_yaw;
+      break;
+    }
+    case Poser::PT2: {
+      *track = TrackId::pelvis;
+      const float lowered = s.pelvis.y - param("depth");
+      auto floor_at = [&](const glm::vec2& at) {
+        float f = -1e9f;
+        for (Side sd : {Side::left, Side::right}) {
+          f = std::max(f, pelvis_floor_for(sk, at, s.yaw, sd, s.foot(sd), param("min_extension")));
+        }
+        return f;
+      };
+      glm::vec2 at = xz(s.pelvis);
+      float y = std::max(lowered, floor_at(at));
+      if (target_p) {
+        // Low enough for the free leg to reach the target pole, sliding the pelvis
+        // towards it (at most to the middle of the support sole and the target) if the
+        // support leg would fold too far.
+        const FootState goal{sole_on_pole(*target_p, s.free_side(), s.foot(s.support), new_yaw, 0.13f), new_yaw, -1};
+        const glm::vec2 mid = (xz(s.foot(s.support).sole) + xz(goal.sole)) * 0.5f;
+        for (int i = 0; i <= 20; ++i) {
+          const glm::vec2 a = xz(s.pelvis) + (mid - xz(s.pelvis)) * (static_cast<float>(i) / 20.0f);
+          const auto reach_y = pelvis_height_for(sk, a, s.yaw, s.free_side(), goal, param("reach_extension"));
+          const auto support_y = pelvis_height_for(sk, a, s.yaw, s.support, s.foot(s.support), 0.95f);
+          const auto free_y = pelvis_height_for(sk, a, s.yaw, s.free_side(), s.foot(s.free_side()), 0.95f);
+          if (!reach_y || !support_y || !free_y) continue;
+          const float ya = std::min({lowered, *reach_y, *support_y, *free_y});
+          if (ya >= floor_at(a)) {
+            at = a;
+            y = ya;
+            break;
+          }
+        }
+      }
+      // Lowering never raises the pelvis (a leg already folded stays as it is).
+      k.position = glm::vec3(at.x, std::min(y, s.pelvis.y), at.y);
+      k.yaw = new_yaw;
+      break;
+    }
+    case Poser::PT3: {
+      *track = TrackId::pelvis;
+      if (target) {
+        k.position = *target;
+        k.yaw = new_yaw;
+        break;
+      }
+      k.yaw = lerp_yaw(s.yaw, new_yaw, param("turn"));
+      const Side sup_side = s.support;
+      const FootState& sup = s.foot(sup_side);
+      const FootState& fr = s.foot(s.free_side());
+      FootState goal = fr;
+      if (target_p) {
+        goal.sole = sole_on_pole(*target_p, s.free_side(), sup, new_yaw, 0.13f);
+        goal.yaw = new_yaw;
+      }
+      // Lean as far as asked towards the target while every leg stays in reach; try the
+      // leans nearest the requested one first.
+      const float lean = param("lean");
+      std::optional<glm::vec3> best;
+      for (int i = 0; i <= 40 && !best; ++i) {
+        const float offset = 0.025f * static_cast<float>((i + 1) / 2) * (i % 2 ? -1.0f : 1.0f);
+        const float f = lean + offset;
+        if (f < 0.0f || f > 1.0f) continue;
+        const glm::vec2 at = xz(sup.sole) + (xz(goal.sole) - xz(sup.sole)) * f;
+        const auto ys = pelvis_height_for(sk, at, k.yaw, sup_side, sup, param("extension"));
+        const auto yg = pelvis_height_for(sk, at, k.yaw, s.free_side(), goal, param("max_extension"));
+        const auto yf = pelvis_height_for(sk, at, k.yaw, s.free_side(), fr, param("max_extension"));
+        if (!ys || !yg || !yf) continue;
+        const float y = std::min({*ys, *yg, *yf});
+        const float y_floor = std::max(pelvis_floor_for(sk, at, k.yaw, sup_side, sup, 0.5f),
+                                       pelvis_floor_for(sk, at, k.yaw, s.free_side(), fr, 0.3f));
+        if (y < y_floor) continue;
+        best = glm::vec3(at.x, y, at.y);
+      }
+      if (!best) {
+        return fail(fmt("cannot rise with the support foot and the target in reach (%.2f m apart)",
+                        glm::length(xz(goal.sole) - xz(sup.sole))) +
+                    (target_p ? " (target pole " + std::to_string(target_p->id) + ")" : std::string()));
+      }
+      k.position = *best;
+      break;
+    }
+    case Poser::PH1:
+    case Poser::PH2:
+    case Poser::PH3:
+    case Poser::PH4: {
+      const Side hs = *side;
+      *track = hs == Side::left ? TrackId::left_hand : TrackId::right_hand;
+      const float sx = hs == Side::left ? 1.0f : -1.0f;
+      glm::vec3 palm;
+      if (poser == Poser::PH1) palm = {sx * param("width"), param("height"), param("forward")};
+      if (poser == Poser::PH2) palm = {sx * param("width"), param("height") - param("drop"), param("forward")};
+      if (poser == Poser::PH3) {
+        palm = {sx * param("width") + param("direction") * param("swing"), param("height"), param("forward")};
+      }
+      if (poser == Poser::PH4) palm = {sx * param("width"), param("height"), param("reach")};
+      const float d = glm::length(palm - shoulder_in_heading_frame(sk, hs));
+      const float grip = glm::length(sk.grip_offset(hs));
+      const float reach = 0.97f * arm_length(sk) - grip;
+      const float fold = std::fabs(sk.bone_length(joint::left_elbow) - sk.bone_length(joint::left_wrist)) + grip +
+                         kMinLimbMargin;
+      if (d > reach || d < fold) {
+        return fail(std::string("the ") + side_name(hs) +
+                    fmt(" palm is %.2f m from its shoulder; the arm holds %.2f to %.2f m (change the parameters)", d,
+                        fold, reach));
+      }
+      k.position = palm;
+      break;
+    }
+    case Poser::manual:
+      return fail("not a poser");
+  }
+  if (!is_finite(k.position) || !std::isfinite(k.yaw)) return fail("produced a non-finite key");
+  *key = std::move(k);
+  return true;
+}
+
+}  // namespace meihua
