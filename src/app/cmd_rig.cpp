@@ -1,5 +1,6 @@
 // `meihua rig [--json]`: the performer skeleton in its bind pose.
 #include "app/command.h"
+#include "core/mesh.h"
 #include "core/rig.h"
 
 #include <cstdio>
@@ -19,11 +20,16 @@ int run_rig(bool json) {
                       {"bind_position", vec_json(skeleton.bind_position(j))}});
   }
   nlohmann::json out = {{"joints", joints}};
+  // The procedural performer mesh at its default level of detail.
+  const MeshSize mesh = performer_mesh_size(skeleton);
+  out["vertices"] = mesh.vertices;
+  out["triangles"] = mesh.triangles;
   if (json) {
     print_json(out);
     return kExitOk;
   }
   std::printf("performer skeleton, height %.2f m, %d joints\n", skeleton.proportions().height, kJointCount);
+  std::printf("performer mesh (default detail): %zu vertices, %zu triangles\n", mesh.vertices, mesh.triangles);
   for (int j = 0; j < kJointCount; ++j) {
     const glm::vec3 p = skeleton.bind_position(j);
     const int parent = skeleton.parents()[static_cast<size_t>(j)];

@@ -1,0 +1,114 @@
+// `meihua bench` section "skin_cpu": CPU skinning of 1 M vertices with 4 influences
+// each (positions + normals) on one core, the CPU reference the GPU pass is held to.
+//   cpu_skin_verts_per_s       LBS, the fastest path this machine has
+//   cpu_skin_dqs_verts_per_s   dual-quaternion skinning
+//   cpu_skin_simd              1 when the fastest path is AVX2 + FMA
+//   performer_mesh_build_ms    build_performer_mesh at ~205 k vertices
+// Each figure is the median of several timed runs after a warm-up run, timed on the
+// thread's CPU clock: a rate per second of one core's work, which a busy shared machine
+// (other processes taking turns on the core) does not distort. Google Benchmark's
+// items_per_second (bench/bench_core_skinning.cc) is measured the same way.
+#include "app/command.h"
+#include "core/mesh.h"
+#include "core/rig.h"
+#include "core/skinning.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <ctime>
+#include <random>
+#include <vector>
+
+namespace meihua::app {
+namespace {
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct SkinData {
+  std::vector<glm::mat4> palette;
+  std::vector<glm::vec3> positions, normals, out_positions, out_normals;
+  std::vector<glm::u8vec4> joints;
+  std::vector<glm::vec4> weights;
+};
+
+SkinData make_data(size_t vertices) {
+  SkinData d;
+  const Skeleton sk;
+  std::vector<Transform> pose = bind_pose(sk);
+  for (size_t j = 1; j < pose.size(); ++j) {
+    pose[j].rotation = glm::angleAxis(0.3f, glm::normalize(glm::vec3(1.0f, 0.5f * static_cast<float>(j), 0.2f)));
+  }
+  std::vector<glm::mat4> model(kJointCount);
+  LocalToModelJob{sk.parents(), pose, glm::mat4(1.0f), model}.run();
+  d.palette.resize(kJointCount);
+  SkinningPaletteJob{model, sk.inverse_bind_model(), d.palette}.run();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> pick(0, kJointCount - 1);
+  d.positions.reserve(vertices);
+  d.normals.reserve(vertices);
+  d.joints.reserve(vertices);
+  d.weights.reserve(vertices);
+  for (size_t i = 0; i < vertices; ++i) {
+    d.positions.push_back(glm::vec3(u(rng), u(rng) + 1.0f, u(rng)));
+    d.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(1e-3f)));
+    glm::vec4 w(0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)));
+    w /= w.x + w.y + w.z + w.w;
+    d.weights.push_back(w);
+    d.joints.push_back(glm::u8vec4(pick(rng), pick(rng), pick(rng), pick(rng)));
+  }
+  d.out_positions.resize(vertices);
+  d.out_normals.resize(vertices);
+  return d;
+}
+
+template <typename F>
+double median_seconds(int runs, F&& f) {
+  f();  // warm-up: page-faults the outputs in
+  std::vector<double> t;
+  for (int r = 0; r < runs; ++r) {
+    const double t0 = thread_seconds();
+    f();
+    t.push_back(thread_seconds() - t0);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+double skin_rate(SkinData& d, SkinningMethod method, int runs) {
+  SkinningJob job;
+  job.method = method;
+  job.palette = d.palette;
+  job.positions = d.positions;
+  job.normals = d.normals;
+  job.joints = d.joints;
+  job.weights = d.weights;
+  job.out_positions = d.out_positions;
+  job.out_normals = d.out_normals;
+  if (!job.validate()) throw CommandError(kExitFailure, "bench skin_cpu: the skinning job refused its own test data");
+  const double s = median_seconds(runs, [&] { job.run(); });
+  return static_cast<double>(d.positions.size()) / s;
+}
+
+const bool registered = register_bench("skin_cpu", [](nlohmann::json& report, const BenchOptions& options) {
+  const int runs = options.quick ? 3 : 9;
+  SkinData data = make_data(size_t{1} << 20);
+  report["cpu_skin_verts_per_s"] = skin_rate(data, SkinningMethod::lbs, runs);
+  report["cpu_skin_dqs_verts_per_s"] = skin_rate(data, SkinningMethod::dqs, runs);
+  report["cpu_skin_simd"] = skinning_has_simd() ? 1 : 0;
+  const Skeleton sk;
+  MeshDetail detail;
+  detail.segments = 110;
+  size_t vertices = 0;
+  const double build = median_seconds(options.quick ? 1 : 3, [&] { vertices = build_performer_mesh(sk, detail).vertex_count(); });
+  report["performer_mesh_build_ms"] = build * 1e3;
+  report["performer_mesh_build_vertices"] = vertices;
+}, 40);
+
+}  // namespace
+}  // namespace meihua::app
