@@ -20,8 +20,13 @@ function(meihua_add_tests dir libs)
       MEIHUA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
       MEIHUA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       MEIHUA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    # ENVIRONMENT is a list; gtest_discover_tests expands its PROPERTIES unquoted three
+    # times on the way to the generated test file, so each ';' needs 2^3 backslashes to
+    # arrive as one element (else only XDG_CACHE_HOME was set and MEIHUA_VALIDATE=1 was
+    # lost). Checked with CMake 3.25: the generated file reads ENVIRONMENT [==[a;b;c]==].
+    string(REPLACE ";" "\\\\\\\\\\\\\\\\;" test_env "${MEIHUA_TEST_ENV}")
     gtest_discover_tests(${exe} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "${MEIHUA_TEST_ENV}")
+      PROPERTIES ENVIRONMENT "${test_env}")
   endforeach()
 endfunction()
 

@@ -1,0 +1,39 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "scene.glsl"
+
+layout(location = 0) in vec3 in_world;
+layout(location = 0) out vec4 out_color;
+
+// Anti-aliased line mask for a grid of `spacing` metres, `width` in pixels.
+float grid_line(vec2 p, float spacing, float width) {
+  vec2 g = p / spacing;
+  vec2 d = abs(fract(g - 0.5) - 0.5) / max(fwidth(g), vec2(1e-4));
+  return 1.0 - clamp(min(d.x, d.y) - width * 0.5 + 0.5, 0.0, 1.0);
+}
+
+void main() {
+  vec2 p = in_world.xz;
+  // The stage mat: draw.model[3].xz is its centre, draw.tint.xy its half size (metres).
+  vec2 centre = draw.model[3].xz;
+  vec2 half_size = draw.tint.xy;
+  vec2 q = abs(p - centre) - half_size;
+  float outside = length(max(q, 0.0)) + min(max(q.x, q.y), 0.0);
+  float fw = max(fwidth(outside), 1e-4);
+  float on_mat = 1.0 - smoothstep(-fw, fw, outside);
+  float border = (1.0 - smoothstep(-fw, fw, abs(outside + 0.06) - 0.04)) * on_mat;
+
+  vec3 floor_c = scene.ground_color.rgb;
+  floor_c *= 1.0 - 0.12 * grid_line(p, 1.0, 1.2);
+  vec3 mat_c = vec3(0.32, 0.035, 0.03);
+  mat_c *= 1.0 - 0.25 * grid_line(p - centre, 0.5, 1.0);
+  vec3 albedo = mix(floor_c, mat_c, on_mat);
+  albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
+
+  vec3 n = vec3(0.0, 1.0, 0.0);
+  vec3 c = shade(albedo, n, in_world);
+  // Fade the floor's far edge into the horizon.
+  float r = length(p) / scene.ground_color.w;
+  c = mix(c, scene.sky_horizon.rgb, smoothstep(0.55, 1.0, r));
+  out_color = vec4(c, 1.0);
+}

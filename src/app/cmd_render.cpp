@@ -1,0 +1,282 @@
+// `meihua render [FILE] --out DIR ...`: the scene headless (offscreen Vulkan, no window,
+// no display) to frame_NNNNN.png, optionally an MP4 through ffmpeg.
+#include "app/command.h"
+#include "app/render_command.h"
+
+#if MEIHUA_HAS_RENDER
+#include "app/render_scene.h"
+#include "core/performance_io.h"
+#include "render/image_io.h"
+#include "render/offscreen.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+namespace meihua::app {
+namespace {
+
+// PNG encoding is slower than rendering a frame on lavapipe, so it runs on worker
+// threads while the next frame renders; the queue is bounded to cap memory.
+class PngWriter {
+ public:
+  explicit PngWriter(unsigned threads) {
+    for (unsigned i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ~PngWriter() { finish(); }
+
+  void push(std::string path, uint32_t w, uint32_t h, std::vector<uint8_t> rgba) {
+    std::unique_lock lock(mutex_);
+    space_.wait(lock, [&] { return jobs_.size() < 2 * workers_.size(); });
+    jobs_.push_back({std::move(path), w, h, std::move(rgba)});
+    ready_.notify_one();
+  }
+  // Waits for every job; returns the first error ("" if none).
+  std::string finish() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+      ready_.notify_all();
+    }
+    for (auto& t : workers_) {
+      if (t.joinable()) t.join();
+    }
+    return error_;
+  }
+
+ private:
+  struct Job {
+    std::string path;
+    uint32_t w, h;
+    std::vector<uint8_t> rgba;
+  };
+  void work() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [&] { return done_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+        space_.notify_one();
+      }
+      std::string error;
+      if (!render::write_png(job.path, job.w, job.h, job.rgba, &error)) {
+        std::lock_guard lock(mutex_);
+        if (error_.empty()) error_ = error;
+      }
+    }
+  }
+  std::vector<std::thread> workers_;
+  std::deque<Job> jobs_;
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  bool done_ = false;
+  std::string error_;
+};
+
+void progress_bar(int done, int total) {
+  const int width = 30;
+  const int filled = total > 0 ? done * width / total : width;
+  std::fprintf(stderr, "\rrender [%.*s%.*s] %d/%d frames", filled, "##############################", width - filled,
+               "..............................", done, total);
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+bool have_command(const char* name) {
+  const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+}  // namespace
+
+int render_to_directory(const RenderOptions& o) {
+  if (o.out_dir.empty()) throw CommandError(kExitUsage, "render: --out DIR is required");
+  if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384) {
+    throw CommandError(kExitUsage, "render: --size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                                       " is out of range (1..16384 each)");
+  }
+  std::optional<SceneSource> source;
+  if (o.file.empty()) {
+    source.emplace();
+  } else {
+    PerformanceLoadResult loaded = load_performance(o.file);
+    if (!loaded.ok()) {
+      throw CommandError(kExitUsage, loaded.errors.empty() ? o.file + ": cannot load" : loaded.errors.front().to_string());
+    }
+    source.emplace(std::move(*loaded.performance));
+  }
+  const double fps = o.fps > 0.0 ? o.fps : source->fps();
+  if (!(fps > 0.0) || !std::isfinite(fps) || fps > 1000.0) {
+    throw CommandError(kExitUsage, "render: --fps must be in (0, 1000]");
+  }
+  const int last_available = static_cast<int>(std::floor(source->duration() * fps + 1e-9));
+  const int first = o.first_frame;
+  const int last = o.last_frame < 0 ? last_available : o.last_frame;
+  if (first < 0 || last < first) {
+    throw CommandError(kExitUsage, "render: --frames " + std::to_string(first) + ":" + std::to_string(last) +
+                                       " is not a range A:B with 0 <= A <= B");
+  }
+  if (first > last_available) {
+    throw CommandError(kExitUsage, "render: --frames starts at " + std::to_string(first) + " but the performance has frames 0.." +
+                                       std::to_string(last_available) + " at " + std::to_string(fps) + " fps");
+  }
+  const std::string& skinning = o.skinning;
+  if (skinning != "lbs" && skinning != "dqs") {
+    throw CommandError(kExitUsage, "render: --skinning must be lbs or dqs, not '" + skinning + "'");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec || !std::filesystem::is_directory(o.out_dir)) {
+    throw CommandError(kExitFailure, "render: cannot create output directory " + o.out_dir + " (" + ec.message() + ")");
+  }
+
+  render::Instance instance;
+  render::InstanceOptions instance_options;
+  instance_options.validate = o.validate;
+  if (render::Status s = render::createInstance(instance, instance_options); !s) {
+    throw CommandError(s.code == render::Status::no_device ? kExitNoDevice : kExitFailure, s.message);
+  }
+  render::Device device;
+  render::DeviceOptions device_options;
+  device_options.select = o.device;
+  if (render::Status s = render::createDevice(device, instance, device_options); !s) {
+    render::destroyInstance(instance);
+    throw CommandError(s.code == render::Status::no_device ? kExitNoDevice : kExitFailure, s.message);
+  }
+  render::RendererOptions renderer_options;
+  renderer_options.width = o.width;
+  renderer_options.height = o.height;
+  renderer_options.skinning = skinning == "dqs" ? SkinningMethod::dqs : SkinningMethod::lbs;
+  render::SceneRenderer renderer;
+  if (render::Status s = render::createSceneRenderer(renderer, device, renderer_options); !s) {
+    render::destroyDevice(device);
+    render::destroyInstance(instance);
+    throw CommandError(kExitFailure, s.message);
+  }
+  render::Offscreen offscreen;
+  render::createOffscreen(offscreen, device);
+
+  const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
+  const int total = last - first + 1;
+  std::string write_error;
+  {
+    PngWriter writer(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+    std::vector<uint8_t> rgba;
+    for (int frame = first; frame <= last; ++frame) {
+      render::SceneFrame scene = source->frame(frame / fps, aspect);
+      if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
+      if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
+      if (o.camera_distance) scene.camera.distance = *o.camera_distance;
+      render::renderFrame(offscreen, device, renderer, scene, rgba);
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+      writer.push((std::filesystem::path(o.out_dir) / name).string(), renderer.width, renderer.height, std::move(rgba));
+      rgba = {};
+      if (o.progress) progress_bar(frame - first + 1, total);
+    }
+    write_error = writer.finish();
+  }
+
+  render::destroyOffscreen(offscreen, device);
+  render::destroySceneRenderer(renderer, device);
+  render::destroyDevice(device);
+  const bool validated = instance.validation;
+  render::destroyInstance(instance);
+  if (!write_error.empty()) throw CommandError(kExitFailure, "render: " + write_error);
+  if (validated && render::validation_counts().errors > 0) {
+    throw CommandError(kExitFailure, "render: " + std::to_string(render::validation_counts().errors) +
+                                         " Vulkan validation errors (printed above)");
+  }
+
+  if (!o.video.empty()) {
+    if (!have_command("ffmpeg")) {
+      throw CommandError(kExitFailure, "render: --video needs the ffmpeg command (apt install ffmpeg); the PNG frames are in " + o.out_dir);
+    }
+    const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(fps) + " -start_number " +
+                            std::to_string(first) + " -i '" + (std::filesystem::path(o.out_dir) / "frame_%05d.png").string() +
+                            "' -frames:v " + std::to_string(total) +
+                            " -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + o.video + "'";
+    if (std::system(cmd.c_str()) != 0) {
+      throw CommandError(kExitFailure, "render: ffmpeg failed to write " + o.video);
+    }
+  }
+  return kExitOk;
+}
+
+namespace {
+
+struct Parsed {
+  RenderOptions options;
+  std::string frames, size, camera;
+};
+
+const bool registered = register_command({"render", "Render the performance headless to PNG frames (and a video)",
+    [](CLI::App& sub) {
+      auto p = std::make_shared<Parsed>();
+      sub.add_option("FILE", p->options.file, "Performance file (default: the built-in demo)");
+      sub.add_option("--out", p->options.out_dir, "Output directory for frame_NNNNN.png")->required();
+      sub.add_option("--frames", p->frames, "Frame range A:B, inclusive (default: all)");
+      sub.add_option("--fps", p->options.fps, "Frames per second (default: the performance's)");
+      sub.add_option("--size", p->size, "Image size WxH (default 1280x720)");
+      sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
+      sub.add_option("--camera", p->camera, "yaw,pitch,distance in degrees, degrees, metres");
+      sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg");
+      sub.add_flag("--validate", p->options.validate, "Enable the Vulkan validation layers");
+      sub.add_option("--device", p->options.device, "Vulkan device index or name substring (see meihua devices)");
+      return [p] {
+        RenderOptions o = p->options;
+        if (!p->frames.empty()) {
+          int a = 0, b = 0;
+          char extra = 0;
+          if (std::sscanf(p->frames.c_str(), "%d:%d%c", &a, &b, &extra) != 2) {
+            throw CommandError(kExitUsage, "render: --frames '" + p->frames + "' is not A:B (e.g. 0:89)");
+          }
+          o.first_frame = a;
+          o.last_frame = b;
+          if (b < a || a < 0) throw CommandError(kExitUsage, "render: --frames " + p->frames + " needs 0 <= A <= B");
+        }
+        if (!p->size.empty()) {
+          unsigned w = 0, h = 0;
+          char extra = 0;
+          if (std::sscanf(p->size.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0) {
+            throw CommandError(kExitUsage, "render: --size '" + p->size + "' is not WxH (e.g. 1280x720)");
+          }
+          o.width = w;
+          o.height = h;
+        }
+        if (!p->camera.empty()) {
+          float y = 0, pt = 0, d = 0;
+          char extra = 0;
+          if (std::sscanf(p->camera.c_str(), "%f,%f,%f%c", &y, &pt, &d, &extra) != 3 || !std::isfinite(y) ||
+              !std::isfinite(pt) || !(d > 0.0f) || !std::isfinite(d) || std::abs(pt) >= 89.0f) {
+            throw CommandError(kExitUsage, "render: --camera '" + p->camera +
+                                               "' is not yaw,pitch,distance (degrees, degrees in (-89, 89), metres > 0)");
+          }
+          o.camera_yaw_deg = y;
+          o.camera_pitch_deg = pt;
+          o.camera_distance = d;
+        }
+        o.progress = true;
+        return render_to_directory(o);
+      };
+    }, 50});
+
+}  // namespace
+}  // namespace meihua::app
+#else
+namespace meihua::app {
+int render_to_directory(const RenderOptions&) {
+  throw CommandError(kExitNoDevice, "this meihua was built without the Vulkan renderer (MEIHUA_WITH_RENDER=OFF)");
+}
+}  // namespace meihua::app
+#endif

@@ -1,0 +1,30 @@
+// meihua app: headless rendering of a performance to PNG frames (and a video), the body
+// of `meihua render`, shared with `meihua demo --out DIR`.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace meihua::app {
+
+struct RenderOptions {
+  std::string file;                 // performance file; "" = the built-in demo performance
+  std::string out_dir;              // required: frames go to out_dir/frame_00000.png ...
+  int first_frame = 0;              // inclusive
+  int last_frame = -1;              // inclusive; -1 = the performance's last frame
+  double fps = 0.0;                 // frames per second; 0 = the performance's fps
+  unsigned width = 1280, height = 720;  // pixels
+  std::string skinning = "lbs";     // "lbs" or "dqs"
+  // Camera override: yaw and pitch in degrees, distance in metres (unset = frame the stage).
+  std::optional<float> camera_yaw_deg, camera_pitch_deg, camera_distance;
+  std::string video;                // if set: also encode out.mp4 with ffmpeg (when installed)
+  bool validate = false;            // Vulkan validation layers (also env MEIHUA_VALIDATE=1)
+  std::string device;               // --device N|NAME ("" = best)
+  bool progress = true;             // progress bar on stderr
+};
+
+// Renders the frames. Returns the exit code (0 ok); throws CommandError with a one-line
+// message on failure (2 bad input, 3 no Vulkan device, 1 anything else).
+int render_to_directory(const RenderOptions& options);
+
+}  // namespace meihua::app

@@ -1,0 +1,65 @@
+#include "render/offscreen.h"
+
+#include <cstring>
+
+namespace meihua::render {
+
+void createOffscreen(Offscreen& result, const Device& device) {
+  result = {};
+  result.pool = createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = result.pool;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(device.device, &alloc, &result.cmd));
+  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(device.device, &fence, nullptr, &result.fence));
+  if (device.properties.limits.timestampComputeAndGraphics) {
+    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    q.queryCount = 2;
+    VK_CHECK(vkCreateQueryPool(device.device, &q, nullptr, &result.timestamps));
+  }
+}
+
+void destroyOffscreen(Offscreen& o, const Device& device) {
+  if (o.timestamps) vkDestroyQueryPool(device.device, o.timestamps, nullptr);
+  if (o.fence) vkDestroyFence(device.device, o.fence, nullptr);
+  if (o.pool) vkDestroyCommandPool(device.device, o.pool, nullptr);
+  o = {};
+}
+
+void renderFrame(Offscreen& o, const Device& device, SceneRenderer& renderer, const SceneFrame& frame,
+                 std::vector<uint8_t>& rgba) {
+  updateSceneFrame(renderer, device, frame);
+  VK_CHECK(vkResetCommandBuffer(o.cmd, 0));
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(o.cmd, &begin));
+  if (o.timestamps) {
+    vkCmdResetQueryPool(o.cmd, o.timestamps, 0, 2);
+    vkCmdWriteTimestamp(o.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, o.timestamps, 0);
+  }
+  recordSceneFrame(renderer, o.cmd);
+  recordReadback(renderer, o.cmd);
+  if (o.timestamps) vkCmdWriteTimestamp(o.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, o.timestamps, 1);
+  VK_CHECK(vkEndCommandBuffer(o.cmd));
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &o.cmd;
+  VK_CHECK(vkQueueSubmit(device.queue, 1, &submit, o.fence));
+  VK_CHECK(vkWaitForFences(device.device, 1, &o.fence, VK_TRUE, UINT64_MAX));
+  VK_CHECK(vkResetFences(device.device, 1, &o.fence));
+  if (o.timestamps) {
+    uint64_t t[2] = {0, 0};
+    // VK_NOT_READY cannot happen: the fence has signalled and we wait for results.
+    VK_CHECK(vkGetQueryPoolResults(device.device, o.timestamps, 0, 2, sizeof(t), t, sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    o.last_gpu_ms = static_cast<double>(t[1] - t[0]) * device.properties.limits.timestampPeriod * 1e-6;
+  }
+  const size_t bytes = size_t(renderer.width) * renderer.height * 4;
+  rgba.resize(bytes);
+  std::memcpy(rgba.data(), renderer.readback.data, bytes);
+}
+
+}  // namespace meihua::render

@@ -1,0 +1,73 @@
+// meihua render: what one frame of the scene shows (plain data built from core types),
+// and the orbit camera that looks at it. Nothing here touches Vulkan, so the editor and
+// the command line fill a SceneFrame the same way.
+//
+// Space: world (right-handed, +Y up, metres; the floor is y = 0). Angles in radians.
+#pragma once
+
+#include "core/rig.h"
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_precision.hpp>
+
+#include <array>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace meihua::render {
+
+// Orbit camera: looks at `target` from `distance` metres away, from the direction given
+// by yaw (about +Y; 0 = from +Z, i.e. facing the performer's rest-pose front; positive
+// turns toward +X) and pitch (above the horizon).
+struct OrbitCamera {
+  glm::vec3 target{0.0f, 1.3f, 0.0f};  // world, metres
+  float yaw = 0.6f;                    // radians
+  float pitch = 0.30f;                 // radians, clamped to (-1.55, 1.55)
+  float distance = 9.0f;               // metres, > 0
+  float fov_y = 0.70f;                 // vertical field of view, radians
+  float near_plane = 0.05f;            // metres
+  float far_plane = 200.0f;            // metres
+
+  glm::vec3 position() const;
+  glm::mat4 view() const;
+  // Vulkan clip space: y down, depth in [0, 1].
+  glm::mat4 projection(float aspect) const;
+
+  // Editor gestures: orbit by angles, pan by fractions of the view height, zoom by a
+  // factor (< 1 moves in).
+  void orbit(float delta_yaw, float delta_pitch);
+  void pan(float right, float up);
+  void zoom(float factor);
+};
+
+struct ScenePole {
+  int id = 0;
+  float x = 0.0f, z = 0.0f;  // ground position of the axis, metres
+  float height = 1.5f;       // top disc height, metres, > 0
+  float radius = 0.15f;      // metres, > 0
+};
+
+struct SceneArc {
+  std::vector<glm::vec3> points;            // world, a polyline (>= 2 points to show)
+  glm::u8vec4 color{255, 196, 64, 255};     // sRGB
+};
+
+struct SceneFrame {
+  // World-space model matrix of every performer joint (FK output with the performer's
+  // placement as root). Empty: the bind pose.
+  std::vector<glm::mat4> joint_model;
+  glm::mat4 lion_head{1.0f};               // lion-head frame (core lion_head_frame) in world
+  bool show_lion_head = true;
+  std::vector<ScenePole> poles;
+  std::vector<SceneArc> arcs;              // jump arcs
+  std::optional<glm::vec3> highlight;      // a marked point (e.g. a selected target), world
+  OrbitCamera camera;
+  float time = 0.0f;                       // seconds (for subtle animation only)
+};
+
+// A camera that frames the stage (every pole plus standing room above the tallest) for
+// the given aspect ratio, seen from the front-right and a little above.
+OrbitCamera frame_stage(std::span<const ScenePole> poles, float aspect);
+
+}  // namespace meihua::render
