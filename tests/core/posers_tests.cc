@@ -272,3 +272,29 @@ TEST_F(PosersTest, HandPosersMoveTheLionHead) {
 
 }  // namespace
 }  // namespace meihua
+
+#include <fstream>
+#include <sstream>
+
+namespace meihua {
+namespace {
+
+TEST(PoserDocs, EveryParameterIsDocumented) {
+  std::ifstream in(std::string(MEIHUA_SOURCE_DIR) + "/docs/choreography.md");
+  ASSERT_TRUE(in) << "docs/choreography.md is missing";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (int p = 0; p < kPoserCount - 1; ++p) {
+    for (const PoserParam& d : poser_params(static_cast<Poser>(p))) {
+      std::string quoted = "`";
+      quoted += d.name;
+      quoted += '`';
+      EXPECT_NE(doc.find(quoted), std::string::npos)
+          << poser_name(static_cast<Poser>(p)) << " parameter " << d.name << " is not in docs/choreography.md";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace meihua
