@@ -567,6 +567,11 @@ glm::mat4 ellipsoid_frame(const glm::vec3& centre, const glm::vec3& radii, const
   return glm::translate(glm::mat4(1.0f), centre) * rotation * glm::scale(glm::mat4(1.0f), radii);
 }
 
+Color mix_color(Color a, Color b, float t) {
+  const glm::vec4 c = glm::mix(glm::vec4(a), glm::vec4(b), std::clamp(t, 0.0f, 1.0f));
+  return Color(glm::round(c));
+}
+
 std::function<Color(const glm::vec3&)> solid(Color c) {
   return [c](const glm::vec3&) { return c; };
 }
@@ -584,19 +589,21 @@ Mesh build_lion_head_mesh(const MeshDetail& detail) {
   constexpr Color kBlack{12, 12, 14, 255};
   constexpr Color kMouth{104, 10, 22, 255};
   constexpr Color kMirror{214, 220, 230, 255};
+  const glm::vec3 kLionOffset{0.0f, 0.0f, -0.06f};
   Mesh m;
 
-  // Head shell: red, a gold band across the forehead, a green crest on top, gold cheeks.
+  // Head shell: red, a gold band across the forehead, a green crest on top, gold cheeks;
+  // the bands fade into each other (smoothstep), so they read cleanly at any detail.
   const glm::vec3 shell_c{0.0f, 0.16f, -0.02f}, shell_r{0.32f, 0.26f, 0.30f};
   add_ellipsoid(m, ellipsoid_frame(shell_c, shell_r), big_stacks, big_slices, [&](const glm::vec3& d) {
-    if (d.y > 0.78f) return kLionGreen;
-    if (d.y > 0.50f && d.y < 0.62f) return kLionGold;
-    if (d.z > 0.35f && d.y < 0.05f && std::abs(d.x) > 0.45f) return kLionGold;
-    return kLionRed;
+    const float band = smoothstep(0.40f, 0.50f, d.y) * (1.0f - smoothstep(0.62f, 0.72f, d.y));
+    const float crest = smoothstep(0.74f, 0.84f, d.y);
+    const float cheek = smoothstep(0.25f, 0.45f, d.z) * (1.0f - smoothstep(-0.05f, 0.15f, d.y)) * smoothstep(0.35f, 0.55f, std::abs(d.x));
+    return mix_color(mix_color(kLionRed, kLionGold, std::max(band, cheek)), kLionGreen, crest);
   });
   // Snout (upper jaw) with a gold ridge, and a gold nose.
   add_ellipsoid(m, ellipsoid_frame({0.0f, 0.04f, 0.22f}, {0.24f, 0.10f, 0.14f}), big_stacks, big_slices,
-                [&](const glm::vec3& d) { return d.y > 0.55f ? kLionGold : kLionRed; });
+                [&](const glm::vec3& d) { return mix_color(kLionRed, kLionGold, smoothstep(0.45f, 0.65f, d.y)); });
   add_ellipsoid(m, ellipsoid_frame({0.0f, 0.10f, 0.35f}, {0.075f, 0.05f, 0.05f}), small_stacks, small_slices,
                 solid(kLionGold));
   // The dark mouth between the jaws.
@@ -607,8 +614,8 @@ Mesh build_lion_head_mesh(const MeshDetail& detail) {
   const glm::mat4 jaw_open = glm::translate(glm::mat4(1.0f), hinge) *
                              glm::rotate(glm::mat4(1.0f), deg_to_rad(30.0f), glm::vec3(1, 0, 0)) *
                              glm::translate(glm::mat4(1.0f), -hinge);
-  add_ellipsoid(m, jaw_open * ellipsoid_frame({0.0f, -0.09f, 0.20f}, {0.22f, 0.05f, 0.16f}), big_stacks, big_slices,
-                [&](const glm::vec3& d) { return d.y > 0.45f ? kLionGreen : kLionRed; });
+  add_ellipsoid(m, jaw_open * ellipsoid_frame({0.0f, -0.09f, 0.20f}, {0.22f, 0.06f, 0.16f}), big_stacks, big_slices,
+                [&](const glm::vec3& d) { return mix_color(kLionRed, kLionGreen, smoothstep(0.35f, 0.55f, d.y)); });
   // Teeth: white cones down from the snout's front rim and up from the jaw's.
   for (float x : {-0.15f, -0.09f, -0.03f, 0.03f, 0.09f, 0.15f}) {
     const float rim = 0.171f, depth = 0.1f;
@@ -632,7 +639,7 @@ Mesh build_lion_head_mesh(const MeshDetail& detail) {
                   small_slices, solid(kLionGreen));
     const glm::mat4 ear_tilt = glm::rotate(glm::mat4(1.0f), sx * deg_to_rad(-25.0f), glm::vec3(0, 0, 1));
     add_ellipsoid(m, ellipsoid_frame({sx * 0.26f, 0.34f, -0.04f}, {0.05f, 0.10f, 0.03f}, ear_tilt), small_stacks,
-                  small_slices, [&](const glm::vec3& d) { return d.y > 0.6f ? kLionGold : kLionGreen; });
+                  small_slices, [&](const glm::vec3& d) { return mix_color(kLionGreen, kLionGold, smoothstep(0.4f, 0.7f, d.y)); });
   }
   // Silver mirror on the forehead and the single gold horn above it.
   {
@@ -658,6 +665,9 @@ Mesh build_lion_head_mesh(const MeshDetail& detail) {
     add_ellipsoid(m, jaw_open * ellipsoid_frame({x, -0.17f, z}, {0.035f, 0.075f, 0.035f}), small_stacks,
                   small_slices, solid(kWhite));
   }
+  // Built around the jaw hinge; the palms hold it a little in front of the hinge, so the
+  // head reaches back over the dancer's own head.
+  for (glm::vec3& p : m.positions) p += kLionOffset;
   normalize_all(m.normals);
   return m;
 }

@@ -86,8 +86,9 @@ SkinnedMesh build_performer_mesh(const Skeleton& skeleton, const MeshDetail& det
 
 // The lion head, a rigid prop, in the lion-head frame of lion_head_frame(): origin
 // midway between the dancer's palms, +Z forward (where the lion looks), +Y up, +X the
-// dancer's left. About 0.65 m wide; the head sits above and in front of the palms so
-// that, held, it covers the dancer's head. Parts (each closed): a big rounded red
+// dancer's left. About 0.65 m wide; the head shell's centre is 0.16 m above and 0.08 m
+// behind the palms, the face and snout in front of them, so that, held in front of the
+// face, it covers the dancer's head. Parts (each closed): a big rounded red
 // head, a wide snout with a nose, a separate lower jaw hinged open ~30 degrees with the
 // dark mouth between, white teeth, big white eyes with black pupils, green brows and
 // ears, a single gold horn on the forehead above a silver mirror, a white fur trim

@@ -375,14 +375,19 @@ TEST(LionHeadMesh, RecognisableClosedAndColoured) {
   EXPECT_TRUE(has([](glm::ivec3 c) { return c.x < 30 && c.y < 30 && c.z < 30; }));
   // White eye with a black pupil in front of it on each side.
   for (float sx : {1.0f, -1.0f}) {
-    bool white = false, black = false;
+    double white_z = 0.0, black_z = -1e9;
+    int whites = 0;
     for (size_t i = 0; i < m.vertex_count(); ++i) {
       const glm::vec3 p = m.positions[i];
       if (p.x * sx < 0.05f || p.y < 0.12f || p.y > 0.32f) continue;
-      if (m.colors[i].x < 30) black = black || p.z > 0.28f;
-      if (m.colors[i].x > 235 && m.colors[i].z > 235) white = true;
+      if (m.colors[i].x < 30) black_z = std::max(black_z, static_cast<double>(p.z));
+      if (m.colors[i].x > 235 && m.colors[i].z > 235 && p.z > 0.0f) {
+        white_z += p.z;
+        ++whites;
+      }
     }
-    EXPECT_TRUE(white && black) << "eye on side " << sx;
+    ASSERT_GT(whites, 10) << "no eye white on side " << sx;
+    EXPECT_GT(black_z, white_z / whites + 0.03) << "no pupil in front of the eye on side " << sx;
   }
   // Detail scales the tessellation.
   MeshDetail fine;
