@@ -16,12 +16,16 @@ namespace meihua::render {
 
 glm::u8vec4 quantize_weights(const glm::vec4& weights) {
   int q[4];
-  int sum = 0, largest = 0;
+  int sum = 0;
   for (int k = 0; k < 4; ++k) {
-    const float w = std::clamp(weights[k], 0.0f, 1.0f);
-    q[k] = static_cast<int>(std::lround(w * 255.0f));
+    q[k] = static_cast<int>(std::lround(std::clamp(weights[k], 0.0f, 1.0f) * 255.0f));
     sum += q[k];
-    if (weights[k] > weights[largest]) largest = k;
+  }
+  // The remainder goes to the largest weight: the first of equals when adding, the last
+  // when taking away, so descending weights stay descending.
+  int largest = 0;
+  for (int k = 1; k < 4; ++k) {
+    if (sum > 255 ? q[k] >= q[largest] : q[k] > q[largest]) largest = k;
   }
   q[largest] = std::clamp(q[largest] + (255 - sum), 0, 255);
   return {q[0], q[1], q[2], q[3]};

@@ -1,0 +1,194 @@
+// render/gpu_skinning: the compute skinning pass against the CPU reference
+// (core/skinning.h), LBS and DQS, exact and packed layouts, on the active device
+// (lavapipe here) with the validation layers on.
+#include "render/gpu_layout.h"
+#include "render/gpu_skinning.h"
+#include "render/vk_test_env.h"
+
+#include "core/mesh.h"
+#include "core/skinning.h"
+
+#include <glm/gtc/quaternion.hpp>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+namespace meihua::render {
+namespace {
+
+using testing::VulkanFixture;
+
+// A pose with every joint turned by up to `amount` radians about a random axis and the
+// root placed on a pole top: FK world matrices.
+std::vector<glm::mat4> random_pose(const Skeleton& skeleton, uint32_t seed, float amount) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Transform> local = bind_pose(skeleton);
+  for (auto& t : local) {
+    glm::vec3 axis(u(rng), u(rng), u(rng));
+    if (glm::length(axis) < 1e-3f) axis = {0, 1, 0};
+    t.rotation = glm::angleAxis(amount * u(rng), glm::normalize(axis));
+  }
+  local[0].translation = {1.5f * u(rng), 2.3f, 1.0f * u(rng)};
+  local[0].rotation = glm::angleAxis(3.0f * u(rng), glm::vec3(0, 1, 0)) * local[0].rotation;
+  std::vector<glm::mat4> model(local.size());
+  LocalToModelJob fk{skeleton.parents(), local, glm::mat4(1.0f), model};
+  EXPECT_TRUE(fk.run());
+  return model;
+}
+
+std::vector<glm::mat4> palette_of(const Skeleton& skeleton, const std::vector<glm::mat4>& model) {
+  std::vector<glm::mat4> palette(model.size());
+  SkinningPaletteJob job{model, skeleton.inverse_bind_model(), palette};
+  EXPECT_TRUE(job.run());
+  return palette;
+}
+
+// Runs the pass and copies its output to host memory.
+std::vector<uint8_t> run_pass(const Device& device, VkCommandPool pool, SkinningPass& pass, SkinningMethod method) {
+  Buffer host;
+  createBuffer(host, device, pass.output.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT);
+  submitAndWait(device, pool, [&](VkCommandBuffer cmd) {
+    recordSkinning(pass, cmd, method);
+    VkBufferCopy region{0, 0, pass.output.size};
+    vkCmdCopyBuffer(cmd, pass.output.buffer, host.buffer, 1, &region);
+    VkBufferMemoryBarrier b = bufferBarrier(host.buffer, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &b, 0, nullptr);
+  });
+  std::vector<uint8_t> bytes(pass.output.size);
+  std::memcpy(bytes.data(), host.data, bytes.size());
+  destroyBuffer(host, device);
+  return bytes;
+}
+
+struct CpuResult {
+  std::vector<glm::vec3> positions, normals;
+};
+
+CpuResult cpu_skin(const SkinnedMesh& mesh, const std::vector<glm::mat4>& palette, SkinningMethod method,
+                   std::span<const glm::vec4> weights) {
+  CpuResult r{std::vector<glm::vec3>(mesh.vertex_count()), std::vector<glm::vec3>(mesh.vertex_count())};
+  SkinningJob job;
+  job.method = method;
+  job.path = meihua::SkinningPath::scalar;
+  job.palette = palette;
+  job.positions = mesh.positions;
+  job.normals = mesh.normals;
+  job.joints = mesh.joints;
+  job.weights = weights;
+  job.out_positions = r.positions;
+  job.out_normals = r.normals;
+  EXPECT_TRUE(job.run());
+  return r;
+}
+
+struct GpuSkinning : VulkanFixture {
+  Skeleton skeleton;
+  SkinnedMesh mesh;
+  VkCommandPool pool = VK_NULL_HANDLE;
+
+  void SetUp() override {
+    VulkanFixture::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    mesh = build_performer_mesh(skeleton);
+    ASSERT_GT(mesh.vertex_count(), 1000u);
+    pool = createCommandPool(device);
+  }
+  void TearDown() override {
+    if (pool) vkDestroyCommandPool(device.device, pool, nullptr);
+    VulkanFixture::TearDown();
+  }
+};
+
+TEST(GpuSkinningLayout, QuantizedWeightsSumTo255AndKeepOrder) {
+  for (const glm::vec4& w : {glm::vec4(1, 0, 0, 0), glm::vec4(0.5f, 0.5f, 0, 0), glm::vec4(0.334f, 0.333f, 0.333f, 0),
+                             glm::vec4(0.97f, 0.01f, 0.01f, 0.01f), glm::vec4(0.25f)}) {
+    const glm::u8vec4 q = quantize_weights(w);
+    EXPECT_EQ(int(q.x) + q.y + q.z + q.w, 255);
+    // Rounding moves each by <= 0.5/255; the remainder (<= 2/255) goes to the largest.
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(q[k] / 255.0f, w[k], 2.0f / 255.0f + 1e-6f);
+    EXPECT_GE(q.x, q.w);
+  }
+}
+
+TEST(GpuSkinningLayout, DualQuaternionOfARigidMatrixMovesPointsLikeIt) {
+  const glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(1, -2, 3)) *
+                      glm::mat4_cast(glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 2, 3))));
+  glm::vec4 real, dual;
+  dual_quaternion(m, real, dual);
+  const glm::quat q(real.w, real.x, real.y, real.z);
+  const glm::quat d(dual.w, dual.x, dual.y, dual.z);
+  const glm::quat t = 2.0f * d * glm::conjugate(q);
+  const glm::vec3 p(0.3f, 0.7f, -0.2f);
+  const glm::vec3 expected = glm::vec3(m * glm::vec4(p, 1.0f));
+  const glm::vec3 got = q * p + glm::vec3(t.x, t.y, t.z);
+  EXPECT_NEAR(glm::length(got - expected), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(real), 1.0f, 1e-6f);
+}
+
+TEST(GpuSkinningLayout, PackedNormalRoundTrip) {
+  for (const glm::vec3& n : {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0), glm::normalize(glm::vec3(1, -2, 3))}) {
+    EXPECT_LT(glm::length(gpu::unpack_snorm10(gpu::pack_snorm10(n)) - n), 2.0f / 511.0f);
+  }
+}
+
+TEST_F(GpuSkinning, ExactPathMatchesCpuReferenceTo1e5) {
+  SkinningPass pass;
+  createSkinningPass(pass, device, pool, GpuSkinLayout::exact, mesh);
+  for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+    for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+      const auto palette = palette_of(skeleton, random_pose(skeleton, seed, seed == 1 ? 0.0f : 0.9f));
+      setSkinningPalette(pass, palette);
+      const auto bytes = run_pass(device, pool, pass, method);
+      const auto* gpu_out = reinterpret_cast<const gpu::SkinnedVertexExact*>(bytes.data());
+      const CpuResult cpu = cpu_skin(mesh, palette, method, mesh.weights);
+      float max_p = 0.0f, max_n = 0.0f;
+      for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+        max_p = std::max(max_p, glm::length(glm::vec3(gpu_out[i].position) - cpu.positions[i]));
+        max_n = std::max(max_n, glm::length(glm::vec3(gpu_out[i].normal) - cpu.normals[i]));
+      }
+      EXPECT_LT(max_p, 1e-5f) << (method == SkinningMethod::lbs ? "lbs" : "dqs") << " pose " << seed;
+      EXPECT_LT(max_n, 1e-5f) << (method == SkinningMethod::lbs ? "lbs" : "dqs") << " pose " << seed;
+    }
+  }
+  destroySkinningPass(pass, device);
+}
+
+TEST_F(GpuSkinning, PackedPathMatchesCpuReferenceWithItsQuantizedWeights) {
+  std::vector<glm::vec4> weights(mesh.vertex_count());
+  for (size_t i = 0; i < weights.size(); ++i) weights[i] = quantized_weights(mesh.weights[i]);
+  SkinningPass pass;
+  createSkinningPass(pass, device, pool, GpuSkinLayout::packed, mesh);
+  for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+    for (uint32_t seed : {5u, 6u, 7u}) {
+      const auto palette = palette_of(skeleton, random_pose(skeleton, seed, 0.9f));
+      setSkinningPalette(pass, palette);
+      const auto bytes = run_pass(device, pool, pass, method);
+      const auto* gpu_out = reinterpret_cast<const gpu::DrawVertex*>(bytes.data());
+      const CpuResult cpu = cpu_skin(mesh, palette, method, weights);
+      float max_p = 0.0f, max_n = 0.0f;
+      for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+        max_p = std::max(max_p, glm::length(gpu_out[i].position - cpu.positions[i]));
+        max_n = std::max(max_n, glm::length(gpu::unpack_snorm10(gpu_out[i].normal) - cpu.normals[i]));
+      }
+      EXPECT_LT(max_p, 1e-5f) << "pose " << seed;
+      EXPECT_LT(max_n, 2.0f / 511.0f) << "pose " << seed;  // 10-bit normal quantisation
+    }
+  }
+  destroySkinningPass(pass, device);
+}
+
+TEST_F(GpuSkinning, BindPaletteGivesTheBindPose) {
+  SkinningPass pass;
+  createSkinningPass(pass, device, pool, GpuSkinLayout::exact, mesh);
+  const auto bytes = run_pass(device, pool, pass, SkinningMethod::lbs);  // identity palette
+  const auto* out = reinterpret_cast<const gpu::SkinnedVertexExact*>(bytes.data());
+  for (size_t i = 0; i < mesh.vertex_count(); i += 97) {
+    EXPECT_NEAR(glm::length(glm::vec3(out[i].position) - mesh.positions[i]), 0.0f, 1e-6f);
+  }
+  destroySkinningPass(pass, device);
+}
+
+}  // namespace
+}  // namespace meihua::render
