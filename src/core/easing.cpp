@@ -42,9 +42,10 @@ DD dd_add(DD a, DD b) {
   return two_sum(s.hi, s.lo);
 }
 
-// Hybrid Newton / bisection on x(s) = u over the bracket [0, 1]. Well conditioned
-// whenever x'(s) is not tiny in the interior (it may vanish at s = 0 or 1: there
-// x(s) is evaluated to full relative precision, so the root still is).
+// Newton's method (in Halley's third-order form, which saves about one iteration of
+// the four typical here) with a bisection fallback, on x(s) = u over the bracket
+// [0, 1]. Well conditioned whenever x'(s) is not tiny in the interior; it may vanish at
+// s = 0 or 1, where x(s) is evaluated to full relative precision, so the root still is.
 double solve_bracketed(const Cubic& x, double u) {
   double lo = 0.0, hi = 1.0;
   double s = u;
@@ -56,11 +57,15 @@ double solve_bracketed(const Cubic& x, double u) {
     } else {
       hi = s;
     }
-    const double df = x.slope(s);
-    double next = s - f / df;
-    // Newton left the bracket (or df == 0, NaN): bisect instead.
+    const double d1 = x.slope(s);
+    const double d2 = 6.0 * x.a * s + 2.0 * x.b;
+    double next = s - 2.0 * f * d1 / (2.0 * d1 * d1 - f * d2);
+    // Left the bracket (or a zero/NaN denominator): bisect instead.
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::fabs(next - s) < 1e-14 || hi - lo < 1e-14) return next;
+    // A step this small leaves an error far below it (third-order convergence), and a
+    // bisection step this small means the bracket is below 2e-10: either way y is
+    // within ~1e-9 of the curve.
+    if (std::fabs(next - s) < 1e-10) return next;
     s = next;
   }
   return s;
@@ -108,7 +113,8 @@ double solve_near_inflection(double p1, double p2, double u, double s0) {
 // The time parameter s in [0, 1] with x(s) = u, for clamped abscissae p1, p2.
 double solve_s(double p1, double p2, double u) {
   const Cubic x = power_basis(p1, p2);
-  if (x.a > 0.0) {
+  // x'(s) can only get small inside (0, 1) when x1 is near 1 and x2 near 0.
+  if (p1 > 0.75 && p2 < 0.25) {
     const double s0 = (2.0 * p1 - p2) / x.a;  // x''(s0) = 0
     if (s0 > 0.0 && s0 < 1.0 && x.slope(s0) < 1e-3) return solve_near_inflection(p1, p2, u, s0);
   }

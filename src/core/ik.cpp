@@ -39,24 +39,27 @@ dvec3 any_perpendicular(const dvec3& n) {
 
 // Derived constants of one JointLimits: cosines and half-angle tangents, so the
 // per-phi checks need no trigonometry.
+// (No member initialisers: make_terms() sets every field, and a trivially
+// constructible thread_local needs no initialisation guard.)
 struct LimitTerms {
-  double swivel_min = -kPiD, swivel_max = kPiD;
-  bool swivel_full = true;
-  double flex_max = kPiD;
+  double swivel_min, swivel_max;
+  bool swivel_full;
+  double flex_max, cos_flex_max;
   // Per joint (0 root, 1 end): swing as cos >= c; twist as tan(tau/2) in [tmin, tmax].
-  double cos_swing[2] = {-1, -1};
-  bool swing_on[2] = {false, false};
-  double tan_min[2] = {0, 0}, tan_max[2] = {0, 0};
-  bool tmin_on[2] = {false, false}, tmax_on[2] = {false, false};
-  double swing_max[2] = {kPiD, kPiD}, twist_min[2] = {-kPiD, -kPiD}, twist_max[2] = {kPiD, kPiD};
+  double cos_swing[2];
+  bool swing_on[2];
+  double tan_min[2], tan_max[2];
+  bool tmin_on[2], tmax_on[2];
+  double swing_max[2], twist_min[2], twist_max[2];
 };
 
 LimitTerms make_terms(const JointLimits& l) {
-  LimitTerms t;
+  LimitTerms t{};
   t.swivel_min = l.swivel_min;
   t.swivel_max = l.swivel_max;
   t.swivel_full = static_cast<double>(l.swivel_max) - l.swivel_min >= kTwoPi - 1e-9;
   t.flex_max = std::clamp(static_cast<double>(l.mid_flex_max), 0.0, kPiD);
+  t.cos_flex_max = std::cos(t.flex_max);
   const float swing[2] = {l.root_swing_max, l.end_swing_max};
   const float tmin[2] = {l.root_twist_min, l.end_twist_min};
   const float tmax[2] = {l.root_twist_max, l.end_twist_max};
@@ -75,28 +78,33 @@ LimitTerms make_terms(const JointLimits& l) {
 }
 
 // The sampler calls this for the same few limits every frame: remember the last ones.
+struct TermsMemo {
+  unsigned char key[sizeof(JointLimits)];
+  bool set;
+  LimitTerms terms;
+};
 const LimitTerms& terms_for(const JointLimits& l) {
-  thread_local JointLimits key;
-  thread_local LimitTerms terms;
-  thread_local bool set = false;
-  if (!set || std::memcmp(&key, &l, sizeof(JointLimits)) != 0) {
-    key = l;
-    terms = make_terms(l);
-    set = true;
+  thread_local TermsMemo memo;
+  if (!memo.set || std::memcmp(memo.key, &l, sizeof(JointLimits)) != 0) {
+    std::memcpy(memo.key, &l, sizeof(JointLimits));
+    memo.terms = make_terms(l);
+    memo.set = true;
   }
-  return terms;
+  return memo.terms;
 }
 
-// The quantities the limits bound, for a rotation matrix R and its bind axis a:
-// S = a.(R a) = cos(swing); U = a.axial(R) = 2w(v.a); D = (1 + tr R)/2 = 2w^2, so the
-// swing-twist twist is tau = 2 atan2(U, D). Each is linear in R's entries, hence of the
-// form A cos(phi) + B sin(phi) + C (IKAN): see Solver::limited_swivel().
+// The quantities the limits bound, for a unit rotation q = (w, v) and its bind axis a:
+// S = a.(R a) = cos(swing) = 1 - 2(|v|^2 - (v.a)^2); U = 2w(v.a); D = 2w^2, so the
+// swing-twist twist is tau = 2 atan2(U, D). In matrix terms S = a^T R a,
+// U = a.axial(R - R^T)/2, D = (1 + tr R)/2: linear in R's entries, hence each of the
+// form A cos(phi) + B sin(phi) + C (IKAN), see limited_swivel().
 struct JointMeasures {
   double s, u, d;
 };
-JointMeasures measure(const dmat3& r, const dvec3& a) {
-  const dvec3 axial(r[1][2] - r[2][1], r[2][0] - r[0][2], r[0][1] - r[1][0]);  // glm is column-major
-  return {glm::dot(a, r * a), 0.5 * glm::dot(a, axial), 0.5 * (1.0 + r[0][0] + r[1][1] + r[2][2])};
+JointMeasures measure(const dquat& q, const dvec3& a) {
+  const dvec3 v(q.x, q.y, q.z);
+  const double va = glm::dot(v, a);
+  return {1.0 - 2.0 * (glm::dot(v, v) - va * va), 2.0 * q.w * va, 2.0 * q.w * q.w};
 }
 
 constexpr int kConstraints = 6;  // per joint: swing, twist >= min, twist <= max
@@ -109,18 +117,26 @@ void constraint_values(const JointMeasures m[2], const LimitTerms& t, double g[k
   }
 }
 
+// Total excess over the bounds, radians. Trigonometry only for what is violated.
 double violation(const JointMeasures m[2], const LimitTerms& t) {
   double v = 0.0;
   for (int j = 0; j < 2; ++j) {
-    const double swing = std::acos(std::clamp(m[j].s, -1.0, 1.0));
-    v += std::max(0.0, swing - t.swing_max[j]);
+    // Float trigonometry: this only ranks swivels by violation, and is 3x cheaper.
+    if (t.swing_on[j] && m[j].s < t.cos_swing[j]) {
+      v += std::max(0.0, static_cast<double>(std::acos(static_cast<float>(std::max(m[j].s, -1.0)))) - t.swing_max[j]);
+    }
+    if (!t.tmin_on[j] && !t.tmax_on[j]) continue;
     if (m[j].d < 1e-9) {
       // A half turn: the twist is +-pi and flips sign with rounding, so count the worse.
       v += std::max({0.0, kPiD - t.twist_max[j], t.twist_min[j] + kPiD});
       continue;
     }
-    const double twist = 2.0 * std::atan2(m[j].u, m[j].d);
-    v += std::max({0.0, t.twist_min[j] - twist, twist - t.twist_max[j]});
+    const bool below = t.tmin_on[j] && m[j].u < t.tan_min[j] * m[j].d;
+    const bool above = t.tmax_on[j] && m[j].u > t.tan_max[j] * m[j].d;
+    if (below || above) {
+      const double twist = 2.0 * static_cast<double>(std::atan2(static_cast<float>(m[j].u), static_cast<float>(m[j].d)));
+      v += std::max(0.0, below ? t.twist_min[j] - twist : twist - t.twist_max[j]);
+    }
   }
   return v;
 }
@@ -128,28 +144,30 @@ double violation(const JointMeasures m[2], const LimitTerms& t) {
 // Everything of one solve that does not depend on the swivel angle, in the parent's frame.
 struct Solver {
   dvec3 s, n, u, v;       // root position, unit root->end axis, swivel frame
-  dvec3 a1, h, a1xh;      // bind upper-bone direction, hinge axis, their cross (bind frame)
+  dvec3 a1;               // bind upper-bone direction
+  dquat bind_frame_inv;   // inverse of the bind frame (a1, hinge, a1 x hinge)
   double a = 0, r = 0;    // swivel circle: centre s + a n, radius r
-  double l1 = 0;
-  dmat3 mid_m{1.0};       // R_mid
+  double inv_l1 = 0;
   dquat mid_q{1, 0, 0, 0};
-  dmat3 goal_m{1.0};      // goal rotation in the parent's frame
-  dquat goal_q{1, 0, 0, 0};
+  dquat goal_q{1, 0, 0, 0};  // goal rotation in the parent's frame
 
-  dmat3 root_matrix(double c, double sn) const {
+  // R_root maps the bind frame (a1, h, a1 x h) to (b1, normal, b1 x normal), where b1
+  // points at the elbow and normal is that of the plane (s, e, w).
+  dquat root_rotation(double c, double sn) const {
     const dvec3 rho = c * u + sn * v;
-    const dvec3 b1 = (a * n + r * rho) / l1;
-    const dvec3 normal = glm::cross(rho, n);  // normal of the plane (s, e, w)
-    const dvec3 b3 = glm::cross(b1, normal);
-    // R maps (a1, h, a1 x h) to (b1, normal, b1 x normal).
-    return glm::outerProduct(b1, a1) + glm::outerProduct(normal, h) + glm::outerProduct(b3, a1xh);
+    const dvec3 b1 = (a * n + r * rho) * inv_l1;
+    const dvec3 normal = glm::cross(rho, n);
+    const dmat3 frame(b1, normal, glm::cross(b1, normal));
+    // Orthonormal to rounding, so the product is a unit quaternion to ~1e-16.
+    return glm::quat_cast(frame) * bind_frame_inv;
   }
+  dquat end_rotation(const dquat& root_q) const { return glm::conjugate(root_q * mid_q) * goal_q; }
 
-  void measures(double phi, JointMeasures m[2]) const {
-    const dmat3 root = root_matrix(std::cos(phi), std::sin(phi));
-    m[0] = measure(root, a1);
-    m[1] = measure(glm::transpose(root * mid_m) * goal_m, a1);
+  void measures(const dquat& root_q, JointMeasures m[2]) const {
+    m[0] = measure(root_q, a1);
+    m[1] = measure(end_rotation(root_q), a1);
   }
+  void measures(double phi, JointMeasures m[2]) const { measures(root_rotation(std::cos(phi), std::sin(phi)), m); }
 };
 
 bool in_swivel_range(double phi, const LimitTerms& t) {
@@ -229,7 +247,7 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
     if (t.tmin_on[j]) g[active++] = {hu.a - t.tan_min[j] * hd.a, hu.b - t.tan_min[j] * hd.b, hu.c - t.tan_min[j] * hd.c};
     if (t.tmax_on[j]) g[active++] = {t.tan_max[j] * hd.a - hu.a, t.tan_max[j] * hd.b - hu.b, t.tan_max[j] * hd.c - hu.c};
     for (int k = 0; k < active; ++k) {
-      const double amp = std::hypot(g[k].a, g[k].b);
+      const double amp = std::sqrt(g[k].a * g[k].a + g[k].b * g[k].b);
       if (amp < 1e-15 || std::fabs(g[k].c) >= amp) continue;  // always or never satisfied: no ends
       const double centre = std::atan2(g[k].b, g[k].a);
       const double half = std::acos(-g[k].c / amp);
@@ -259,12 +277,15 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   // Nothing feasible: least total violation (radians), sampled then refined.
   const double lo = t.swivel_full ? -kPiD : t.swivel_min;
   const double span = t.swivel_full ? kTwoPi : t.swivel_max - t.swivel_min;
-  constexpr int kSamples = 64;
-  auto cost = [&](double phi) {
+  constexpr int kSamples = 32;
+  auto cost_at = [&](double cs, double sn) {
     JointMeasures m[2];
-    measures_at(phi, m);
+    for (int j = 0; j < 2; ++j) {
+      m[j] = {measure_h[j][0].at(cs, sn), measure_h[j][1].at(cs, sn), measure_h[j][2].at(cs, sn)};
+    }
     return violation(m, t);
   };
+  auto cost = [&](double phi) { return cost_at(std::cos(phi), std::sin(phi)); };
   // The total violation has its kinks where a constraint turns on, i.e. at the arc ends
   // collected above: try those first, then a uniform grid.
   best = clamp_to_swivel_range(wanted, t);
@@ -278,13 +299,18 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
     }
   }
   const double step = span / kSamples;
+  // Walk the grid by rotating (cos, sin) instead of calling both every sample.
+  const double step_c = std::cos(step), step_s = std::sin(step);
+  double cs = std::cos(lo), sn = std::sin(lo);
   for (int i = 0; i <= kSamples; ++i) {
-    const double phi = lo + step * i;
-    const double c = cost(phi);
+    const double c = cost_at(cs, sn);
     if (c < best_cost - 1e-12) {
       best_cost = c;
-      best = phi;
+      best = lo + step * i;
     }
+    const double next_cs = cs * step_c - sn * step_s;
+    sn = sn * step_c + cs * step_s;
+    cs = next_cs;
   }
   // Golden-section search in the neighbourhood of the best sample.
   double x0 = best - step, x1 = best + step;
@@ -295,7 +321,7 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   constexpr double kGolden = 0.6180339887498949;
   double xa = x1 - kGolden * (x1 - x0), xb = x0 + kGolden * (x1 - x0);
   double ca = cost(xa), cb = cost(xb);
-  for (int i = 0; i < 24; ++i) {
+  for (int i = 0; i < 14; ++i) {  // the bracket shrinks to 0.2% of a grid step
     if (ca < cb) {
       x1 = xb;
       xb = xa;
@@ -314,6 +340,54 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   if (std::min(ca, cb) < best_cost) best = refined;
   *phi_out = wrap_angle(best);
   return false;
+}
+
+// The bind geometry of one limb: the timeline solves the same four limbs every frame,
+// so it is derived once per thread and kept, keyed by the bind offsets themselves.
+// (No member initialisers: a trivially constructible thread_local needs no guard.)
+struct LimbGeometry {
+  glm::vec3 key_t1, key_t2;  // bind offsets of mid and end
+  bool set;
+  bool straight;  // both bones non-zero and collinear (validate() requires it)
+  dvec3 t1, t2, a1, h;  // bind offsets, upper-bone direction, hinge axis
+  dquat bind_frame_inv;  // inverse of the rotation with columns (a1, hinge, a1 x hinge)
+  double l1, l2;
+};
+
+const LimbGeometry& limb_geometry(const Skeleton& skeleton, Limb limb, const LimbJoints& lj) {
+  thread_local LimbGeometry cache[4];
+  const glm::vec3& t1 = skeleton.bind_local()[static_cast<size_t>(lj.mid)].translation;
+  const glm::vec3& t2 = skeleton.bind_local()[static_cast<size_t>(lj.end)].translation;
+  LimbGeometry& g = cache[static_cast<size_t>(limb)];
+  if (g.set && g.key_t1 == t1 && g.key_t2 == t2) return g;
+  g = LimbGeometry{};
+  g.key_t1 = t1;
+  g.key_t2 = t2;
+  g.set = true;
+  g.t1 = dvec3(t1);
+  g.t2 = dvec3(t2);
+  g.l1 = glm::length(g.t1);
+  g.l2 = glm::length(g.t2);
+  if (!(g.l1 > 0.0) || !(g.l2 > 0.0) || !std::isfinite(g.l1) || !std::isfinite(g.l2)) return g;
+  g.straight = glm::length(glm::cross(g.t1, g.t2)) <= 1e-4 * g.l1 * g.l2 && glm::dot(g.t1, g.t2) > 0.0;
+  g.a1 = g.t1 / g.l1;
+  const dvec3 hinge0 = dvec3(limb_hinge_axis(limb));
+  dvec3 h = hinge0 - g.a1 * glm::dot(g.a1, hinge0);
+  if (glm::dot(h, h) < 1e-12) {
+    g.straight = false;  // a bone along its own hinge cannot bend
+    return g;
+  }
+  h = glm::normalize(h);
+  g.h = h;
+  g.bind_frame_inv = glm::conjugate(glm::normalize(glm::quat_cast(dmat3(g.a1, h, glm::cross(g.a1, h)))));
+  return g;
+}
+
+// Sum of x * 0 over the values: 0 when all are finite, NaN otherwise.
+bool all_finite(const float* values, int count) {
+  float acc = 0.0f;
+  for (int i = 0; i < count; ++i) acc += values[i] * 0.0f;
+  return acc == 0.0f;
 }
 
 bool finite_limits(const JointLimits& l) {
@@ -341,7 +415,7 @@ glm::vec3 limb_hinge_axis(Limb limb) {
 glm::vec3 default_pole(Limb limb, const glm::vec3& axis) {
   if (is_leg(limb)) return glm::cross(axis, glm::vec3(1.0f, 0.0f, 0.0f)) + glm::vec3(0.0f, 0.0f, 0.1f);
   const float out = limb_side(limb) == Side::left ? 1.0f : -1.0f;
-  return glm::normalize(glm::vec3(0.3f * out, -1.0f, -0.5f));
+  return {0.3f * out, -1.0f, -0.5f};
 }
 
 JointLimits limits_for(Limb limb) {
@@ -377,90 +451,94 @@ JointLimits limits_for(Limb limb) {
   return l;
 }
 
-bool LimbIkJob::validate() const {
-  if (skeleton == nullptr || pose.size() < static_cast<size_t>(kJointCount)) return false;
-  if (static_cast<unsigned>(limb) > static_cast<unsigned>(Limb::right_leg)) return false;
-  for (int c = 0; c < 4; ++c) {
-    if (!is_finite(glm::vec3(parent_model[c])) || !std::isfinite(parent_model[c][3])) return false;
-  }
-  // A rigid parent: orthonormal rotation columns.
-  const glm::mat3 rot(parent_model);
+namespace {
+
+// validate() and run() share this: the limb's bind geometry, or nullptr when the job
+// is not valid.
+const LimbGeometry* checked_geometry(const LimbIkJob& job) {
+  if (job.skeleton == nullptr || job.pose.size() < static_cast<size_t>(kJointCount)) return nullptr;
+  if (static_cast<unsigned>(job.limb) > static_cast<unsigned>(Limb::right_leg)) return nullptr;
+  if (!all_finite(&job.parent_model[0][0], 16)) return nullptr;
+  const glm::vec4 row3(job.parent_model[0][3], job.parent_model[1][3], job.parent_model[2][3], job.parent_model[3][3]);
+  if (row3 != glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)) return nullptr;
+  // A rigid parent: orthonormal, right-handed rotation columns.
+  const glm::mat3 rot(job.parent_model);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
+    for (int j = i; j < 3; ++j) {
       const float want = i == j ? 1.0f : 0.0f;
-      if (std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f) return false;
+      if (std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f) return nullptr;
     }
   }
-  if (glm::determinant(rot) < 0.0f) return false;
-  if (!is_finite(goal_position) || !is_finite(goal_rotation) || !std::isfinite(swivel)) return false;
-  const float qn = glm::dot(goal_rotation, goal_rotation);
-  if (!(qn > 1e-6f)) return false;
-  if (pole && (!is_finite(*pole) || !(glm::dot(*pole, *pole) > 1e-12f))) return false;
-  if (limits && !finite_limits(*limits)) return false;
-  const LimbJoints lj = limb_joints(limb);
-  const glm::vec3 t1 = skeleton->bind_local()[static_cast<size_t>(lj.mid)].translation;
-  const glm::vec3 t2 = skeleton->bind_local()[static_cast<size_t>(lj.end)].translation;
-  const float l1 = glm::length(t1), l2 = glm::length(t2);
-  if (!(l1 > 0.0f) || !(l2 > 0.0f)) return false;
-  if (glm::length(glm::cross(t1, t2)) > 1e-4f * l1 * l2 || glm::dot(t1, t2) <= 0.0f) return false;
-  for (int j : {lj.root, lj.mid, lj.end}) {
-    if (!is_finite(pose[static_cast<size_t>(j)].translation)) return false;
-  }
-  const float tol = 1e-5f * (l1 + l2);
-  if (glm::length(pose[static_cast<size_t>(lj.mid)].translation - t1) > tol) return false;
-  if (glm::length(pose[static_cast<size_t>(lj.end)].translation - t2) > tol) return false;
-  return true;
+  if (glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f) return nullptr;
+  const float inputs[8] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
+                           job.goal_rotation.y, job.goal_rotation.z, job.goal_rotation.w, job.swivel};
+  if (!all_finite(inputs, 8)) return nullptr;
+  if (!(glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f)) return nullptr;
+  if (job.pole && (!all_finite(&job.pole->x, 3) || !(glm::dot(*job.pole, *job.pole) > 1e-12f))) return nullptr;
+  if (job.limits && !finite_limits(*job.limits)) return nullptr;
+  const LimbJoints lj = limb_joints(job.limb);
+  const LimbGeometry& geo = limb_geometry(*job.skeleton, job.limb, lj);
+  if (!geo.straight) return nullptr;
+  const glm::vec3& root_t = job.pose[static_cast<size_t>(lj.root)].translation;
+  if (!all_finite(&root_t.x, 3)) return nullptr;
+  // Bones never stretch: the pose keeps the bind offsets.
+  const double tol = 1e-5 * (geo.l1 + geo.l2);
+  const dvec3 mid_off = dvec3(job.pose[static_cast<size_t>(lj.mid)].translation) - geo.t1;
+  const dvec3 end_off = dvec3(job.pose[static_cast<size_t>(lj.end)].translation) - geo.t2;
+  // Written so NaN fails too.
+  if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return nullptr;
+  return &geo;
 }
 
+}  // namespace
+
+bool LimbIkJob::validate() const { return checked_geometry(*this) != nullptr; }
+
 bool LimbIkJob::run() const {
-  if (!validate()) return false;
+  const LimbGeometry* geo = checked_geometry(*this);
+  if (geo == nullptr) return false;
   const LimbJoints lj = limb_joints(limb);
-  const dvec3 t1 = dvec3(skeleton->bind_local()[static_cast<size_t>(lj.mid)].translation);
-  const dvec3 t2 = dvec3(skeleton->bind_local()[static_cast<size_t>(lj.end)].translation);
-  const double l1 = glm::length(t1), l2 = glm::length(t2);
+  const double l1 = geo->l1, l2 = geo->l2;
 
   Solver sv;
-  sv.l1 = l1;
+  sv.inv_l1 = 1.0 / l1;
   sv.s = dvec3(pose[static_cast<size_t>(lj.root)].translation);
-  sv.a1 = t1 / l1;
-  const dvec3 hinge0 = dvec3(limb_hinge_axis(limb));
-  sv.h = glm::normalize(hinge0 - sv.a1 * glm::dot(sv.a1, hinge0));
-  sv.a1xh = glm::cross(sv.a1, sv.h);
+  sv.a1 = geo->a1;
+  sv.bind_frame_inv = geo->bind_frame_inv;
 
-  // Goal into the parent's frame.
-  const dquat parent_q = glm::normalize(glm::quat_cast(dmat3(glm::mat3(parent_model))));
-  const dquat parent_inv = glm::conjugate(parent_q);
+  // Goal into the parent's frame (v * M is M^T v: the inverse rotation).
+  const dmat3 parent_m = dmat3(glm::mat3(parent_model));
+  const dquat parent_q = glm::normalize(glm::quat_cast(parent_m));
   const dvec3 parent_t = dvec3(parent_model[3]);
-  const dvec3 w = parent_inv * (dvec3(goal_position) - parent_t);
-  sv.goal_q = parent_inv * glm::normalize(dquat(goal_rotation));
-  sv.goal_m = glm::mat3_cast(sv.goal_q);
+  const dvec3 w = (dvec3(goal_position) - parent_t) * parent_m;
+  sv.goal_q = glm::conjugate(parent_q) * glm::normalize(dquat(goal_rotation));
 
-  const JointLimits chosen = limits ? *limits : limits_for(limb);
-  const LimitTerms* terms = apply_limits ? &terms_for(chosen) : nullptr;
+  const LimitTerms* terms = nullptr;
+  if (apply_limits) terms = limits ? &terms_for(*limits) : &terms_for(limits_for(limb));
 
   // 1. Reach: clamp the distance into the shell the elbow/knee can make.
   const double dmax = l1 + l2, dmin0 = std::fabs(l1 - l2);
   double dmin = dmin0;
   if (terms && terms->flex_max < kPiD) {
-    dmin = std::sqrt(std::max(dmin0 * dmin0, l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * std::cos(terms->flex_max)));
+    dmin = std::sqrt(std::max(dmin0 * dmin0, l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * terms->cos_flex_max));
   }
   const dvec3 to_goal = w - sv.s;
   const double d = glm::length(to_goal);
   // Goal at the root: no axis to aim along, so keep the bind direction.
-  sv.n = d > 1e-9 * dmax ? to_goal / d : sv.a1;
+  sv.n = d > 1e-9 * dmax ? to_goal * (1.0 / d) : sv.a1;
   const double dc = std::clamp(d, dmin, dmax);
   const double shortfall = d > dmax ? d - dmax : (d < dmin ? dmin - d : 0.0);
 
   // 2. Flexion gamma from straight: 1 -/+ cos(gamma) in factored form, exact near straight.
-  const double two_l1l2 = 2.0 * l1 * l2;
-  const double sin2 = std::max(0.0, (dmax - dc) * (dmax + dc) / (2.0 * two_l1l2));  // sin^2(gamma/2)
-  const double cos2 = std::max(0.0, (dc - dmin0) * (dc + dmin0) / (2.0 * two_l1l2));  // cos^2(gamma/2)
-  const double norm = std::sqrt(sin2 + cos2);
-  const double sh = std::sqrt(sin2) / norm, ch = std::sqrt(cos2) / norm;
-  sv.mid_q = dquat(ch, sh * sv.h.x, sh * sv.h.y, sh * sv.h.z);
-  sv.mid_m = glm::mat3_cast(sv.mid_q);
+  const double inv_4l1l2 = 1.0 / (4.0 * l1 * l2);
+  const double sin2 = std::max(0.0, (dmax - dc) * (dmax + dc) * inv_4l1l2);  // sin^2(gamma/2)
+  const double cos2 = std::max(0.0, (dc - dmin0) * (dc + dmin0) * inv_4l1l2);  // cos^2(gamma/2)
+  // sin2 + cos2 = (dmax^2 - dmin0^2) / (4 L1 L2) = 1, so this is a unit quaternion.
+  const double sh = std::sqrt(sin2), ch = std::sqrt(cos2);
+  const dvec3& h = geo->h;
+  sv.mid_q = dquat(ch, sh * h.x, sh * h.y, sh * h.z);
 
-  // 3. Swivel circle and frame.
+  // 3. Swivel circle and its frame.
   if (dc > 1e-12) {
     sv.a = (dc * dc + l1 * l1 - l2 * l2) / (2.0 * dc);
     sv.r = l1 * l2 * (2.0 * sh * ch) / dc;  // triangle area: r dc = L1 L2 sin(gamma)
@@ -468,43 +546,46 @@ bool LimbIkJob::run() const {
     sv.a = 0.0;  // L1 == L2 folded flat: the elbow may be anywhere around
     sv.r = l1;
   }
-  dvec3 p = pole ? parent_inv * dvec3(*pole) : dvec3(default_pole(limb, glm::vec3(sv.n)));
+  const dvec3 p = pole ? dvec3(*pole) * parent_m : dvec3(default_pole(limb, glm::vec3(sv.n)));
   dvec3 u = p - sv.n * glm::dot(sv.n, p);
   if (glm::dot(u, u) < 1e-6 * glm::dot(p, p)) {
     // Pole along the axis: fall back to the no-twist direction, then to anything.
-    u = glm::cross(sv.n, sv.h);
+    u = glm::cross(sv.n, h);
     if (glm::dot(u, u) < 1e-6) u = any_perpendicular(sv.n);
   }
   sv.u = glm::normalize(u);
   sv.v = swivel_sign(limb) * glm::cross(sv.n, sv.u);
 
-  // 6. Limits pick the swivel.
+  // 4. Root rotation from the elbow at the requested swivel (clamped into its range).
   double phi = wrap_angle(static_cast<double>(swivel));
+  if (terms) phi = clamp_to_swivel_range(phi, *terms);
+  dquat root_q = phi == 0.0 ? sv.root_rotation(1.0, 0.0) : sv.root_rotation(std::cos(phi), std::sin(phi));
+
+  // 6. Limits: keep that swivel if every angle fits, else the nearest one that does.
   bool limited = false;
   if (terms) {
-    phi = clamp_to_swivel_range(phi, *terms);
     JointMeasures m[2];
-    sv.measures(phi, m);
-    if (!feasible(m, *terms)) limited = !limited_swivel(sv, *terms, wrap_angle(static_cast<double>(swivel)), &phi);
+    sv.measures(root_q, m);
+    if (!feasible(m, *terms)) {
+      limited = !limited_swivel(sv, *terms, wrap_angle(static_cast<double>(swivel)), &phi);
+      root_q = sv.root_rotation(std::cos(phi), std::sin(phi));
+    }
   }
 
-  // 4-5. Root rotation from the elbow, end rotation from the goal.
-  const double cs = phi == 0.0 ? 1.0 : std::cos(phi), sn = phi == 0.0 ? 0.0 : std::sin(phi);
-  const dmat3 root_m = sv.root_matrix(cs, sn);
-  const dquat root_q = glm::normalize(glm::quat_cast(root_m));
-  const dquat end_q = glm::normalize(glm::conjugate(root_q * sv.mid_q) * sv.goal_q);
-
-  pose[static_cast<size_t>(lj.root)].rotation = glm::normalize(glm::quat(root_q));
-  pose[static_cast<size_t>(lj.mid)].rotation = glm::normalize(glm::quat(sv.mid_q));
-  pose[static_cast<size_t>(lj.end)].rotation = glm::normalize(glm::quat(end_q));
+  // 5. The end rotation takes what is left of the goal orientation.
+  const dquat end_q = sv.end_rotation(root_q);
+  pose[static_cast<size_t>(lj.root)].rotation = glm::quat(root_q);
+  pose[static_cast<size_t>(lj.mid)].rotation = glm::quat(sv.mid_q);
+  pose[static_cast<size_t>(lj.end)].rotation = glm::quat(end_q);
 
   if (result) {
-    const dvec3 elbow = sv.s + root_m * t1;
-    const dvec3 wrist = elbow + root_m * (sv.mid_m * t2);
-    const dvec3 effector = parent_q * wrist + parent_t;
+    // FK of the solution, from the triangle it was built on: R_root T_root puts the
+    // elbow at s + a n + r rho, and R_mid T_mid then closes the triangle at s + dc n.
+    const dvec3 effector = parent_m * (sv.s + dc * sv.n) + parent_t;
     result->effector = glm::vec3(effector);
     result->shortfall = static_cast<float>(shortfall);
-    result->reached = glm::length(effector - dvec3(goal_position)) <= 1e-5;
+    const dvec3 miss = effector - dvec3(goal_position);
+    result->reached = glm::dot(miss, miss) <= 1e-10;
     result->limited = limited;
     result->swivel = static_cast<float>(phi);
   }
