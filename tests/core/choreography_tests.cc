@@ -298,3 +298,76 @@ TEST(Choreography, CheckReachFindsAnOverStretchedLeg) {
 
 }  // namespace
 }  // namespace meihua
+
+#include <random>
+
+namespace meihua {
+namespace {
+
+TEST(Choreography, EmptyRoutineStandsOnTheStartPoles) {
+  Performance p = small_stage();
+  ASSERT_EQ(generate_timeline(p), std::nullopt);
+  EXPECT_EQ(p.timeline.duration(), 0.0);
+  EXPECT_EQ(p.timeline.track(TrackId::left_foot).keys.at(0).pole, 1);
+  EXPECT_EQ(p.timeline.track(TrackId::right_foot).keys.at(0).pole, 0);
+  EXPECT_EQ(p.timeline.track(TrackId::pelvis).keys.size(), 1u);
+  EXPECT_EQ(p.timeline.track(TrackId::left_hand).keys.size(), 1u);
+  // Both feet starting on one pole stand side by side on it.
+  p.start_right_pole = 1;
+  ASSERT_EQ(generate_timeline(p), std::nullopt);
+  const glm::vec3 l = p.timeline.track(TrackId::left_foot).keys[0].position;
+  const glm::vec3 r = p.timeline.track(TrackId::right_foot).keys[0].position;
+  EXPECT_GT(l.x, r.x);
+  expect_clean(p);
+}
+
+// Random routines on the small stage: each either generates clean keys or fails with a
+// one-line error naming a routine item; never a crash, NaN or a half-written timeline.
+TEST(Choreography, RandomRoutinesGenerateCleanlyOrSayWhy) {
+  std::mt19937 rng(1234);
+  const char* actions[] = {"AS1", "AS2", "AS3", "AS4", "AS5", "AS6"};
+  const char* gestures[] = {"HA1", "HA2", "HA3", "HA4", "HA5"};
+  int generated = 0, refused = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Performance p = small_stage();
+    const int n = 1 + static_cast<int>(rng() % 6);
+    for (int i = 0; i < n; ++i) {
+      const int kind = static_cast<int>(rng() % 6);
+      const int pole = static_cast<int>(rng() % 7);
+      if (kind == 0) {
+        RoutineItem g;
+        g.kind = RoutineItem::Kind::gesture;
+        g.name = gestures[rng() % 5];
+        p.routine.push_back(g);
+      } else if (kind == 1) {
+        p.routine.push_back(jump_to(pole, static_cast<int>(rng() % 7), 4.0f + static_cast<float>(rng() % 20) * 0.1f));
+        p.routine.back().jump.high_arc = rng() % 2;
+      } else {
+        const bool left = rng() % 2;
+        p.routine.push_back(action(actions[rng() % 6], left ? pole : -1, left ? -1 : pole));
+      }
+    }
+    const auto err = generate_timeline(p);
+    if (err) {
+      ++refused;
+      // Refusals are about the routine, never the planner's own keys.
+      EXPECT_EQ(err->message.find("reach check"), std::string::npos) << err->message;
+      EXPECT_EQ(err->message.find("internal"), std::string::npos) << err->message;
+      EXPECT_GE(err->routine_index, -1);
+      EXPECT_LT(err->routine_index, n);
+      EXPECT_EQ(err->message.find('\n'), std::string::npos);
+      if (err->routine_index >= 0) {
+        EXPECT_EQ(err->message.rfind("routine[" + std::to_string(err->routine_index) + "]", 0), 0u) << err->message;
+      }
+      EXPECT_EQ(p.timeline.key_count(), 0u);
+      continue;
+    }
+    ++generated;
+    expect_clean(p);
+  }
+  EXPECT_GT(generated, 5);
+  EXPECT_GT(refused, 5);
+}
+
+}  // namespace
+}  // namespace meihua
