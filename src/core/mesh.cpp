@@ -26,6 +26,11 @@ float smoothstep(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
+Color mix_color(Color a, Color b, float t) {
+  const glm::vec4 c = glm::mix(glm::vec4(a), glm::vec4(b), std::clamp(t, 0.0f, 1.0f));
+  return Color(glm::round(c));
+}
+
 // ---- topology and normals shared by every tube-like part -------------------------
 
 // Vertex order of a capped tube: pole0, ring 0 .. ring n-1 (`segments` each), pole1.
@@ -212,8 +217,13 @@ void finish_weights(Influences& in, glm::u8vec4& joints, glm::vec4& weights) {
     joints[i] = static_cast<uint8_t>(sorted[static_cast<size_t>(i)].second);
     weights[i] = sorted[static_cast<size_t>(i)].first / sum;
   }
-  // Put the rounding residue on the largest weight so the sum is 1 to the last bit.
+  // Put the rounding residue on the largest weight so the sum is 1 to the last bit
+  // (and keep the order should two top weights have been equal to the last bit).
   weights[0] = 1.0f - (weights[1] + weights[2] + weights[3]);
+  if (weights[0] < weights[1]) {
+    std::swap(weights[0], weights[1]);
+    std::swap(joints[0], joints[1]);
+  }
 }
 
 // Position on the body in height units (q = p / h), for colours and extra weights.
@@ -230,10 +240,10 @@ Color part_color(const PartSpec& p, const glm::vec3& q, float cos_phi, float sin
       if (q.y < sash_hi) return kRed;
       if (q.y < neck - 0.004f) return kTop;
       if (q.y < neck + 0.004f) return kRed;  // collar
-      const float head_z = sk.bind_position(joint::head).z / h;
-      if (q.y > head + 0.075f) return kHair;
-      if (q.y > head + 0.02f && q.z < head_z - 0.01f) return kHair;
-      return kSkin;
+      // Hairline: high over the forehead, down to the ears at the sides, lower at the back.
+      const float front = std::clamp((q.z - sk.bind_position(joint::head).z / h) / 0.06f, -1.0f, 1.0f);
+      const float hairline = head + 0.06f + 0.025f * std::max(front, 0.0f) + 0.04f * std::min(front, 0.0f);
+      return mix_color(kSkin, kHair, smoothstep(hairline - 0.006f, hairline + 0.006f, q.y));
     }
     case PartKind::arm: {
       const float wrist = std::abs(sk.bind_position(joint::left_wrist).x) / h;
@@ -294,8 +304,8 @@ std::vector<PartSpec> performer_parts(const Skeleton& sk) {
     auto st = [&](float y, float rx, float rz, float z) { return Station{y, rx * h, rz * h, glm::vec3(0, 0, z * h)}; };
     t.stations = {
         st(hip - 0.025f * h, 0.082f, 0.066f, -0.006f),
-        st(hip + 0.012f * h, 0.100f, 0.078f, -0.008f),
-        st(pelvis, 0.104f, 0.080f, -0.008f),
+        st(hip + 0.012f * h, 0.104f, 0.080f, -0.008f),
+        st(pelvis, 0.106f, 0.081f, -0.008f),
         st(pelvis + 0.6f * (spine - pelvis), 0.094f, 0.071f, -0.006f),
         st(spine, 0.088f, 0.066f, -0.004f),
         st(spine + 0.5f * (chest - spine), 0.097f, 0.071f, 0.000f),
@@ -368,8 +378,8 @@ std::vector<PartSpec> performer_parts(const Skeleton& sk) {
       auto at = [](float a, float b, float f) { return -(a + f * (b - a)); };
       auto st = [&](float s, float rx, float rz) { return Station{s, rx * h, rz * h, glm::vec3(0.0f)}; };
       g.stations = {
-          st(-(y_hip + 0.035f * h), 0.044f, 0.050f),
-          st(-y_hip, 0.054f, 0.058f),
+          st(-(y_hip + 0.035f * h), 0.036f, 0.044f),
+          st(-y_hip, 0.048f, 0.056f),
           st(at(y_hip, y_knee, 0.3f), 0.051f, 0.055f),
           st(at(y_hip, y_knee, 0.75f), 0.043f, 0.046f),
           st(-y_knee, 0.038f, 0.040f),
@@ -565,11 +575,6 @@ void add_cone(Mesh& m, const glm::vec3& base_centre, const glm::vec3& dir, float
 
 glm::mat4 ellipsoid_frame(const glm::vec3& centre, const glm::vec3& radii, const glm::mat4& rotation = glm::mat4(1.0f)) {
   return glm::translate(glm::mat4(1.0f), centre) * rotation * glm::scale(glm::mat4(1.0f), radii);
-}
-
-Color mix_color(Color a, Color b, float t) {
-  const glm::vec4 c = glm::mix(glm::vec4(a), glm::vec4(b), std::clamp(t, 0.0f, 1.0f));
-  return Color(glm::round(c));
 }
 
 std::function<Color(const glm::vec3&)> solid(Color c) {
