@@ -1,5 +1,6 @@
 #include "core/sampler.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace meihua {
@@ -29,6 +30,25 @@ bool on_pole_top(const Pole& pole, const glm::vec3& sole) {
   return glm::dot(d, d) <= pole.radius * pole.radius;
 }
 
+// The limb limits the sampler solves with: the human ranges of limits_for(), except
+// the wrist and ankle. Their orientation is prescribed (a flat foot, the grip), so their
+// limits can only be met by swinging the knee or elbow elsewhere; the nearest such
+// swivel can jump from one side to the other between frames. The end joint takes what
+// the goal asks; the hip, shoulder, knee and elbow keep their ranges.
+const std::array<JointLimits, 4>& sampling_limits() {
+  static const std::array<JointLimits, 4> limits = [] {
+    std::array<JointLimits, 4> l;
+    for (size_t i = 0; i < kLimbs.size(); ++i) {
+      l[i] = limits_for(kLimbs[i]);
+      l[i].end_swing_max = kPi;
+      l[i].end_twist_min = -kPi;
+      l[i].end_twist_max = kPi;
+    }
+    return l;
+  }();
+  return limits;
+}
+
 }  // namespace
 
 glm::vec3 default_palm_position(const Skeleton& skeleton, Side side) {
@@ -40,7 +60,9 @@ glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& sh
   const glm::vec3 forward = heading * glm::vec3(0.0f, 0.0f, 1.0f);
   const glm::vec3 left = heading * glm::vec3(1.0f, 0.0f, 0.0f);
   // Fingers between the heading and the reach, so the wrist bends little however far
-  // out the hand swings; the palm faces the other hand.
+  // out the hand swings; an overhand grip on the head's crossbar, the palm facing down
+  // and a little toward the other hand. (Palms facing each other put the wrist near its
+  // twist limit for most elbow swivels; this grip keeps swivel 0 well inside them.)
   glm::vec3 reach = palm - shoulder;
   const float reach_len = glm::length(reach);
   reach = reach_len > 1e-4f ? reach / reach_len : forward;
@@ -48,8 +70,9 @@ glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& sh
   const float fl = glm::length(fingers);
   fingers = fl > 1e-4f ? fingers / fl : forward;
   const glm::vec3 inward = side == Side::left ? -left : left;
-  glm::vec3 palm_normal = inward - fingers * glm::dot(fingers, inward);
-  if (glm::dot(palm_normal, palm_normal) < 1e-6f) palm_normal = glm::cross(fingers, glm::vec3(0.0f, 1.0f, 0.0f));
+  const glm::vec3 facing = glm::vec3(0.0f, -1.0f, 0.0f) + 0.25f * inward;
+  glm::vec3 palm_normal = facing - fingers * glm::dot(fingers, facing);
+  if (glm::dot(palm_normal, palm_normal) < 1e-6f) palm_normal = glm::cross(fingers, left);
   palm_normal = glm::normalize(palm_normal);
   // Bind hand: fingers along +X (left) / -X (right), palm facing -Y.
   const glm::vec3 x = side == Side::left ? fingers : -fingers;
@@ -101,6 +124,7 @@ bool SamplePoseJob::run() const {
     ik.limb = limb;
     ik.parent_model = out.model[static_cast<size_t>(lj.parent)];
     ik.apply_limits = apply_limits;
+    ik.limits = &sampling_limits()[li];
     ik.pose = out.local;
     ik.result = &out.ik[li];
     if (is_leg(limb)) {
@@ -119,6 +143,15 @@ bool SamplePoseJob::run() const {
       ik.goal_rotation = yaw_rotation(yaw);
       ik.goal_position = sole - ik.goal_rotation * skel.sole_offset();
       ik.swivel = value(side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
+      // The knee points between the toes and the hips (the default pole follows the
+      // pelvis alone), so a turned foot shares its yaw between the hip and the ankle.
+      const float knee_yaw = pelvis_yaw + 0.5f * std::remainder(yaw - pelvis_yaw, 2.0f * kPi);
+      const glm::quat knee_heading = yaw_rotation(knee_yaw);
+      const glm::vec3 hip = glm::vec3(ik.parent_model * glm::vec4(bind[static_cast<size_t>(lj.root)].translation, 1.0f));
+      glm::vec3 axis = ik.goal_position - hip;
+      const float axis_len = glm::length(axis);
+      axis = axis_len > 1e-5f ? axis / axis_len : glm::vec3(0.0f, -1.0f, 0.0f);
+      ik.pole = glm::cross(axis, knee_heading * glm::vec3(1.0f, 0.0f, 0.0f)) + knee_heading * glm::vec3(0.0f, 0.0f, 0.1f);
     } else {
       const TrackId hand = side == Side::left ? TrackId::left_hand : TrackId::right_hand;
       const glm::vec3 palm_local = has_keys(hand) ? value(hand).position : default_palm_position(skel, side);
@@ -158,6 +191,47 @@ bool SamplePoseJob::run() const {
     }
   }
   return true;
+}
+
+Performance make_stepping_performance(int keys_per_track) {
+  Performance p;
+  p.name = "stepping";
+  p.poles = {Pole{0, {0.1f, 0.0f}, 1.2f, 0.15f}, Pole{1, {-0.1f, 0.0f}, 1.2f, 0.15f},
+             Pole{2, {0.1f, 0.45f}, 1.3f, 0.15f}, Pole{3, {-0.1f, 0.45f}, 1.3f, 0.15f}};
+  p.start_left_pole = 0;
+  p.start_right_pole = 3;
+  const int n = std::max(keys_per_track, 1);
+  // Which pole each foot stands on at key i (i % 4): the left moves on 1->2 and 3->0,
+  // the right on 0->1 and 2->3, so one foot is always resting.
+  constexpr int kLeft[4] = {0, 0, 2, 2};
+  constexpr int kRight[4] = {3, 1, 1, 3};
+  for (auto& track : p.timeline.tracks) track.keys.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.5 * i;
+    const Pole& lp = p.poles[static_cast<size_t>(kLeft[i % 4])];
+    const Pole& rp = p.poles[static_cast<size_t>(kRight[i % 4])];
+    auto add = [&](TrackId id, Poser poser, glm::vec3 position, int pole) {
+      Key k;
+      k.time = t;
+      k.poser = poser;
+      k.position = position;
+      k.pole = pole;
+      p.timeline.track(id).keys.push_back(k);
+    };
+    add(TrackId::left_foot, Poser::PF3, lp.top(), lp.id);
+    add(TrackId::right_foot, Poser::PF3, rp.top(), rp.id);
+    const glm::vec3 mid = (lp.top() + rp.top()) * 0.5f;
+    add(TrackId::pelvis, Poser::PT1, mid + glm::vec3(0.0f, 0.78f - 0.03f * static_cast<float>(i % 2), 0.0f), -1);
+    const float lift = (i % 2) ? 0.12f : 0.0f;
+    add(TrackId::left_hand, Poser::PH1, glm::vec3(0.20f, 0.28f + lift, 0.36f), -1);
+    add(TrackId::right_hand, Poser::PH1, glm::vec3(-0.20f, 0.28f + lift, 0.36f), -1);
+    const float sway = deg_to_rad((i % 2) ? 8.0f : -4.0f);
+    add(TrackId::left_arm_swivel, Poser::manual, glm::vec3(sway, 0.0f, 0.0f), -1);
+    add(TrackId::right_arm_swivel, Poser::manual, glm::vec3(-sway, 0.0f, 0.0f), -1);
+    add(TrackId::left_leg_swivel, Poser::manual, glm::vec3(0.5f * sway, 0.0f, 0.0f), -1);
+    add(TrackId::right_leg_swivel, Poser::manual, glm::vec3(-0.5f * sway, 0.0f, 0.0f), -1);
+  }
+  return p;
 }
 
 int frame_count(double duration, double fps) {

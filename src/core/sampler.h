@@ -27,9 +27,10 @@ namespace meihua {
 // heading frame (+X left, +Y up, +Z forward), metres; scales with the skeleton height.
 glm::vec3 default_palm_position(const Skeleton& skeleton, Side side);
 
-// The orientation (model space) of a wrist whose palm, at `palm`, grips the side of the
-// lion head: fingers forward and along the reach from the shoulder, palm facing the
-// other hand. `heading` is the pelvis heading rotation (about +Y).
+// The orientation (model space) of a wrist whose palm, at `palm`, grips the lion head's
+// crossbar overhand: fingers between the heading and the reach from the shoulder, palm
+// facing down and slightly toward the other hand. `heading` is the pelvis heading
+// rotation (about +Y); `shoulder` the shoulder joint, world.
 glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& shoulder, const glm::vec3& palm);
 
 struct PoseSample {
@@ -70,5 +71,11 @@ struct SamplePoseJob {
 // one at or before `duration` (at least 1). 0 when fps is not > 0, duration < 0 or the
 // count would pass 1e9.
 int frame_count(double duration, double fps);
+
+// A synthetic performance for benchmarks and seek tests: on four poles (two 1.2 m, two
+// 1.3 m, 0.45 m ahead), the feet take turns stepping forward and back every 0.5 s, the
+// pelvis stays over the feet, the hands raise and lower the lion head and the swivels
+// sway. Every track has `keys_per_track` keys (>= 1), 0.5 s apart.
+Performance make_stepping_performance(int keys_per_track);
 
 }  // namespace meihua

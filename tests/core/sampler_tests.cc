@@ -278,6 +278,30 @@ TEST(SamplePoseJob, ManyKeysSampleLikeFew) {
   EXPECT_EQ(joint_position(a, joint::pelvis), joint_position(b, joint::pelvis));
 }
 
+TEST(SamplePoseJob, SteppingPerformanceKeepsPlantedFeetOnTheirPoles) {
+  const Skeleton skeleton;
+  const Performance p = make_stepping_performance(12);
+  ASSERT_EQ(p.timeline.track(TrackId::left_hand).keys.size(), 12u);
+  const int frames = frame_count(p.timeline.duration(), 30.0);
+  ASSERT_EQ(frames, 166);
+  int planted_frames = 0;
+  for (int f = 0; f < frames; ++f) {
+    const PoseSample s = sample(p, f / 30.0, skeleton);
+    expect_finite(s);
+    for (const IkResult& r : s.ik) ASSERT_TRUE(r.reached) << "t = " << f / 30.0;
+    for (size_t side = 0; side < 2; ++side) {
+      if (s.planted[side] < 0) continue;
+      ++planted_frames;
+      const Pole* pole = p.find_pole(s.planted[side]);
+      ASSERT_NE(pole, nullptr);
+      EXPECT_LT(std::fabs(s.contacts[side].y - pole->height), 1e-3f);
+    }
+    // One foot rests at any time.
+    EXPECT_TRUE(s.planted[0] >= 0 || s.planted[1] >= 0) << "t = " << f / 30.0;
+  }
+  EXPECT_GT(planted_frames, frames);
+}
+
 TEST(FrameCount, CoversTheWholeLength) {
   EXPECT_EQ(frame_count(0.0, 30.0), 1);
   EXPECT_EQ(frame_count(1.0, 30.0), 31);
