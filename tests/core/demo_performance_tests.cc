@@ -1,6 +1,7 @@
 #include "core/demo_performance.h"
 
 #include "core/choreography.h"
+#include "core/performance_io.h"
 #include "core/sampler.h"
 
 #include <gtest/gtest.h>
@@ -102,6 +103,22 @@ TEST(DemoPerformance, KeysAreCleanAndLastLongEnough) {
   Performance again = make_demo_routine();
   ASSERT_EQ(generate_timeline(again), std::nullopt);
   EXPECT_EQ(again.timeline.key_count(), p.timeline.key_count());
+}
+
+// The demo goes through the performance file unchanged (the editor saves it).
+TEST(DemoPerformance, SurvivesThePerformanceFile) {
+  const Performance& p = demo();
+  const std::string text = performance_to_json(p);
+  const PerformanceLoadResult loaded = parse_performance(text, "demo.json");
+  ASSERT_TRUE(loaded.ok()) << (loaded.errors.empty() ? std::string("?") : loaded.errors[0].to_string());
+  EXPECT_EQ(loaded.performance->timeline.key_count(), p.timeline.key_count());
+  EXPECT_EQ(loaded.performance->timeline.jumps.size(), p.timeline.jumps.size());
+  EXPECT_EQ(loaded.performance->routine.size(), p.routine.size());
+  EXPECT_EQ(performance_to_json(*loaded.performance), text);
+  // Regenerating the loaded routine gives the same file.
+  Performance again = *loaded.performance;
+  ASSERT_EQ(generate_timeline(again), std::nullopt);
+  EXPECT_EQ(performance_to_json(again), text);
 }
 
 // Independent of the posers' helpers: hip from the bind offsets, ankle from the sole
