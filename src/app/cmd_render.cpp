@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -99,7 +100,7 @@ bool have_command(const char* name) {
 
 }  // namespace
 
-int render_to_directory(const RenderOptions& o) {
+int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   if (o.out_dir.empty()) throw CommandError(kExitUsage, "render: --out DIR is required");
   if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384) {
     throw CommandError(kExitUsage, "render: --size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
@@ -169,6 +170,7 @@ int render_to_directory(const RenderOptions& o) {
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
   const int total = last - first + 1;
   std::string write_error;
+  const auto start = std::chrono::steady_clock::now();
   {
     PngWriter writer(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
     std::vector<uint8_t> rgba;
@@ -177,7 +179,7 @@ int render_to_directory(const RenderOptions& o) {
       if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
       if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
       if (o.camera_distance) scene.camera.distance = *o.camera_distance;
-      render::renderFrame(offscreen, device, renderer, scene, rgba);
+      render::renderFrame(offscreen, device, renderer, scene, &rgba);
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
       writer.push((std::filesystem::path(o.out_dir) / name).string(), renderer.width, renderer.height, std::move(rgba));
@@ -185,6 +187,11 @@ int render_to_directory(const RenderOptions& o) {
       if (o.progress) progress_bar(frame - first + 1, total);
     }
     write_error = writer.finish();
+  }
+  if (stats) {
+    stats->frames = total;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->device = device.info.name;
   }
 
   render::destroyOffscreen(offscreen, device);
@@ -275,7 +282,7 @@ const bool registered = register_command({"render", "Render the performance head
 }  // namespace meihua::app
 #else
 namespace meihua::app {
-int render_to_directory(const RenderOptions&) {
+int render_to_directory(const RenderOptions&, RenderStats*) {
   throw CommandError(kExitNoDevice, "this meihua was built without the Vulkan renderer (MEIHUA_WITH_RENDER=OFF)");
 }
 }  // namespace meihua::app

@@ -23,8 +23,15 @@ struct RenderOptions {
   bool progress = true;             // progress bar on stderr
 };
 
+// What a render measured (the bench's render_png_fps).
+struct RenderStats {
+  int frames = 0;
+  double seconds = 0.0;  // wall time of the frame loop, PNG encoding included
+  std::string device;    // the Vulkan device's name
+};
+
 // Renders the frames. Returns the exit code (0 ok); throws CommandError with a one-line
 // message on failure (2 bad input, 3 no Vulkan device, 1 anything else).
-int render_to_directory(const RenderOptions& options);
+int render_to_directory(const RenderOptions& options, RenderStats* stats = nullptr);
 
 }  // namespace meihua::app

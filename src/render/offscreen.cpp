@@ -30,7 +30,7 @@ void destroyOffscreen(Offscreen& o, const Device& device) {
 }
 
 void renderFrame(Offscreen& o, const Device& device, SceneRenderer& renderer, const SceneFrame& frame,
-                 std::vector<uint8_t>& rgba) {
+                 std::vector<uint8_t>* rgba) {
   updateSceneFrame(renderer, device, frame);
   VK_CHECK(vkResetCommandBuffer(o.cmd, 0));
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -41,7 +41,7 @@ void renderFrame(Offscreen& o, const Device& device, SceneRenderer& renderer, co
     vkCmdWriteTimestamp(o.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, o.timestamps, 0);
   }
   recordSceneFrame(renderer, o.cmd);
-  recordReadback(renderer, o.cmd);
+  if (rgba) recordReadback(renderer, o.cmd);
   if (o.timestamps) vkCmdWriteTimestamp(o.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, o.timestamps, 1);
   VK_CHECK(vkEndCommandBuffer(o.cmd));
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -57,9 +57,11 @@ void renderFrame(Offscreen& o, const Device& device, SceneRenderer& renderer, co
                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     o.last_gpu_ms = static_cast<double>(t[1] - t[0]) * device.properties.limits.timestampPeriod * 1e-6;
   }
-  const size_t bytes = size_t(renderer.width) * renderer.height * 4;
-  rgba.resize(bytes);
-  std::memcpy(rgba.data(), renderer.readback.data, bytes);
+  if (rgba) {
+    const size_t bytes = size_t(renderer.width) * renderer.height * 4;
+    rgba->resize(bytes);
+    std::memcpy(rgba->data(), renderer.readback.data, bytes);
+  }
 }
 
 }  // namespace meihua::render

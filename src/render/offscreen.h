@@ -20,9 +20,9 @@ struct Offscreen {
 void createOffscreen(Offscreen& result, const Device& device);
 void destroyOffscreen(Offscreen& offscreen, const Device& device);
 
-// Updates, records, submits and waits for one frame; then copies the pixels (RGBA8
-// sRGB, rows top-down, width*height*4 bytes) into `rgba`, resized to fit.
+// Updates, records, submits and waits for one frame; then, unless `rgba` is null, reads
+// the pixels back (RGBA8 sRGB, rows top-down, width*height*4 bytes) into it, resized.
 void renderFrame(Offscreen& offscreen, const Device& device, SceneRenderer& renderer, const SceneFrame& frame,
-                 std::vector<uint8_t>& rgba);
+                 std::vector<uint8_t>* rgba);
 
 }  // namespace meihua::render
