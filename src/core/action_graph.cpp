@@ -1,6 +1,7 @@
 #include "core/action_graph.h"
 
 #include "core/embedded.h"
+#include "core/posers.h"
 
 #include <nlohmann/json.hpp>
 
@@ -227,6 +228,13 @@ std::optional<std::string> load_action_graph(std::string_view json_text, std::st
           return where + ": params." + key + " must be a finite number";
         }
         node.params[key] = value.get<float>();
+        // Each parameter must be one of the node's posers', within its range.
+        std::optional<std::string> why;
+        for (const GraphPoser& gp : node.posers) {
+          why = check_poser_params(gp.poser, {{key, node.params[key]}});
+          if (!why) break;
+        }
+        if (why) return where + ": params: " + *why;
       }
     }
     if (n.contains("doc") && n["doc"].is_string()) node.doc = n["doc"].get<std::string>();

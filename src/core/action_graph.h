@@ -74,7 +74,8 @@ struct ActionGraph {
 // Parses and checks a graph file. Returns the error (one line naming `file_name` and
 // the node, edge or field) or std::nullopt with `*out` filled. Rejected: malformed
 // JSON, a wrong format name or version, missing or mistyped fields, duplicate ids, an
-// unknown poser, node or action, and, for every configuration of two declared actions,
+// unknown poser, node or action, a node parameter none of its posers has (or out of
+// range), and, for every configuration of two declared actions,
 // a node with two serving out-edges of equal top priority (an unbreakable tie) or a
 // traversal that cannot get back to the start node (dead end or endless loop).
 std::optional<std::string> load_action_graph(std::string_view json_text, std::string_view file_name,

@@ -65,6 +65,20 @@ TEST(ActionGraph, RejectsUnknownPoser) {
             std::string::npos);
 }
 
+TEST(ActionGraph, RejectsBadNodeParams) {
+  std::string err = load_error(small_graph(R"(, {"id": "X", "posers": ["PF2"], "params": {"lfit": 0.3}})"));
+  EXPECT_NE(err.find("test_graph.json: node \"X\": params: PF2: unknown parameter \"lfit\""), std::string::npos) << err;
+  err = load_error(small_graph(R"(, {"id": "X", "posers": ["PF2"], "params": {"lift": 5}})"));
+  EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+  err = load_error(small_graph(R"(, {"id": "X", "posers": ["PF2"], "params": {"lift": "high"}})"));
+  EXPECT_NE(err.find("params.lift must be a finite number"), std::string::npos) << err;
+  // A parameter of any of the node's posers is fine.
+  ActionGraph g;
+  EXPECT_EQ(load_action_graph(small_graph(R"j(, {"id": "X", "posers": ["PF1(L)", "PT3"], "params": {"lean": 0.2}})j"),
+                              "test_graph.json", &g),
+            std::nullopt);
+}
+
 TEST(ActionGraph, RejectsUnknownNodeAndAction) {
   std::string err = load_error(small_graph("", R"(, {"from": "PF2", "to": "PT9", "priority": 1, "serves": [["*", "*"]]})"));
   EXPECT_NE(err.find("edges[4]: unknown node \"PT9\""), std::string::npos) << err;
