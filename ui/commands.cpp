@@ -15,16 +15,16 @@
 #endif
 
 namespace meihua::ui {
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kTimeEpsilon = 1e-6;  // times this close name the same instant
-constexpr double kFreeGap = 1e-3;      // least key spacing when not snapping, seconds
 
 uint64_t next_merge_id() {
   static uint64_t id = 0;
   return ++id;
 }
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTimeEpsilon = 1e-6;  // times this close name the same instant
+constexpr double kFreeGap = 1e-3;      // least key spacing when not snapping, seconds
 
 Result fail(EditorModel& model, std::string message) {
   model.status = message;
@@ -133,7 +133,9 @@ Result make_drag(EditorModel& model, KeyDrag& drag, std::vector<KeyRef> moving, 
 }
 
 // Keys strictly inside (takeoff, landing) scale with the flight; keys and span times at
-// or after the landing shift by the change of flight time.
+// or after the landing shift by the change of flight time. Mid-flight keys of the body
+// (the apex group) are moved onto the new projectile path of the pelvis, and the feet
+// keep their offset from the pelvis, so the flight stays one parabola.
 void retime_flight(Performance& doc, double takeoff, double landing, double new_flight) {
   const double old_flight = landing - takeoff;
   const double shift = new_flight - old_flight;
@@ -143,12 +145,31 @@ void retime_flight(Performance& doc, double takeoff, double landing, double new_
     if (t > takeoff + kTimeEpsilon) return takeoff + (t - takeoff) * scale;
     return t;
   };
+  const std::vector<Key> old_pelvis = keys_of(doc, TrackId::pelvis);
   for (Track& track : doc.timeline.tracks) {
     for (Key& k : track.keys) k.time = remap(k.time);
   }
   for (JumpSpan& s : doc.timeline.jumps) {
     for (int f = 0; f < 4; ++f) span_field(s, f) = remap(span_field(s, f));
     order_span(s);
+  }
+  // The new path: one ballistic segment from the pelvis at takeoff to the pelvis at landing.
+  const int ia = key_near(old_pelvis, takeoff, kTimeEpsilon);
+  const int ib = key_near(old_pelvis, landing, kTimeEpsilon);
+  if (ia < 0 || ib <= ia + 1) return;  // no mid-flight pelvis keys: nothing to reshape
+  Key a = old_pelvis[static_cast<size_t>(ia)];
+  Key b = old_pelvis[static_cast<size_t>(ib)];
+  a.time = takeoff;
+  a.interp = Interp::ballistic;
+  b.time = takeoff + new_flight;
+  const std::vector<Key> path{a, b};
+  for (TrackId id : {TrackId::pelvis, TrackId::left_foot, TrackId::right_foot}) {
+    for (Key& k : keys_of(doc, id)) {
+      if (k.time <= takeoff + kTimeEpsilon || k.time >= takeoff + new_flight - kTimeEpsilon) continue;
+      const double old_t = takeoff + (k.time - takeoff) / scale;
+      const glm::vec3 delta = evaluate_track(path, k.time, doc.g).position - evaluate_track(old_pelvis, old_t, doc.g).position;
+      k.position += delta;
+    }
   }
 }
 

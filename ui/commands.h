@@ -18,6 +18,9 @@
 
 namespace meihua::ui {
 
+// A fresh id for one gesture (never 0).
+uint64_t next_merge_id();
+
 struct Result {
   bool ok = true;
   std::string error;  // one line when !ok

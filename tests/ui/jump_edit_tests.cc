@@ -86,9 +86,24 @@ TEST(SetJump, RetimesTheFlightAndShiftsWhatFollows) {
 TEST(SetJump, KeysInsideTheFlightScaleWithIt) {
   EditorModel m = make_test_model();
   ASSERT_TRUE(insert_key(m, TrackId::pelvis, 1.75, true));  // mid-flight, off frame (a split parabola)
+  ASSERT_TRUE(insert_key(m, TrackId::left_foot, 1.75, true));
+  const glm::vec3 foot_offset = m.doc.timeline.track(TrackId::left_foot).keys[3].position -
+                                m.doc.timeline.track(TrackId::pelvis).keys[4].position;
   ASSERT_TRUE(set_jump(m, 0, {4.5f, true}));
   const double T = m.jumps[0].flight_time;
-  EXPECT_NEAR(times(m, TrackId::pelvis)[4], 1.5 + 0.5 * T, 1e-9);
+  const auto& pelvis = m.doc.timeline.track(TrackId::pelvis).keys;
+  EXPECT_NEAR(pelvis[4].time, 1.5 + 0.5 * T, 1e-9);
+  // The mid-flight key lies on the new projectile path: the flight is still one parabola.
+  const std::vector<Key> path{pelvis[3], pelvis[5]};
+  for (double t = 1.5; t <= 1.5 + T; t += T / 16) {
+    const glm::vec3 a = evaluate_track(pelvis, t, 9.81).position, b = evaluate_track(path, t, 9.81).position;
+    EXPECT_NEAR(a.y, b.y, 1e-4) << t;
+    EXPECT_NEAR(a.x, b.x, 1e-4) << t;
+  }
+  // The foot keeps its offset from the pelvis at that key.
+  const glm::vec3 offset = m.doc.timeline.track(TrackId::left_foot).keys[3].position - pelvis[4].position;
+  EXPECT_NEAR(offset.y, foot_offset.y, 1e-5);
+  EXPECT_NEAR(offset.x, foot_offset.x, 1e-5);
 }
 
 TEST(SetJump, UnreachableIsFlaggedAndNothingMoves) {

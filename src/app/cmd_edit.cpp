@@ -1,0 +1,73 @@
+// `meihua edit [FILE] [--screenshot PATH --after-frames N] [--bench-frames N]`: the
+// editor window (ui/). Without FILE it opens the built-in demo (saving asks for a name).
+#include "app/command.h"
+
+#if MEIHUA_HAS_UI
+#include "core/demo_performance.h"
+#include "ui/commands.h"
+#include "ui/editor_app.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace meihua::app {
+namespace {
+
+struct EditArgs {
+  std::string file;
+  std::string screenshot;
+  int after_frames = 5;
+  int bench_frames = 0;
+  int width = 1280, height = 720;
+  double autosave = 30.0;
+  bool no_recover = false;
+};
+
+int run_edit(const EditArgs& a) {
+  if (a.after_frames < 1) throw CommandError(kExitUsage, "edit: --after-frames must be >= 1");
+  if (a.bench_frames < 0) throw CommandError(kExitUsage, "edit: --bench-frames must be >= 0");
+  if (!(a.autosave > 0.0)) throw CommandError(kExitUsage, "edit: --autosave must be > 0 seconds");
+  ui::EditorModel model;
+  if (a.file.empty()) {
+    model.reset(make_demo_performance(), "");
+  } else if (!std::filesystem::exists(a.file)) {
+    throw CommandError(kExitUsage, "edit: " + a.file + ": no such file (write one with `meihua demo --write " + a.file + "`)");
+  } else if (ui::Result r = ui::open_file(model, a.file); !r) {
+    throw CommandError(kExitUsage, "edit: " + r.error);
+  }
+  ui::EditorOptions options;
+  options.width = a.width;
+  options.height = a.height;
+  options.screenshot = a.screenshot;
+  options.after_frames = a.after_frames;
+  options.bench_frames = a.bench_frames;
+  options.autosave_interval = a.autosave;
+  options.offer_recovery = !a.no_recover;
+  const ui::EditorResult result = ui::run_editor(model, options);
+  if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
+  if (a.bench_frames > 0) {
+    const ui::FrameStats s = ui::frame_stats(result.frame_ms);
+    std::printf("edit bench: %zu frames at %dx%d, median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
+                a.height, s.median, s.p95, s.mean);
+  }
+  if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());
+  return kExitOk;
+}
+
+const bool registered = register_command({"edit", "Open the editor window (timeline, curves, jump panel, 3D viewport)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<EditArgs>();
+      sub.add_option("file", a->file, "Performance file to edit (default: the built-in demo)");
+      sub.add_option("--screenshot", a->screenshot, "Write the window to this PNG after --after-frames frames, then exit");
+      sub.add_option("--after-frames", a->after_frames, "Frames before the screenshot (default 5)");
+      sub.add_option("--bench-frames", a->bench_frames, "Time this many frames (playing, no vsync) and print median/p95");
+      sub.add_option("--width", a->width, "Window width (default 1280)");
+      sub.add_option("--height", a->height, "Window height (default 720)");
+      sub.add_option("--autosave", a->autosave, "Seconds of edits between autosaves to FILE.autosave (default 30)");
+      sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
+      return [a] { return run_edit(*a); };
+    }, 60});
+
+}  // namespace
+}  // namespace meihua::app
+#endif

@@ -1,0 +1,465 @@
+#include "ui/editor_app.h"
+
+#include "render/image_io.h"
+#include "render/resources.h"
+#include "render/scene_renderer.h"
+#include "ui/commands.h"
+#include "ui/editor_ui.h"
+#include "ui/scene_frame.h"
+#include "ui/swapchain.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace meihua::ui {
+namespace {
+
+std::string g_glfw_error;
+
+void glfw_error(int code, const char* text) {
+  g_glfw_error = text ? text : ("GLFW error " + std::to_string(code));
+}
+
+void check_vk(VkResult r) {
+  if (r != VK_SUCCESS) render::vk_check_failed(r, "ImGui Vulkan backend", __FILE__, __LINE__);
+}
+
+double now_seconds() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+void style_editor() {
+  ImGui::StyleColorsDark();
+  ImGuiStyle& s = ImGui::GetStyle();
+  s.WindowRounding = 0.0f;
+  s.FrameRounding = 3.0f;
+  s.GrabRounding = 3.0f;
+  s.WindowBorderSize = 1.0f;
+  s.FramePadding = ImVec2(6, 3);
+  s.ItemSpacing = ImVec2(7, 4);
+  ImVec4* c = s.Colors;
+  c[ImGuiCol_WindowBg] = ImVec4(0.13f, 0.14f, 0.16f, 1.0f);
+  c[ImGuiCol_TitleBg] = ImVec4(0.10f, 0.11f, 0.13f, 1.0f);
+  c[ImGuiCol_TitleBgActive] = ImVec4(0.16f, 0.20f, 0.28f, 1.0f);
+  c[ImGuiCol_MenuBarBg] = ImVec4(0.10f, 0.11f, 0.13f, 1.0f);
+  c[ImGuiCol_FrameBg] = ImVec4(0.20f, 0.22f, 0.26f, 1.0f);
+  c[ImGuiCol_Button] = ImVec4(0.24f, 0.27f, 0.33f, 1.0f);
+  c[ImGuiCol_ButtonHovered] = ImVec4(0.32f, 0.40f, 0.55f, 1.0f);
+  c[ImGuiCol_ButtonActive] = ImVec4(0.40f, 0.50f, 0.70f, 1.0f);
+  c[ImGuiCol_SliderGrab] = ImVec4(0.95f, 0.62f, 0.25f, 1.0f);
+  c[ImGuiCol_CheckMark] = ImVec4(0.95f, 0.62f, 0.25f, 1.0f);
+  c[ImGuiCol_Border] = ImVec4(0.05f, 0.05f, 0.06f, 1.0f);
+}
+
+// Everything the window owns, destroyed in reverse order of creation.
+struct Window {
+  GLFWwindow* window = nullptr;
+  render::Instance instance;
+  VkSurfaceKHR surface = VK_NULL_HANDLE;
+  render::Device device;
+  Swapchain swapchain;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  VkSemaphore acquired = VK_NULL_HANDLE;
+  std::vector<VkSemaphore> rendered;  // per swapchain image
+  VkDescriptorPool imgui_pool = VK_NULL_HANDLE;
+  bool imgui_glfw = false, imgui_vulkan = false;
+  render::SceneRenderer renderer;
+  bool renderer_made = false;
+  render::Image viewport_image;       // the scene in the swapchain's channel order (sRGB)
+  render::Buffer readback;            // screenshot pixels
+
+  ~Window() {
+    if (device.device) vkDeviceWaitIdle(device.device);
+    if (imgui_vulkan) ImGui_ImplVulkan_Shutdown();
+    if (imgui_glfw) ImGui_ImplGlfw_Shutdown();
+    if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
+    if (device.device) {
+      if (readback.buffer) render::destroyBuffer(readback, device);
+      if (viewport_image.image) render::destroyImage(viewport_image, device);
+      if (renderer_made) render::destroySceneRenderer(renderer, device);
+      if (imgui_pool) vkDestroyDescriptorPool(device.device, imgui_pool, nullptr);
+      for (VkSemaphore s : rendered) vkDestroySemaphore(device.device, s, nullptr);
+      if (acquired) vkDestroySemaphore(device.device, acquired, nullptr);
+      if (fence) vkDestroyFence(device.device, fence, nullptr);
+      if (pool) vkDestroyCommandPool(device.device, pool, nullptr);
+      destroySwapchain(swapchain, device, true);
+      render::destroyDevice(device);
+    }
+    if (surface) vkDestroySurfaceKHR(instance.instance, surface, nullptr);
+    render::destroyInstance(instance);
+    if (window) glfwDestroyWindow(window);
+    glfwTerminate();
+  }
+
+  void make_semaphores() {
+    for (VkSemaphore s : rendered) vkDestroySemaphore(device.device, s, nullptr);
+    rendered.clear();
+    VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    for (size_t i = 0; i < swapchain.images.size(); ++i) {
+      VkSemaphore s = VK_NULL_HANDLE;
+      VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &s));
+      rendered.push_back(s);
+    }
+  }
+};
+
+VkImageMemoryBarrier barrier(VkImage image, VkAccessFlags src, VkAccessFlags dst, VkImageLayout from, VkImageLayout to) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcAccessMask = src;
+  b.dstAccessMask = dst;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  return b;
+}
+
+void pipeline_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst, const VkImageMemoryBarrier& b) {
+  vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+
+}  // namespace
+
+FrameStats frame_stats(std::vector<double> ms) {
+  FrameStats s;
+  if (ms.empty()) return s;
+  std::sort(ms.begin(), ms.end());
+  auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<size_t>(std::floor(q * static_cast<double>(ms.size() - 1) + 0.5)))]; };
+  s.median = at(0.5);
+  s.p95 = at(0.95);
+  double sum = 0.0;
+  for (double v : ms) sum += v;
+  s.mean = sum / static_cast<double>(ms.size());
+  return s;
+}
+
+EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
+  EditorResult result;
+  auto fail = [&](int code, std::string message) {
+    result.exit_code = code;
+    result.message = std::move(message);
+    return result;
+  };
+  if (options.width < 320 || options.height < 240) return fail(2, "edit: the window must be at least 320x240");
+
+  auto w = std::make_unique<Window>();
+  glfwSetErrorCallback(glfw_error);
+  if (!glfwInit()) {
+    return fail(3, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
+                       " (run under X11, or xvfb-run)");
+  }
+  if (!glfwVulkanSupported()) return fail(3, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
+  const std::string title = "meihua edit - " + (model.path.empty() ? std::string("demo") : model.path);
+  w->window = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
+  if (!w->window) return fail(3, "edit: cannot open a window: " + g_glfw_error);
+
+  uint32_t ext_count = 0;
+  const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
+  render::InstanceOptions io_opts;
+  io_opts.validate = render::validation_requested_by_env();
+  for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
+  if (render::Status s = render::createInstance(w->instance, io_opts); !s) {
+    return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+  }
+  if (glfwCreateWindowSurface(w->instance.instance, w->window, nullptr, &w->surface) != VK_SUCCESS) {
+    return fail(3, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error);
+  }
+  render::DeviceOptions dev_opts;
+  dev_opts.surface = w->surface;
+  dev_opts.swapchain = true;
+  if (render::Status s = render::createDevice(w->device, w->instance, dev_opts); !s) {
+    return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+  }
+  const render::Device& device = w->device;
+
+  int fbw = 0, fbh = 0;
+  glfwGetFramebufferSize(w->window, &fbw, &fbh);
+  std::string sc_error;
+  const bool vsync = options.bench_frames <= 0;
+  if (!createSwapchain(w->swapchain, device, w->surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
+    return fail(3, "edit: " + sc_error);
+  }
+  w->make_semaphores();
+  w->pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = w->pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(device.device, &ai, &w->cmd));
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+  VK_CHECK(vkCreateFence(device.device, &fi, nullptr, &w->fence));
+  VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &w->acquired));
+
+  // Dear ImGui with its GLFW and Vulkan backends (1.86: the render pass is an argument).
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+  style_editor();
+  w->imgui_glfw = ImGui_ImplGlfw_InitForVulkan(w->window, true);
+  const VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
+  VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  dpi.maxSets = 16;
+  dpi.poolSizeCount = 1;
+  dpi.pPoolSizes = &pool_size;
+  VK_CHECK(vkCreateDescriptorPool(device.device, &dpi, nullptr, &w->imgui_pool));
+  ImGui_ImplVulkan_InitInfo init{};
+  init.Instance = w->instance.instance;
+  init.PhysicalDevice = device.physical;
+  init.Device = device.device;
+  init.QueueFamily = device.queue_family;
+  init.Queue = device.queue;
+  init.DescriptorPool = w->imgui_pool;
+  init.MinImageCount = w->swapchain.min_image_count;
+  init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
+  init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  init.CheckVkResultFn = check_vk;
+  w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
+  render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+
+  EditorUi ui;
+  ui.model = &model;
+  model.autosave_interval = options.autosave_interval;
+  if (options.offer_recovery) {
+    ui.recover_path = pending_autosave(model);
+    ui.ask_recover = !ui.recover_path.empty();
+  }
+
+  bool recreate = false;
+  int frame = 0;
+  double last = now_seconds();
+  const int warmup = 10;
+  const bool benching = options.bench_frames > 0;
+  if (benching) model.view.playing = true, model.view.loop = true;
+
+  while (true) {
+    const double frame_start = now_seconds();
+    glfwPollEvents();
+    if (glfwWindowShouldClose(w->window)) {
+      if (model.dirty() && !ui.quit) {
+        glfwSetWindowShouldClose(w->window, GLFW_FALSE);
+        ui.ask_close = true;
+      } else {
+        break;
+      }
+    }
+    glfwGetFramebufferSize(w->window, &fbw, &fbh);
+    if (fbw == 0 || fbh == 0) {  // minimised: nothing to draw into
+      glfwWaitEventsTimeout(0.1);
+      continue;
+    }
+    if (recreate || static_cast<uint32_t>(fbw) != w->swapchain.extent.width || static_cast<uint32_t>(fbh) != w->swapchain.extent.height) {
+      vkDeviceWaitIdle(device.device);
+      if (!createSwapchain(w->swapchain, device, w->surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
+        glfwWaitEventsTimeout(0.1);
+        continue;
+      }
+      w->make_semaphores();
+      ImGui_ImplVulkan_SetMinImageCount(w->swapchain.min_image_count);
+      if (w->readback.buffer) render::destroyBuffer(w->readback, device);
+      recreate = false;
+    }
+
+    const double now = now_seconds();
+    const double dt = benching ? 1.0 / model.doc.fps : now - last;
+    last = now;
+    model.view.advance(dt, model.duration());
+    autosave_tick(model, now);
+
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ui.layout = compute_layout(display.x, display.y);
+    if (frame == 0) frame_all(ui);
+    handle_shortcuts(ui);
+    draw_menu_bar(ui);
+    draw_viewport(ui);
+    draw_timeline(ui);
+    draw_curves(ui);
+    draw_jump_panel(ui);
+    draw_status_bar(ui);
+    draw_modals(ui);
+    ImGui::Render();
+    if (ui.quit) break;
+
+    // One frame in flight: the renderer's per-frame buffers are written from the host.
+    VK_CHECK(vkWaitForFences(device.device, 1, &w->fence, VK_TRUE, UINT64_MAX));
+
+    // The viewport region in framebuffer pixels, inside the swapchain image.
+    const VkExtent2D extent = w->swapchain.extent;
+    const int32_t vx = std::clamp(static_cast<int32_t>(std::lround(ui.viewport_pixels.x)), 0, static_cast<int32_t>(extent.width) - 1);
+    const int32_t vy = std::clamp(static_cast<int32_t>(std::lround(ui.viewport_pixels.y)), 0, static_cast<int32_t>(extent.height) - 1);
+    const uint32_t vw = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.w)), int64_t{1}, static_cast<int64_t>(extent.width) - vx));
+    const uint32_t vh = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.h)), int64_t{1}, static_cast<int64_t>(extent.height) - vy));
+    if (!w->renderer_made) {
+      render::RendererOptions ro;
+      ro.width = vw;
+      ro.height = vh;
+      if (render::Status s = render::createSceneRenderer(w->renderer, device, ro); !s) {
+        return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+      }
+      w->renderer_made = true;
+    } else if (w->renderer.width != vw || w->renderer.height != vh) {
+      vkDeviceWaitIdle(device.device);
+      render::resizeSceneRenderer(w->renderer, device, vw, vh);
+    }
+    if (w->viewport_image.width != vw || w->viewport_image.height != vh) {
+      if (w->viewport_image.image) render::destroyImage(w->viewport_image, device);
+      render::createImage(w->viewport_image, device, vw, vh, w->swapchain.srgb_twin,
+                          VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
+    }
+    render::SceneFrame scene;
+    SceneFrameJob job;
+    job.model = &model;
+    job.skeleton = &ui.skeleton;
+    job.camera = ui.camera;
+    job.output = &scene;
+    job.pose = &ui.pose;
+    job.run();
+    render::updateSceneFrame(w->renderer, device, scene);
+
+    uint32_t image_index = 0;
+    const VkResult acquired = vkAcquireNextImageKHR(device.device, w->swapchain.swapchain, UINT64_MAX, w->acquired, VK_NULL_HANDLE, &image_index);
+    if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+      recreate = true;
+      continue;
+    }
+    if (acquired != VK_SUCCESS && acquired != VK_SUBOPTIMAL_KHR) render::vk_check_failed(acquired, "vkAcquireNextImageKHR", __FILE__, __LINE__);
+    VK_CHECK(vkResetFences(device.device, 1, &w->fence));
+
+    const bool shoot = !options.screenshot.empty() && frame + 1 >= options.after_frames;
+    if (shoot && !w->readback.buffer) {
+      render::createBuffer(w->readback, device, VkDeviceSize{extent.width} * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    }
+    VkCommandBuffer cmd = w->cmd;
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    render::recordSceneFrame(w->renderer, cmd);
+    // Scene (RGBA sRGB) -> viewport image (swapchain order, sRGB): the blit swizzles, and
+    // sRGB on both sides keeps the bytes; a plain copy then moves them into the UNORM
+    // swapchain image unchanged, where ImGui draws as it expects.
+    const VkImage vimg = w->viewport_image.image;
+    const VkImage simg = w->swapchain.images[image_index];
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(vimg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+    VkImageBlit blit{};
+    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.srcOffsets[1] = {static_cast<int32_t>(w->renderer.width), static_cast<int32_t>(w->renderer.height), 1};
+    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.dstOffsets[1] = {static_cast<int32_t>(vw), static_cast<int32_t>(vh), 1};
+    vkCmdBlitImage(cmd, w->renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                   &blit, VK_FILTER_NEAREST);
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(simg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+    const VkClearColorValue background{{0.11f, 0.12f, 0.14f, 1.0f}};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &range);
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+    VkImageCopy copy{};
+    copy.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.dstOffset = {vx, vy, 0};
+    copy.extent = {vw, vh, 1};
+    vkCmdCopyImage(cmd, vimg, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
+    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rp.renderPass = w->swapchain.render_pass;
+    rp.framebuffer = w->swapchain.framebuffers[image_index];
+    rp.renderArea.extent = extent;
+    vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+    vkCmdEndRenderPass(cmd);
+    if (shoot) {
+      pipeline_barrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       barrier(simg, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+      VkBufferImageCopy bc{};
+      bc.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      bc.imageExtent = {extent.width, extent.height, 1};
+      vkCmdCopyImageToBuffer(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, w->readback.buffer, 1, &bc);
+      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
+                       barrier(simg, VK_ACCESS_TRANSFER_READ_BIT, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR));
+      VkBufferMemoryBarrier hb = render::bufferBarrier(w->readback.buffer, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT);
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &hb, 0, nullptr);
+    }
+    VK_CHECK(vkEndCommandBuffer(cmd));
+
+    const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.waitSemaphoreCount = 1;
+    submit.pWaitSemaphores = &w->acquired;
+    submit.pWaitDstStageMask = &wait_stage;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    submit.signalSemaphoreCount = 1;
+    submit.pSignalSemaphores = &w->rendered[image_index];
+    VK_CHECK(vkQueueSubmit(device.queue, 1, &submit, w->fence));
+    VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    present.waitSemaphoreCount = 1;
+    present.pWaitSemaphores = &w->rendered[image_index];
+    present.swapchainCount = 1;
+    present.pSwapchains = &w->swapchain.swapchain;
+    present.pImageIndices = &image_index;
+    const VkResult presented = vkQueuePresentKHR(device.queue, &present);
+    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) recreate = true;
+    else if (presented != VK_SUCCESS) render::vk_check_failed(presented, "vkQueuePresentKHR", __FILE__, __LINE__);
+
+    if (shoot) {
+      VK_CHECK(vkWaitForFences(device.device, 1, &w->fence, VK_TRUE, UINT64_MAX));
+      std::vector<uint8_t> rgba(static_cast<size_t>(extent.width) * extent.height * 4);
+      const auto* src = static_cast<const uint8_t*>(w->readback.data);
+      const bool bgra = w->swapchain.format == VK_FORMAT_B8G8R8A8_UNORM;
+      for (size_t i = 0; i < rgba.size(); i += 4) {
+        rgba[i + 0] = src[i + (bgra ? 2 : 0)];
+        rgba[i + 1] = src[i + 1];
+        rgba[i + 2] = src[i + (bgra ? 0 : 2)];
+        rgba[i + 3] = 255;
+      }
+      std::string error;
+      if (!render::write_png(options.screenshot, extent.width, extent.height, rgba, &error)) return fail(1, "edit: " + error);
+      break;
+    }
+    ++frame;
+    if (benching) {
+      if (frame > warmup) result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
+      if (static_cast<int>(result.frame_ms.size()) >= options.bench_frames) break;
+    }
+  }
+  w.reset();
+  result.validation_errors = render::validation_counts().errors;
+  if (result.validation_errors > 0 && result.exit_code == 0) {
+    return fail(1, "edit: the Vulkan validation layers reported " + std::to_string(result.validation_errors) + " error(s)");
+  }
+  return result;
+}
+
+}  // namespace meihua::ui

@@ -1,0 +1,40 @@
+// meihua editor: the window. GLFW + a Vulkan swapchain + Dear ImGui 1.86, the scene
+// renderer's image copied into the viewport's region of each swapchain image before
+// ImGui's pass (1.86's Vulkan backend cannot show user textures).
+#pragma once
+
+#include "ui/editor_model.h"
+
+#include <string>
+#include <vector>
+
+namespace meihua::ui {
+
+struct EditorOptions {
+  int width = 1280, height = 720;   // window size in screen coordinates, >= 320 x 240
+  std::string screenshot;           // non-empty: write the window (UI included) to this PNG ...
+  int after_frames = 5;             // ... after this many frames, then exit (>= 1)
+  int bench_frames = 0;             // > 0: time this many frames (playing, no vsync), then exit
+  double autosave_interval = 30.0;  // seconds of edits between autosaves, > 0
+  bool offer_recovery = true;       // ask to recover a newer autosave file at start
+};
+
+struct EditorResult {
+  int exit_code = 0;                // 0 ok, 1 failure (incl. validation errors), 3 no display / device
+  std::string message;              // one line when exit_code != 0
+  std::vector<double> frame_ms;     // bench: wall time of each timed frame
+  uint64_t validation_errors = 0;
+};
+
+// Runs the editor on `model` (already holding the document) until the window closes
+// (asking first when there are unsaved edits), the screenshot is written or the bench
+// frames are done.
+EditorResult run_editor(EditorModel& model, const EditorOptions& options);
+
+// Median and 95th percentile of frame times (ms); 0 for an empty list.
+struct FrameStats {
+  double median = 0.0, p95 = 0.0, mean = 0.0;
+};
+FrameStats frame_stats(std::vector<double> frame_ms);
+
+}  // namespace meihua::ui

@@ -1,0 +1,351 @@
+// The timeline panel: toolbar, ruler, jump spans and one row of key diamonds per track.
+#include "ui/editor_ui.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace meihua::ui {
+namespace {
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoScrollbar |
+                                         ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+constexpr float kDiamond = 5.5f;  // half size, pixels
+
+bool modifier_free() { return ImGui::GetIO().KeyCtrl; }  // ctrl: no snapping
+
+void diamond(ImDrawList* dl, ImVec2 c, float r, ImU32 fill, ImU32 outline) {
+  const ImVec2 pts[4] = {{c.x, c.y - r}, {c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}};
+  dl->AddConvexPolyFilled(pts, 4, fill);
+  dl->AddPolyline(pts, 4, outline, ImDrawFlags_Closed, 1.0f);
+}
+
+// A tick step (seconds) that puts labels at least `min_px` apart.
+double tick_step(double pixels_per_second, double fps, double min_px) {
+  static constexpr double kSteps[] = {1.0 / 30, 1.0 / 15, 1.0 / 6, 0.25, 0.5, 1, 2, 5, 10, 20, 30, 60, 120};
+  for (double s : kSteps) {
+    if (s < 1.0 / fps - 1e-9) continue;
+    if (s * pixels_per_second >= min_px) return s;
+  }
+  return 300.0;
+}
+
+// Key under the mouse: nearest diamond within the row, or nullopt.
+std::optional<KeyRef> hit_key(const EditorUi& ui, ImVec2 mouse) {
+  const EditorModel& m = *ui.model;
+  const TimelineGeometry& g = ui.timeline;
+  const int row = static_cast<int>(std::floor((mouse.y - g.rows_y) / TimelineGeometry::kRowHeight)) - 1;
+  if (row < 0 || row >= kTrackCount) return std::nullopt;
+  const auto& keys = m.doc.timeline.tracks[static_cast<size_t>(row)].keys;
+  const double t = m.view.time_at(mouse.x - g.keys_x);
+  const double tolerance = (kDiamond + 2.0) / m.view.pixels_per_second;
+  int best = -1;
+  double best_d = tolerance;
+  auto it = std::lower_bound(keys.begin(), keys.end(), t - tolerance, [](const Key& k, double v) { return k.time < v; });
+  for (; it != keys.end() && it->time <= t + tolerance; ++it) {
+    const double d = std::abs(it->time - t);
+    if (d <= best_d) {
+      best_d = d;
+      best = static_cast<int>(it - keys.begin());
+    }
+  }
+  if (best < 0) return std::nullopt;
+  return KeyRef{static_cast<TrackId>(row), best};
+}
+
+void draw_toolbar(EditorUi& ui) {
+  EditorModel& m = *ui.model;
+  const double duration = m.duration();
+  if (ImGui::Button("|<")) m.view.scrub_to(0.0, duration);
+  ImGui::SameLine();
+  if (ImGui::Button(m.view.playing ? "Pause" : "Play ", ImVec2(52, 0))) m.view.toggle_play(duration);
+  ImGui::SameLine();
+  if (ImGui::Button(">|")) m.view.scrub_to(duration, duration, true);
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &m.view.loop);
+  ImGui::SameLine();
+  ImGui::Checkbox("Ripple", &m.ripple);
+  ImGui::SameLine();
+  ImGui::Text("  frame %4d  %6.3f s / %.2f s  @ %g fps", m.view.frame(), m.view.playhead, duration, m.doc.fps);
+  ImGui::SameLine();
+  ImGui::TextDisabled("   keys %zu", m.doc.timeline.key_count());
+  const float right = ImGui::GetWindowContentRegionMax().x;
+  ImGui::SameLine(right - 352.0f);
+  if (ImGui::Button("Insert (I)")) insert_key(m, m.selection.track, m.view.playhead, false);
+  ImGui::SameLine();
+  if (ImGui::Button("Delete (X)")) delete_selected(m);
+  ImGui::SameLine();
+  if (ImGui::Button("Frame all")) frame_all(ui);
+  ImGui::SameLine();
+  if (ImGui::Button("Regenerate")) {
+    if (regenerate(m)) frame_all(ui);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Rebuild every key from the routine (undoable)");
+}
+
+}  // namespace
+
+ImU32 poser_color(Poser poser) {
+  static const ImU32 kColors[kPoserCount] = {
+      IM_COL32(96, 200, 255, 255),   // PF1 shift free foot
+      IM_COL32(80, 150, 255, 255),   // PF2 lift foot
+      IM_COL32(60, 110, 235, 255),   // PF3 place foot
+      IM_COL32(255, 196, 70, 255),   // PT1 shift weight
+      IM_COL32(255, 150, 60, 255),   // PT2 lower
+      IM_COL32(255, 110, 80, 255),   // PT3 lift up
+      IM_COL32(140, 230, 120, 255),  // PH1
+      IM_COL32(100, 205, 140, 255),  // PH2
+      IM_COL32(180, 230, 90, 255),   // PH3
+      IM_COL32(80, 190, 180, 255),   // PH4
+      IM_COL32(225, 225, 225, 255),  // manual
+  };
+  return kColors[static_cast<size_t>(poser)];
+}
+
+void frame_all(EditorUi& ui) {
+  EditorModel& m = *ui.model;
+  const double width = ui.timeline.width > 10.0f ? ui.timeline.width : ui.layout.timeline.w - TimelineGeometry::kHeaderWidth - 16.0f;
+  m.view.frame_range(0.0, std::max(m.duration(), 1.0), width);
+  ui.curve_needs_frame = true;
+}
+
+void draw_timeline(EditorUi& ui) {
+  EditorModel& m = *ui.model;
+  const Rect& r = ui.layout.timeline;
+  ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
+  ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
+  if (!ImGui::Begin("Timeline", nullptr, kPanelFlags)) {
+    ImGui::End();
+    return;
+  }
+  draw_toolbar(ui);
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  TimelineGeometry& g = ui.timeline;
+  g.keys_x = origin.x + TimelineGeometry::kHeaderWidth;
+  g.ruler_y = origin.y;
+  g.rows_y = origin.y + TimelineGeometry::kRulerHeight;
+  g.width = std::max(avail.x - TimelineGeometry::kHeaderWidth, 10.0f);
+  const float rows_bottom = g.row_y(1 + kTrackCount);
+  const float area_right = g.keys_x + g.width;
+  const double duration = m.duration();
+  const double t_left = m.view.time_at(0.0), t_right = m.view.time_at(g.width);
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+
+  // Backgrounds: header column, ruler, alternating rows, the part past the end.
+  dl->AddRectFilled(ImVec2(origin.x, g.ruler_y), ImVec2(area_right, rows_bottom), IM_COL32(30, 32, 36, 255));
+  dl->AddRectFilled(ImVec2(g.keys_x, g.ruler_y), ImVec2(area_right, g.rows_y), IM_COL32(44, 47, 54, 255));
+  for (int row = 0; row <= kTrackCount; ++row) {
+    const float y = g.row_y(row);
+    const bool selected_track = row >= 1 && static_cast<TrackId>(row - 1) == m.selection.track;
+    const ImU32 bg = selected_track ? IM_COL32(52, 58, 74, 255) : (row % 2 ? IM_COL32(36, 38, 43, 255) : IM_COL32(40, 42, 48, 255));
+    dl->AddRectFilled(ImVec2(origin.x, y), ImVec2(area_right, y + TimelineGeometry::kRowHeight), bg);
+  }
+  const float end_x = g.keys_x + static_cast<float>(m.view.x_of(duration));
+  if (end_x < area_right) dl->AddRectFilled(ImVec2(std::max(end_x, g.keys_x), g.rows_y), ImVec2(area_right, rows_bottom), IM_COL32(0, 0, 0, 60));
+
+  // Track names (click selects the track new keys go on).
+  ImGui::PushClipRect(ImVec2(origin.x, g.ruler_y), ImVec2(g.keys_x, rows_bottom), true);
+  dl->AddText(ImVec2(origin.x + 6, g.ruler_y + 4), IM_COL32(150, 150, 160, 255), "seconds / frames");
+  dl->AddText(ImVec2(origin.x + 6, g.row_y(0) + 2), IM_COL32(230, 190, 120, 255), "jumps");
+  for (int ti = 0; ti < kTrackCount; ++ti) {
+    const TrackId t = static_cast<TrackId>(ti);
+    const bool sel = t == m.selection.track;
+    dl->AddText(ImVec2(origin.x + 6, g.row_y(1 + ti) + 2), sel ? IM_COL32(255, 255, 255, 255) : IM_COL32(190, 192, 200, 255),
+                std::string(track_name(t)).c_str());
+  }
+  ImGui::PopClipRect();
+  ImGui::SetCursorScreenPos(ImVec2(origin.x, g.rows_y + TimelineGeometry::kRowHeight));
+  ImGui::InvisibleButton("##tracknames", ImVec2(TimelineGeometry::kHeaderWidth, TimelineGeometry::kRowHeight * kTrackCount));
+  if (ImGui::IsItemClicked(0)) {
+    const int ti = static_cast<int>((mouse.y - g.row_y(1)) / TimelineGeometry::kRowHeight);
+    if (ti >= 0 && ti < kTrackCount) {
+      m.selection.track = static_cast<TrackId>(ti);
+      ui.curve_needs_frame = true;
+    }
+  }
+
+  ImGui::PushClipRect(ImVec2(g.keys_x, g.ruler_y), ImVec2(area_right, rows_bottom), true);
+  // Ruler: seconds with labels, frames as small ticks when there is room.
+  const double step = tick_step(m.view.pixels_per_second, m.doc.fps, 64.0);
+  const double frame = m.view.frame_duration();
+  if (frame * m.view.pixels_per_second >= 5.0) {
+    const double f0 = std::floor(t_left / frame);
+    for (double f = f0; f * frame <= t_right; f += 1.0) {
+      const float x = g.keys_x + static_cast<float>(m.view.x_of(f * frame));
+      dl->AddLine(ImVec2(x, g.rows_y - 4), ImVec2(x, g.rows_y), IM_COL32(120, 124, 135, 255));
+    }
+  }
+  for (double t = std::floor(t_left / step) * step; t <= t_right; t += step) {
+    const float x = g.keys_x + static_cast<float>(m.view.x_of(t));
+    dl->AddLine(ImVec2(x, g.ruler_y + 12), ImVec2(x, rows_bottom), IM_COL32(70, 74, 84, 255));
+    char label[48];
+    std::snprintf(label, sizeof label, "%.*fs  %d", step < 1.0 ? 2 : 0, t, static_cast<int>(std::lround(t * m.doc.fps)));
+    dl->AddText(ImVec2(x + 3, g.ruler_y + 1), IM_COL32(200, 202, 210, 255), label);
+  }
+
+  // Jump spans: anticipate / action (flight) / reaction.
+  for (size_t j = 0; j < m.doc.timeline.jumps.size(); ++j) {
+    const JumpSpan& s = m.doc.timeline.jumps[j];
+    if (s.recover_end < t_left || s.anticipate_start > t_right) continue;
+    const float y0 = g.row_y(0) + 3, y1 = g.row_y(1) - 3;
+    auto X = [&](double t) { return g.keys_x + static_cast<float>(m.view.x_of(t)); };
+    const bool reachable = j < m.jumps.size() && m.jumps[j].reachable;
+    dl->AddRectFilled(ImVec2(X(s.anticipate_start), y0), ImVec2(X(s.takeoff), y1), IM_COL32(90, 130, 200, 255));
+    dl->AddRectFilled(ImVec2(X(s.takeoff), y0), ImVec2(X(s.landing), y1), reachable ? IM_COL32(235, 160, 60, 255) : IM_COL32(220, 60, 50, 255));
+    dl->AddRectFilled(ImVec2(X(s.landing), y0), ImVec2(X(s.recover_end), y1), IM_COL32(90, 180, 120, 255));
+    if (static_cast<int>(j) == m.selection.jump) {
+      dl->AddRect(ImVec2(X(s.anticipate_start) - 1, y0 - 2), ImVec2(X(s.recover_end) + 1, y1 + 2), IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
+    }
+    char label[64];
+    std::snprintf(label, sizeof label, "%d>%d %.2fs", s.from_pole, s.to_pole, s.landing - s.takeoff);
+    if (X(s.landing) - X(s.takeoff) > 60) dl->AddText(ImVec2(X(s.takeoff) + 3, y0 - 1), IM_COL32(20, 20, 20, 255), label);
+  }
+
+  // Keys: only the ones inside the visible time range are visited (binary search).
+  std::optional<KeyRef> hovered;
+  const bool area_hovered = ImGui::IsWindowHovered() && mouse.x >= g.keys_x && mouse.x < area_right &&
+                            mouse.y >= g.rows_y && mouse.y < rows_bottom;
+  if (area_hovered && ui.gesture == TimelineGesture::none) hovered = hit_key(ui, mouse);
+  const double pad = (kDiamond + 1.0) / m.view.pixels_per_second;
+  for (int ti = 0; ti < kTrackCount; ++ti) {
+    const TrackId t = static_cast<TrackId>(ti);
+    const auto& keys = m.doc.timeline.tracks[static_cast<size_t>(ti)].keys;
+    const float y = g.track_y(t);
+    auto it = std::lower_bound(keys.begin(), keys.end(), t_left - pad, [](const Key& k, double v) { return k.time < v; });
+    float last_x = -1e9f;
+    for (; it != keys.end() && it->time <= t_right + pad; ++it) {
+      const int index = static_cast<int>(it - keys.begin());
+      const float x = g.keys_x + static_cast<float>(m.view.x_of(it->time));
+      const KeyRef ref{t, index};
+      const bool sel = m.selection.contains(ref);
+      // Segment line to the next key shows the interpolation (hold dashed, flight orange).
+      if (static_cast<size_t>(index) + 1 < keys.size()) {
+        const float nx = g.keys_x + static_cast<float>(m.view.x_of(keys[static_cast<size_t>(index) + 1].time));
+        const ImU32 col = it->interp == Interp::ballistic ? IM_COL32(235, 160, 60, 160)
+                          : it->interp == Interp::hold    ? IM_COL32(120, 120, 130, 120)
+                                                          : IM_COL32(150, 160, 190, 90);
+        dl->AddLine(ImVec2(x, y), ImVec2(std::min(nx, area_right + 10), y), col, it->interp == Interp::hold ? 3.0f : 1.0f);
+      }
+      // Keys closer than a pixel are drawn once (a thousand keys zoomed out stay cheap).
+      if (!sel && x - last_x < 1.0f) continue;
+      last_x = x;
+      const ImU32 fill = sel ? IM_COL32(255, 255, 255, 255) : poser_color(it->poser);
+      const ImU32 outline = sel ? IM_COL32(255, 160, 40, 255) : IM_COL32(15, 15, 18, 255);
+      diamond(dl, ImVec2(x, y), sel ? kDiamond + 1.0f : kDiamond, fill, outline);
+    }
+  }
+
+  // Playhead.
+  const float px = g.keys_x + static_cast<float>(m.view.x_of(m.view.playhead));
+  dl->AddLine(ImVec2(px, g.ruler_y), ImVec2(px, rows_bottom), IM_COL32(240, 70, 60, 255), 2.0f);
+  dl->AddTriangleFilled(ImVec2(px - 6, g.ruler_y), ImVec2(px + 6, g.ruler_y), ImVec2(px, g.ruler_y + 8), IM_COL32(240, 70, 60, 255));
+
+  // Box selection rectangle.
+  if (ui.gesture == TimelineGesture::box) {
+    dl->AddRectFilled(ui.press, mouse, IM_COL32(120, 160, 255, 40));
+    dl->AddRect(ui.press, mouse, IM_COL32(120, 160, 255, 200));
+  }
+  ImGui::PopClipRect();
+
+  // ---- input ----
+  // Ruler: press and drag scrubs the playhead.
+  ImGui::SetCursorScreenPos(ImVec2(g.keys_x, g.ruler_y));
+  ImGui::InvisibleButton("##ruler", ImVec2(g.width, TimelineGeometry::kRulerHeight));
+  if (ImGui::IsItemActive()) {
+    m.view.playing = false;
+    m.view.scrub_to(m.view.time_at(mouse.x - g.keys_x), duration, modifier_free());
+  }
+  // Key area.
+  ImGui::SetCursorScreenPos(ImVec2(g.keys_x, g.rows_y));
+  ImGui::InvisibleButton("##keys", ImVec2(g.width, rows_bottom - g.rows_y),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle);
+  const bool keys_hovered = ImGui::IsItemHovered();
+  const bool shift = ImGui::GetIO().KeyShift;
+  if (keys_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ui.grab) {
+    ui.press = mouse;
+    if (auto k = hit_key(ui, mouse)) {
+      if (shift) {
+        m.selection.click(*k, true);
+        ui.gesture = m.selection.contains(*k) ? TimelineGesture::pending_keys : TimelineGesture::none;
+      } else {
+        if (!m.selection.contains(*k)) m.selection.click(*k, false);
+        m.selection.active = *k;
+        m.selection.track = k->track;
+        ui.gesture = TimelineGesture::pending_keys;
+      }
+      ui.curve_needs_frame = true;
+    } else if (mouse.y < g.row_y(1)) {
+      // The jumps row: pick the span under the mouse.
+      const double t = m.view.time_at(mouse.x - g.keys_x);
+      for (size_t j = 0; j < m.doc.timeline.jumps.size(); ++j) {
+        const JumpSpan& s = m.doc.timeline.jumps[j];
+        if (t >= s.anticipate_start && t <= s.recover_end) m.selection.jump = static_cast<int>(j);
+      }
+      ui.gesture = TimelineGesture::none;
+    } else {
+      ui.gesture = TimelineGesture::box;
+    }
+  }
+  if (keys_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) {
+    ui.gesture = TimelineGesture::pan;
+    ui.press = mouse;
+  }
+  if (ui.gesture == TimelineGesture::pending_keys && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 3.0f)) {
+    if (begin_key_drag(m, ui.key_drag, m.ripple)) ui.gesture = TimelineGesture::keys;
+    else ui.gesture = TimelineGesture::none;
+  }
+  if (ui.gesture == TimelineGesture::keys) {
+    drag_keys(m, ui.key_drag, (mouse.x - ui.press.x) / m.view.pixels_per_second, modifier_free());
+  }
+  if (ui.gesture == TimelineGesture::pan) {
+    m.view.pan_pixels(-(mouse.x - ui.press.x));
+    ui.press = mouse;
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle)) ui.gesture = TimelineGesture::none;
+  }
+  if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+    if (ui.gesture == TimelineGesture::keys) end_drag(m);
+    if (ui.gesture == TimelineGesture::pending_keys && !shift) {
+      // A click without a drag on a key of a multi-selection selects just that key.
+      if (auto k = hit_key(ui, mouse)) m.selection.click(*k, false);
+    }
+    if (ui.gesture == TimelineGesture::box) {
+      const float dx = std::abs(mouse.x - ui.press.x), dy = std::abs(mouse.y - ui.press.y);
+      if (dx < 3 && dy < 3) {
+        if (!shift) m.selection.clear();
+      } else {
+        const double t0 = m.view.time_at(std::min(mouse.x, ui.press.x) - g.keys_x);
+        const double t1 = m.view.time_at(std::max(mouse.x, ui.press.x) - g.keys_x);
+        auto row_of = [&](float y) {
+          return std::clamp(static_cast<int>(std::floor((y - g.rows_y) / TimelineGeometry::kRowHeight)) - 1, 0, kTrackCount - 1);
+        };
+        m.selection.box(m.doc, t0, t1, static_cast<TrackId>(row_of(std::min(mouse.y, ui.press.y))),
+                        static_cast<TrackId>(row_of(std::max(mouse.y, ui.press.y))), shift);
+      }
+    }
+    if (ui.gesture != TimelineGesture::pan) ui.gesture = TimelineGesture::none;
+  }
+  // Wheel: zoom about the mouse; shift+wheel pans.
+  if ((keys_hovered || ImGui::IsWindowHovered()) && ImGui::GetIO().MouseWheel != 0.0f && mouse.x >= g.keys_x) {
+    const float wheel = ImGui::GetIO().MouseWheel;
+    if (shift) m.view.pan_pixels(-wheel * 60.0);
+    else m.view.zoom_about(mouse.x - g.keys_x, std::pow(1.2, wheel));
+  }
+  // Hover: the key's poser, track and time.
+  if (hovered && ui.gesture == TimelineGesture::none) {
+    const Key& k = m.doc.timeline.track(hovered->track).keys[static_cast<size_t>(hovered->index)];
+    ImGui::BeginTooltip();
+    ImGui::TextColored(ImColor(poser_color(k.poser)), "%s", std::string(poser_name(k.poser)).c_str());
+    ImGui::Text("%s key %d", std::string(track_name(hovered->track)).c_str(), hovered->index);
+    ImGui::Text("t = %.3f s (frame %.1f)", k.time, k.time * m.doc.fps);
+    ImGui::Text("%s", std::string(interp_name(k.interp)).c_str());
+    if (k.pole >= 0) ImGui::Text("on pole %d", k.pole);
+    ImGui::EndTooltip();
+  }
+  ImGui::End();
+}
+
+}  // namespace meihua::ui
