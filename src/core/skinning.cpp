@@ -200,30 +200,6 @@ MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
 
 // ---- DQS, 8 vertices per iteration ----
 
-// The blended dual quaternion of one vertex (AoS, 8 lanes: real xyzw, dual xyzw). Each
-// influence's weight takes the sign of its real part's dot with the first influence's
-// (antipodality); slots 2-3 are skipped together as in LBS.
-MEIHUA_INLINE_AVX2 void dq_blend_add(const DualQuat* dq, uint8_t j, const float* w, __m128 q0_real, __m256& b) {
-  const __m256 q = _mm256_load_ps(dq[j].v);
-  const __m128 hemi = _mm_dp_ps(q0_real, _mm256_castps256_ps128(q), 0xF1);
-  const __m128 wk = _mm_xor_ps(_mm_load_ss(w), _mm_and_ps(hemi, _mm_set_ss(-0.0f)));
-  b = _mm256_fmadd_ps(_mm256_broadcastss_ps(wk), q, b);
-}
-
-MEIHUA_INLINE_AVX2 __m256 dq_blend(const DualQuat* dq, const uint8_t* j, const float* w) {
-  const __m256 q0 = _mm256_load_ps(dq[j[0]].v);
-  const __m128 q0_real = _mm256_castps256_ps128(q0);
-  __m256 b = _mm256_mul_ps(_mm256_broadcast_ss(w), q0);
-  dq_blend_add(dq, j[1], w + 1, q0_real, b);
-  uint64_t w23;
-  std::memcpy(&w23, w + 2, sizeof(w23));
-  if (w23 != 0) {
-    dq_blend_add(dq, j[2], w + 2, q0_real, b);
-    dq_blend_add(dq, j[3], w + 3, q0_real, b);
-  }
-  return b;
-}
-
 // 8 rows of 8 floats to 8 columns.
 MEIHUA_INLINE_AVX2 void transpose8(__m256 r[8]) {
   const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
@@ -283,6 +259,37 @@ MEIHUA_INLINE_AVX2 void rotate_soa(const __m256 r[3], __m256 rw, __m256& x, __m2
   z = _mm256_fmadd_ps(two, _mm256_fmsub_ps(r[0], cy, _mm256_mul_ps(r[1], cx)), z);
 }
 
+// The blended dual quaternions of 8 vertices, straight into SoA: b[c] = component c
+// (real xyzw, dual xyzw) of the 8 blends. Per influence slot the 8 dual quaternions
+// are loaded and transposed, the antipodality sign comes from an 8-wide dot with slot
+// 0, and the blend is 8 FMAs; slots 2-3 are skipped when all 8 vertices leave them 0.
+MEIHUA_INLINE_AVX2 void dq_blend_soa(const DualQuat* dq, const uint8_t* j, const float* w, __m256 b[8]) {
+  // Weights of the 8 vertices: rows (v, v+4) then a 4x4 transpose per lane.
+  __m256 wr[4];
+  for (int v = 0; v < 4; ++v) {
+    wr[v] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(w + 4 * v)), _mm_loadu_ps(w + 4 * (v + 4)), 1);
+  }
+  const __m256 t0 = _mm256_unpacklo_ps(wr[0], wr[1]), t1 = _mm256_unpackhi_ps(wr[0], wr[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(wr[2], wr[3]), t3 = _mm256_unpackhi_ps(wr[2], wr[3]);
+  const __m256 ws[4] = {_mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2)),
+                        _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+  const __m256 sign_bit = _mm256_set1_ps(-0.0f);
+  __m256 q0[8];
+  for (int v = 0; v < 8; ++v) q0[v] = _mm256_load_ps(dq[j[4 * v]].v);
+  transpose8(q0);
+  for (int c = 0; c < 8; ++c) b[c] = _mm256_mul_ps(ws[0], q0[c]);
+  const __m256i w23 = _mm256_castps_si256(_mm256_or_ps(ws[2], ws[3]));
+  const int last = _mm256_testz_si256(w23, w23) ? 2 : 4;
+  for (int k = 1; k < last; ++k) {
+    __m256 q[8];
+    for (int v = 0; v < 8; ++v) q[v] = _mm256_load_ps(dq[j[4 * v + k]].v);
+    transpose8(q);
+    const __m256 hemi = _mm256_fmadd_ps(q[0], q0[0], _mm256_fmadd_ps(q[1], q0[1], _mm256_fmadd_ps(q[2], q0[2], _mm256_mul_ps(q[3], q0[3]))));
+    const __m256 wk = _mm256_xor_ps(ws[k], _mm256_and_ps(hemi, sign_bit));
+    for (int c = 0; c < 8; ++c) b[c] = _mm256_fmadd_ps(wk, q[c], b[c]);
+  }
+}
+
 template <bool kNormals>
 MEIHUA_TARGET_AVX2 size_t dqs_avx2(const SkinningJob& job, const DualQuat* dq) {
   const size_t blocks = job.positions.size() / 8;
@@ -297,8 +304,7 @@ MEIHUA_TARGET_AVX2 size_t dqs_avx2(const SkinningJob& job, const DualQuat* dq) {
   for (size_t blk = 0; blk < blocks; ++blk) {
     const size_t i0 = blk * 8;
     __m256 b[8];
-    for (int v = 0; v < 8; ++v) b[v] = dq_blend(dq, jnt + 4 * (i0 + static_cast<size_t>(v)), wgt + 4 * (i0 + static_cast<size_t>(v)));
-    transpose8(b);  // b[c] = component c of the 8 blends
+    dq_blend_soa(dq, jnt + 4 * i0, wgt + 4 * i0, b);
     const __m256 len2 = _mm256_fmadd_ps(b[0], b[0], _mm256_fmadd_ps(b[1], b[1], _mm256_fmadd_ps(b[2], b[2], _mm256_mul_ps(b[3], b[3]))));
     const __m256 valid = _mm256_cmp_ps(len2, tiny, _CMP_GT_OQ);
     // 1 / sqrt exactly (as the scalar path), 0 for a vanishing blend.

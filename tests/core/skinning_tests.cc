@@ -269,16 +269,19 @@ TEST(SkinningJob, DqsHandlesAntipodalQuaternions) {
   RandomSkin s;
   s.palette = {glm::rotate(glm::mat4(1.0f), deg_to_rad(170.0f), glm::vec3(0, 1, 0)),
                glm::rotate(glm::mat4(1.0f), deg_to_rad(-170.0f), glm::vec3(0, 1, 0))};
-  s.positions = {{1, 0, 0}};
-  s.normals = {{0, 0, 1}};
-  s.joints = {{0, 1, 0, 0}};
-  s.weights = {{0.5f, 0.5f, 0, 0}};
+  // 17 copies: two 8-vertex SIMD blocks and a scalar tail.
+  s.positions.assign(17, {1, 0, 0});
+  s.normals.assign(17, {0, 0, 1});
+  s.joints.assign(17, {0, 1, 0, 0});
+  s.weights.assign(17, {0.5f, 0.5f, 0, 0});
   for (SkinningPath path : {SkinningPath::fastest, SkinningPath::scalar}) {
     std::vector<glm::vec3> op, on;
     ASSERT_TRUE(make_job(s, op, on, SkinningMethod::dqs, path).run());
-    EXPECT_NEAR(op[0].x, -1.0f, 1e-5f);
-    EXPECT_NEAR(op[0].z, 0.0f, 1e-5f);
-    EXPECT_NEAR(on[0].z, -1.0f, 1e-5f);
+    for (size_t i = 0; i < op.size(); ++i) {
+      EXPECT_NEAR(op[i].x, -1.0f, 1e-5f);
+      EXPECT_NEAR(op[i].z, 0.0f, 1e-5f);
+      EXPECT_NEAR(on[i].z, -1.0f, 1e-5f);
+    }
   }
 }
 
