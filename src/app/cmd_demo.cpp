@@ -1,9 +1,13 @@
-// `meihua demo [--write FILE] [--out DIR] [--display]`: the built-in demo performance.
-// --write saves it as a performance file; --out renders it headless; --display opens
-// the editor on it. With none, prints a short tour of the rig, IK and easing.
+// `meihua demo [--write FILE] [--out DIR [--video OUT.mp4]] [--tour]`: the built-in demo
+// performance. --write saves it as a performance file; --out renders it headless. With
+// neither, prints a short tour of the rig, IK and easing. (`meihua edit` with no file
+// opens the editor on it.)
 #include "app/command.h"
+#include "app/render_command.h"
+#include "core/demo_performance.h"
 #include "core/easing.h"
 #include "core/ik.h"
+#include "core/performance_io.h"
 #include "core/rig.h"
 
 #include <cstdio>
@@ -57,18 +61,47 @@ void print_tour() {
   }
 }
 
-int run_demo() {
-  print_tour();
+struct DemoArgs {
+  std::string write;
+  std::string out;
+  std::string video;
+  bool tour = false;
+};
+
+int run_demo(const DemoArgs& args) {
+  if (args.write.empty() && args.out.empty()) {
+    print_tour();
+    return kExitOk;
+  }
+  if (!args.write.empty()) {
+    const Performance demo = make_demo_performance();
+    if (auto error = save_performance(demo, args.write)) throw CommandError(kExitFailure, *error);
+    std::printf("wrote the demo performance (%zu poles, %zu routine items, %zu keys, %.1f s) to %s\n",
+                demo.poles.size(), demo.routine.size(), demo.timeline.key_count(), demo.timeline.duration(),
+                args.write.c_str());
+  }
+  if (args.tour) print_tour();
+  if (!args.out.empty()) {
+    RenderOptions options;
+    options.out_dir = args.out;
+    options.video = args.video;
+    RenderStats stats;
+    const int code = render_to_directory(options, &stats);
+    if (code != kExitOk) return code;
+    std::printf("rendered %d frames of the demo on %s in %.1f s to %s%s%s\n", stats.frames, stats.device.c_str(),
+                stats.seconds, args.out.c_str(), args.video.empty() ? "" : ", video ", args.video.c_str());
+  }
   return kExitOk;
 }
 
 const bool registered = register_command({"demo", "The built-in demo performance: write, render or edit it",
     [](CLI::App& sub) {
-      auto display = std::make_shared<bool>(false);
-      auto out = std::make_shared<std::string>();
-      sub.add_flag("--display", *display, "Open the editor on the demo (needs a display)");
-      sub.add_option("--out", *out, "Render the demo headless into this folder");
-      return [=] { return run_demo(); };
+      auto args = std::make_shared<DemoArgs>();
+      sub.add_option("--write", args->write, "Write the demo performance to this file");
+      sub.add_option("--out", args->out, "Render the demo headless into this folder (frame_00000.png ...)");
+      sub.add_option("--video", args->video, "With --out: also encode this .mp4 (needs ffmpeg)");
+      sub.add_flag("--tour", args->tour, "Also print the rig, IK and easing tour");
+      return [=] { return run_demo(*args); };
     }, 10});
 
 }  // namespace
