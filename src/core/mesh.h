@@ -55,8 +55,8 @@ struct SkinnedMesh {
 // segments 18 -> ~5.4 k vertices, 32 (default) -> ~17 k, 110 -> ~205 k.
 struct MeshDetail {
   int segments = 32;         // vertices around each ring, clamped to [6, 512]
-  int rings_per_metre = 0;   // rings per metre along each part; 0 = 3 * segments;
-                             // clamped to [8, 4096]
+  int rings_per_metre = 0;   // rings per metre along each part; <= 0 means
+                             // 3 * segments; clamped to [8, 4096] (performer only)
 };
 
 struct MeshSize {
@@ -92,8 +92,8 @@ SkinnedMesh build_performer_mesh(const Skeleton& skeleton, const MeshDetail& det
 // head, a wide snout with a nose, a separate lower jaw hinged open ~30 degrees with the
 // dark mouth between, white teeth, big white eyes with black pupils, green brows and
 // ears, a single gold horn on the forehead above a silver mirror, a white fur trim
-// around the face and a white beard under the jaw. `detail.segments` sets the
-// tessellation of every part (~10 k vertices at the default).
+// around the face and a white beard under the jaw. Only `detail.segments` is used: it
+// sets the tessellation of every part (segments 18 -> ~2.2 k vertices, 32 -> ~7.5 k).
 Mesh build_lion_head_mesh(const MeshDetail& detail = {});
 
 // A pole for the stage: a cylinder standing on the floor, origin at the centre of its
