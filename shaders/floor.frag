@@ -25,7 +25,7 @@ void main() {
 
   vec3 floor_c = scene.ground_color.rgb;
   floor_c *= 1.0 - 0.12 * grid_line(p, 1.0, 1.2);
-  vec3 mat_c = vec3(0.32, 0.035, 0.03);
+  vec3 mat_c = vec3(0.20, 0.018, 0.015);
   mat_c *= 1.0 - 0.25 * grid_line(p - centre, 0.5, 1.0);
   vec3 albedo = mix(floor_c, mat_c, on_mat);
   albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
@@ -34,6 +34,6 @@ void main() {
   vec3 c = shade(albedo, n, in_world);
   // Fade the floor's far edge into the horizon.
   float r = length(p) / scene.ground_color.w;
-  c = mix(c, scene.sky_horizon.rgb, smoothstep(0.55, 1.0, r));
+  c = mix(c, scene.sky_horizon.rgb, smoothstep(0.35, 1.0, r));
   out_color = vec4(c, 1.0);
 }

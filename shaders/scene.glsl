@@ -34,7 +34,7 @@ float sun_visibility(vec3 world_pos, vec3 normal) {
 
 vec3 sky_color(vec3 dir) {
   float up = clamp(dir.y, -1.0, 1.0);
-  vec3 c = mix(scene.sky_horizon.rgb, scene.sky_zenith.rgb, pow(clamp(up, 0.0, 1.0), 0.55));
+  vec3 c = mix(scene.sky_horizon.rgb, scene.sky_zenith.rgb, pow(clamp(up, 0.0, 1.0), 0.35));
   float sun = max(dot(dir, scene.sun_direction.xyz), 0.0);
   c += scene.sun_color.rgb * (0.04 * pow(sun, 8.0) + 0.35 * pow(sun, 400.0));
   if (up < 0.0) c = mix(scene.sky_horizon.rgb, scene.ground_color.rgb * 0.6, clamp(-up * 4.0, 0.0, 1.0));
@@ -44,7 +44,7 @@ vec3 sky_color(vec3 dir) {
 // Distance haze toward the horizon colour, so the stage sits in its surroundings.
 vec3 apply_haze(vec3 color, vec3 world_pos) {
   float d = length(world_pos - scene.camera_position.xyz);
-  float h = 1.0 - exp(-max(d - 6.0, 0.0) * 0.025);
+  float h = 1.0 - exp(-max(d - 8.0, 0.0) * 0.018);
   return mix(color, scene.sky_horizon.rgb, clamp(h, 0.0, 0.85));
 }
 

@@ -84,9 +84,16 @@ class PngWriter {
   std::string error_;
 };
 
+// Redrawn in place on a terminal; elsewhere (logs, tests) one line at 25/50/75/100 %.
 void progress_bar(int done, int total) {
   const int width = 30;
   const int filled = total > 0 ? done * width / total : width;
+  if (!isatty(STDERR_FILENO)) {
+    const int quarter = total > 0 ? done * 4 / total : 4;
+    const int before = total > 0 ? (done - 1) * 4 / total : 3;
+    if (quarter != before) std::fprintf(stderr, "render: %d/%d frames\n", done, total);
+    return;
+  }
   std::fprintf(stderr, "\rrender [%.*s%.*s] %d/%d frames", filled, "##############################", width - filled,
                "..............................", done, total);
   if (done == total) std::fputc('\n', stderr);
@@ -127,9 +134,12 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
     throw CommandError(kExitUsage, "render: --frames " + std::to_string(first) + ":" + std::to_string(last) +
                                        " is not a range A:B with 0 <= A <= B");
   }
-  if (first > last_available) {
-    throw CommandError(kExitUsage, "render: --frames starts at " + std::to_string(first) + " but the performance has frames 0.." +
-                                       std::to_string(last_available) + " at " + std::to_string(fps) + " fps");
+  if (last > last_available) {
+    char fps_text[32];
+    std::snprintf(fps_text, sizeof(fps_text), "%g", fps);
+    throw CommandError(kExitUsage, "render: --frames " + std::to_string(first) + ":" + std::to_string(last) +
+                                       " is past the end: the performance has frames 0.." + std::to_string(last_available) +
+                                       " at " + fps_text + " fps");
   }
   const std::string& skinning = o.skinning;
   if (skinning != "lbs" && skinning != "dqs") {

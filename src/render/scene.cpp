@@ -43,16 +43,33 @@ OrbitCamera frame_stage(std::span<const ScenePole> poles, float aspect) {
     return cam;
   }
   glm::vec3 lo(1e9f), hi(-1e9f);
+  glm::vec2 mean(0.0f);
   for (const ScenePole& p : poles) {
     lo = glm::min(lo, glm::vec3(p.x - p.radius, 0.0f, p.z - p.radius));
     hi = glm::max(hi, glm::vec3(p.x + p.radius, p.height + 1.9f, p.z + p.radius));
+    mean += glm::vec2(p.x, p.z) / static_cast<float>(poles.size());
   }
+  // Look across the stage's long axis (the principal axis of the pole positions), from
+  // the side the performer faces (+Z) and a little to the right (+X).
+  float sxx = 0.0f, szz = 0.0f, sxz = 0.0f;
+  for (const ScenePole& p : poles) {
+    const glm::vec2 d = glm::vec2(p.x, p.z) - mean;
+    sxx += d.x * d.x;
+    szz += d.y * d.y;
+    sxz += d.x * d.y;
+  }
+  const float axis_angle = 0.5f * std::atan2(2.0f * sxz, sxx - szz);  // long axis direction in (x, z)
+  glm::vec2 across(-std::sin(axis_angle), std::cos(axis_angle));    // perpendicular
+  if (across.x + across.y < 0.0f) across = -across;
+  const float side = std::atan2(across.x, across.y);
+  cam.yaw = side - 0.45f;
+  cam.pitch = 0.26f;
   cam.target = (lo + hi) * 0.5f;
   cam.target.y = std::max(1.0f, hi.y * 0.5f);
   const float radius = 0.5f * glm::length(hi - lo);
   // Fit the bounding sphere in the narrower of the two fields of view.
   const float half_fov = 0.5f * std::min(cam.fov_y, 2.0f * std::atan(std::tan(cam.fov_y * 0.5f) * aspect));
-  cam.distance = radius / std::sin(half_fov) * 0.9f;
+  cam.distance = radius / std::sin(half_fov) * 0.75f;
   return cam;
 }
 

@@ -486,9 +486,9 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   u.camera_position = glm::vec4(frame.camera.position(), 1.0f);
   u.sun_direction = glm::vec4(kSunDirection, 0.0f);
   u.sun_color = glm::vec4(glm::vec3(1.0f, 0.90f, 0.76f) * 2.4f, 0.85f);
-  u.sky_zenith = glm::vec4(0.10f, 0.22f, 0.52f, 1.0f);
-  u.sky_horizon = glm::vec4(0.78f, 0.62f, 0.48f, 1.0f);
-  u.ground_color = glm::vec4(0.30f, 0.26f, 0.22f, 60.0f);
+  u.sky_zenith = glm::vec4(0.05f, 0.14f, 0.42f, 1.0f);
+  u.sky_horizon = glm::vec4(0.70f, 0.58f, 0.46f, 1.0f);
+  u.ground_color = glm::vec4(0.15f, 0.13f, 0.12f, 60.0f);
   u.highlight = frame.highlight ? glm::vec4(*frame.highlight, 0.06f) : glm::vec4(0.0f);
   u.params = glm::vec4(1.0f / static_cast<float>(r.shadow_size), frame.time, 0.55f, 0.0f);
   std::memcpy(r.uniforms.data, &u, sizeof(u));
@@ -503,7 +503,7 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
       glm::vec3 side = glm::cross(d, (a + b) * 0.5f - eye);
       const float len = glm::length(side);
       if (!(len > 1e-9f)) continue;
-      side *= 0.012f / len;
+      side *= 0.018f / len;
       g.quad(a - side, b - side, b + side, a + side, arc.color);
     }
   }
