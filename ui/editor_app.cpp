@@ -131,6 +131,28 @@ void pipeline_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineS
   vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 0, nullptr, 1, &b);
 }
 
+// Window tests read these lines to know where to click (see tests/ui/edit_window_test.sh).
+void print_geometry(const EditorUi& ui, const EditorModel& model) {
+  static std::string last;
+  char line[512];
+  const TimelineGeometry& g = ui.timeline;
+  std::string text;
+  std::snprintf(line, sizeof line, "geometry timeline keys_x %.3f rows_y %.3f row_h %.3f ruler_y %.3f ruler_h %.3f start %.9f pps %.9f fps %.9g\n",
+                g.keys_x, g.rows_y, TimelineGeometry::kRowHeight, g.ruler_y, TimelineGeometry::kRulerHeight, model.view.start,
+                model.view.pixels_per_second, model.doc.fps);
+  text += line;
+  for (const auto& s : ui.handle_spots) {
+    std::snprintf(line, sizeof line, "geometry handle track %d key %d handle %d x %.3f y %.3f ux %.9g uy %.9g\n", static_cast<int>(s.key.track),
+                  s.key.index, s.handle, s.at.x, s.at.y, s.units.x, s.units.y);
+    text += line;
+  }
+  if (text == last) return;
+  last = text;
+  std::fputs(text.c_str(), stdout);
+  std::fputs("geometry end\n", stdout);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 FrameStats frame_stats(std::vector<double> ms) {
@@ -300,9 +322,19 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_modals(ui);
     ImGui::Render();
     if (ui.quit) break;
+    if (options.print_geometry) print_geometry(ui, model);
+    std::array<double, 5> phase{};
+    double mark = now_seconds();
+    auto lap = [&](int i) {
+      const double t = now_seconds();
+      phase[static_cast<size_t>(i)] = (t - mark) * 1000.0;
+      mark = t;
+    };
+    phase[0] = (mark - frame_start) * 1000.0;
 
     // One frame in flight: the renderer's per-frame buffers are written from the host.
     VK_CHECK(vkWaitForFences(device.device, 1, &w->fence, VK_TRUE, UINT64_MAX));
+    lap(1);
 
     // The viewport region in framebuffer pixels, inside the swapchain image.
     const VkExtent2D extent = w->swapchain.extent;
@@ -336,6 +368,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     job.pose = &ui.pose;
     job.run();
     render::updateSceneFrame(w->renderer, device, scene);
+    lap(2);
 
     uint32_t image_index = 0;
     const VkResult acquired = vkAcquireNextImageKHR(device.device, w->swapchain.swapchain, UINT64_MAX, w->acquired, VK_NULL_HANDLE, &image_index);
@@ -344,6 +377,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       continue;
     }
     if (acquired != VK_SUCCESS && acquired != VK_SUBOPTIMAL_KHR) render::vk_check_failed(acquired, "vkAcquireNextImageKHR", __FILE__, __LINE__);
+    lap(3);
     VK_CHECK(vkResetFences(device.device, 1, &w->fence));
 
     const bool shoot = !options.screenshot.empty() && frame + 1 >= options.after_frames;
@@ -450,7 +484,11 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     }
     ++frame;
     if (benching) {
-      if (frame > warmup) result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
+      lap(4);
+      if (frame > warmup) {
+        result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
+        result.phase_ms.push_back(phase);
+      }
       if (static_cast<int>(result.frame_ms.size()) >= options.bench_frames) break;
     }
   }

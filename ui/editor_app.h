@@ -5,6 +5,7 @@
 
 #include "ui/editor_model.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,12 +18,17 @@ struct EditorOptions {
   int bench_frames = 0;             // > 0: time this many frames (playing, no vsync), then exit
   double autosave_interval = 30.0;  // seconds of edits between autosaves, > 0
   bool offer_recovery = true;       // ask to recover a newer autosave file at start
+  bool print_geometry = false;      // window tests: print where the timeline and the curve handles
+                                    // are on screen (stdout, a line each time it changes)
 };
 
 struct EditorResult {
   int exit_code = 0;                // 0 ok, 1 failure (incl. validation errors), 3 no display / device
   std::string message;              // one line when exit_code != 0
   std::vector<double> frame_ms;     // bench: wall time of each timed frame
+  // bench: per timed frame, ms spent in: 0 events + UI, 1 waiting for the previous frame
+  // (GPU), 2 pose + scene update, 3 acquire, 4 record + submit + present.
+  std::vector<std::array<double, 5>> phase_ms;
   uint64_t validation_errors = 0;
 };
 

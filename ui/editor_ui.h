@@ -61,13 +61,21 @@ struct EditorUi {
   int channel = -1;                // -1 auto, 0..2 x y z, 3 yaw
   double curve_t0 = 0.0, curve_t1 = 1.0;
   float curve_v0 = 0.0f, curve_v1 = 1.0f;
-  bool curve_needs_frame = true;
+  bool curve_needs_frame = true;   // reframe: around the active key, or ...
+  bool curve_frame_all = true;     // ... the whole track
   TrackId curve_framed_track = TrackId::kCount;
   HandleDrag handle_drag;
   bool handle_dragging = false;
   ImVec2 handle_press{};
   glm::vec2 handle_units{1.0f};    // unit-square size of one pixel (x, y) at the press
   uint64_t field_merge = 0;        // numeric fields: one undo entry per edit gesture
+  struct HandleSpot {
+    KeyRef key;
+    int handle = 1;
+    ImVec2 anchor, at;  // screen pixels
+    glm::vec2 units{1.0f};  // unit-square size of one pixel (x, y)
+  };
+  std::vector<HandleSpot> handle_spots;  // drawn this frame
 
   // jump panel
   uint64_t jump_merge = 0;

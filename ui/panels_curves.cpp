@@ -37,13 +37,16 @@ int auto_channel(const std::vector<Key>& keys, TrackId track) {
   return best;
 }
 
-void frame_curve(EditorUi& ui, const std::vector<Key>& keys, int channel) {
+void frame_curve(EditorUi& ui, const std::vector<Key>& keys, int channel, bool whole_track) {
   const EditorModel& m = *ui.model;
   double t0 = 0.0, t1 = std::max(m.duration(), 1.0);
-  if (m.selection.jump >= 0 && static_cast<size_t>(m.selection.jump) < m.doc.timeline.jumps.size() && ui.curve_framed_track == TrackId::kCount) {
-    const JumpSpan& s = m.doc.timeline.jumps[static_cast<size_t>(m.selection.jump)];
-    t0 = s.anticipate_start;
-    t1 = s.recover_end;
+  if (!whole_track && m.selection.active && m.selection.active->track == ui.curve_framed_track && m.selection.active->index >= 0 &&
+             static_cast<size_t>(m.selection.active->index) < keys.size()) {
+    // The active key with its neighbours: its two segments fill the view.
+    const size_t i = static_cast<size_t>(m.selection.active->index);
+    t0 = keys[i > 0 ? i - 1 : i].time;
+    t1 = keys[std::min(i + 1, keys.size() - 1)].time;
+    if (t1 - t0 < 0.2) t0 -= 0.1, t1 += 0.1;
   } else if (!keys.empty()) {
     t0 = keys.front().time;
     t1 = std::max(keys.back().time, t0 + 0.5);
@@ -176,7 +179,7 @@ void draw_curves(EditorUi& ui) {
   ImGui::PopItemWidth();
   ImGui::SameLine();
   preset_buttons(m);
-  if (ImGui::SmallButton("Frame")) ui.curve_needs_frame = true;
+  if (ImGui::SmallButton("Frame all")) ui.curve_needs_frame = ui.curve_frame_all = true;
 
   const std::optional<KeyRef> active =
       m.selection.active && m.selection.active->track == track && m.selection.contains(*m.selection.active) ? m.selection.active : std::nullopt;
@@ -185,8 +188,9 @@ void draw_curves(EditorUi& ui) {
 
   if (ui.curve_needs_frame || ui.curve_framed_track != track) {
     ui.curve_framed_track = track;
-    frame_curve(ui, keys, channel);
+    frame_curve(ui, keys, channel, ui.curve_frame_all);
     ui.curve_needs_frame = false;
+    ui.curve_frame_all = false;
   }
 
   // ---- the graph ----
@@ -247,13 +251,9 @@ void draw_curves(EditorUi& ui) {
                         sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser));
   }
   // Handles of the segments either side of the active key.
-  struct HandleSpot {
-    KeyRef key;
-    int handle;
-    ImVec2 anchor, at;
-    glm::vec2 units;  // unit-square size of one pixel
-  };
-  std::vector<HandleSpot> spots;
+  using HandleSpot = EditorUi::HandleSpot;
+  std::vector<HandleSpot>& spots = ui.handle_spots;
+  spots.clear();
   if (active) {
     for (int seg = active->index - 1; seg <= active->index; ++seg) {
       if (seg < 0 || static_cast<size_t>(seg) + 1 >= keys.size()) continue;
@@ -325,7 +325,7 @@ void draw_curves(EditorUi& ui) {
     ui.curve_t0 = tm - (tm - t0) * f;
     ui.curve_t1 = tm + (t1 - tm) * f;
   }
-  if (hovered && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) ui.curve_needs_frame = true;
+  if (hovered && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) ui.curve_needs_frame = ui.curve_frame_all = true;
   ImGui::End();
 }
 

@@ -66,7 +66,7 @@ void draw_menu_bar(EditorUi& ui) {
     if (ImGui::MenuItem("Save", "Ctrl+S")) request_save(ui);
     if (ImGui::MenuItem("Save as...")) ui.ask_save_as = true;
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit")) {
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
       if (m.dirty()) ui.ask_close = true;
       else ui.quit = true;
     }
@@ -366,6 +366,10 @@ void handle_shortcuts(EditorUi& ui) {
     if (key_pressed(GLFW_KEY_Z, true)) shift ? redo(m) : undo(m);
     if (key_pressed(GLFW_KEY_Y, true)) redo(m);
     if (key_pressed(GLFW_KEY_S)) request_save(ui);
+    if (key_pressed(GLFW_KEY_Q)) {
+      if (m.dirty()) ui.ask_close = true;
+      else ui.quit = true;
+    }
     if (key_pressed(GLFW_KEY_C)) copy_selected(m);
     if (key_pressed(GLFW_KEY_V)) paste(m, m.view.playhead);
     return;

@@ -107,7 +107,7 @@ void frame_all(EditorUi& ui) {
   EditorModel& m = *ui.model;
   const double width = ui.timeline.width > 10.0f ? ui.timeline.width : ui.layout.timeline.w - TimelineGeometry::kHeaderWidth - 16.0f;
   m.view.frame_range(0.0, std::max(m.duration(), 1.0), width);
-  ui.curve_needs_frame = true;
+  ui.curve_needs_frame = ui.curve_frame_all = true;
 }
 
 void draw_timeline(EditorUi& ui) {

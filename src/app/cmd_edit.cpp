@@ -21,6 +21,7 @@ struct EditArgs {
   int width = 1280, height = 720;
   double autosave = 30.0;
   bool no_recover = false;
+  bool print_geometry = false;
 };
 
 int run_edit(const EditArgs& a) {
@@ -43,12 +44,20 @@ int run_edit(const EditArgs& a) {
   options.bench_frames = a.bench_frames;
   options.autosave_interval = a.autosave;
   options.offer_recovery = !a.no_recover;
+  options.print_geometry = a.print_geometry;
   const ui::EditorResult result = ui::run_editor(model, options);
   if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
   if (a.bench_frames > 0) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
     std::printf("edit bench: %zu frames at %dx%d, median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
                 a.height, s.median, s.p95, s.mean);
+    static constexpr const char* kPhases[5] = {"events+ui", "gpu wait", "pose+scene", "acquire", "submit+present"};
+    std::printf("  median ms by phase:");
+    for (size_t p = 0; p < 5; ++p) {
+      std::vector<double> v;
+      for (const auto& f : result.phase_ms) v.push_back(f[p]);
+      std::printf(" %s %.2f%s", kPhases[p], ui::frame_stats(v).median, p < 4 ? "," : "\n");
+    }
   }
   if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());
   return kExitOk;
@@ -65,6 +74,7 @@ const bool registered = register_command({"edit", "Open the editor window (timel
       sub.add_option("--height", a->height, "Window height (default 720)");
       sub.add_option("--autosave", a->autosave, "Seconds of edits between autosaves to FILE.autosave (default 30)");
       sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
+      sub.add_flag("--print-geometry", a->print_geometry, "Print where the timeline and curve handles are on screen (window tests)");
       return [a] { return run_edit(*a); };
     }, 60});
 
