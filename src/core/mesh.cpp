@@ -426,6 +426,8 @@ float superellipse(float c, float e) { return std::copysign(std::pow(std::abs(c)
 MeshSize performer_mesh_size(const Skeleton& skeleton, const MeshDetail& detail) {
   const size_t seg = static_cast<size_t>(clamp_segments(detail));
   MeshSize size;
+  const float h = skeleton.proportions().height;
+  if (!(h > 0.0f) || !std::isfinite(h)) return size;
   for (const PartSpec& p : performer_parts(skeleton)) {
     const size_t rings = part_rings(p, detail).size();
     size.vertices += rings * seg + 2;
@@ -446,8 +448,9 @@ MeshDetail performer_detail_for_vertices(const Skeleton& skeleton, size_t vertic
 SkinnedMesh build_performer_mesh(const Skeleton& skeleton, const MeshDetail& detail) {
   const int seg = clamp_segments(detail);
   const float h = skeleton.proportions().height;
-  const MeshSize size = performer_mesh_size(skeleton, detail);
   SkinnedMesh m;
+  if (!(h > 0.0f) || !std::isfinite(h)) return m;
+  const MeshSize size = performer_mesh_size(skeleton, detail);
   m.positions.reserve(size.vertices);
   m.joints.reserve(size.vertices);
   m.weights.reserve(size.vertices);

@@ -81,7 +81,8 @@ MeshDetail performer_detail_for_vertices(const Skeleton& skeleton, size_t vertic
 // Weights: every vertex takes the bone it lies on; across each joint the two adjacent
 // bones blend with a smoothstep over a region around the joint (a few centimetres),
 // and the shoulder top / buttocks blend toward the clavicle / hip. At most 4 influences
-// (in practice at most 3), sorted descending, summing to 1.
+// (in practice at most 3), sorted descending, summing to 1. Every size scales with
+// the skeleton's height; a height that is not > 0 gives an empty mesh.
 SkinnedMesh build_performer_mesh(const Skeleton& skeleton, const MeshDetail& detail = {});
 
 // The lion head, a rigid prop, in the lion-head frame of lion_head_frame(): origin

@@ -178,6 +178,23 @@ TEST(PerformerMesh, VertexCountFollowsDetailFrom5kTo200k) {
   }
 }
 
+TEST(PerformerMesh, ScalesWithTheSkeletonAndRefusesABadHeight) {
+  const Skeleton tall(Proportions{2.0f});
+  const SkinnedMesh m = build_performer_mesh(tall);
+  float top = 0.0f;
+  for (const glm::vec3& p : m.positions) top = std::max(top, p.y);
+  EXPECT_NEAR(top, 2.0f, 0.02f);
+  // Rings are spaced per metre, so the taller body has more of them.
+  EXPECT_GT(m.vertex_count(), build_performer_mesh(Skeleton{}).vertex_count());
+  EXPECT_EQ(m.vertex_count(), performer_mesh_size(tall).vertices);
+  expect_sane_geometry(m.positions, m.normals, m.indices, 1e-9);
+  for (float bad : {0.0f, -1.0f, NAN}) {
+    const Skeleton broken(Proportions{bad});
+    EXPECT_EQ(build_performer_mesh(broken).vertex_count(), 0u);
+    EXPECT_EQ(performer_mesh_size(broken).vertices, 0u);
+  }
+}
+
 TEST(PerformerMesh, TheLargestDetailBuildsAndStaysValid) {
   const Skeleton sk;
   MeshDetail d;
