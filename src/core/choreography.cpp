@@ -349,6 +349,7 @@ class Builder {
             }
             break;
           case Poser::PT2:
+          case Poser::PF2:
             if (item.name != "AS1") job.target_pole = target.id;
             break;
           case Poser::PT3:
@@ -439,6 +440,12 @@ class Builder {
     }
     const JumpArc& arc = item.jump.high_arc ? sol.high : sol.low;
     const double flight = arc.flight_time;
+    if (rise > 0.0 && arc.apex_time >= flight) {
+      // Still rising at contact: the feet would come up into the side of the pole.
+      return fail(std::string("the ") + (item.jump.high_arc ? "high" : "low") + fmt(" arc at v0 %.2f m/s", item.jump.v0) +
+                  " reaches " + poles_text(left, right) + " while still rising; use the high arc or a lower v0" +
+                  fmt(" (least v0 %.2f m/s)", sol.least_v0));
+    }
     double t_mid = arc.apex_time > 0.0 ? arc.apex_time : 0.5 * flight;
     t_mid = std::clamp(t_mid, 0.25 * flight, 0.75 * flight);
     const glm::dvec3 acc(0.0, -perf_.g, 0.0);

@@ -108,7 +108,7 @@ Performance make_demo_routine() {
       action("AS1", -1, -1, {{"depth", 0.16f}}),
       jump("pole", 14, 15, 5.2f),
       gesture("HA4"),
-      jump("standing", 16, 16, 4.4f),
+      jump("standing", 16, 16, 3.5f),
       jump("pole", 17, 18, 5.0f, true),
       gesture("HA5"),
       action("AS2", 19, -1),

@@ -14,7 +14,7 @@ constexpr PoserParam kPF1[] = {
     {"max_extension", 0.95f, 0.3f, 0.97f, "the free leg is drawn in to at most this extension"},
 };
 constexpr PoserParam kPF2[] = {
-    {"lift", 0.30f, 0.0f, 0.8f, "how high the free foot is lifted, m"},
+    {"lift", 0.30f, 0.0f, 0.8f, "how high the free foot is lifted above the higher of its pole and the target, m"},
     {"tuck", 0.35f, 0.0f, 1.0f, "fraction of the way the lifted foot is drawn in under its hip"},
     {"min_extension", 0.45f, 0.2f, 0.9f, "the lift stops before the leg folds below this extension"},
 };
@@ -310,16 +310,30 @@ bool PoserJob::run() const {
       *track = track_of_foot(foot_side);
       const glm::vec3 hip = hip_position(sk, s.pelvis, s.yaw, foot_side);
       const glm::vec2 under = xz(hip) + xz(rotate_yaw(foot.yaw, sk.sole_offset()));
-      const glm::vec2 pulled = xz(foot.sole) + (under - xz(foot.sole)) * param("tuck");
       const float min_d = param("min_extension") * L;
-      // The lift fraction that keeps the leg from folding too far (distance falls with it).
-      float lift = param("lift");
-      for (int i = 0; i < 40; ++i) {
-        const glm::vec3 sole(pulled.x, foot.sole.y + lift, pulled.y);
-        if (glm::length(hip - ankle_position(sk, sole, foot.yaw)) >= min_d || lift <= 0.0f) break;
-        lift *= 0.9f;
+      // Lifted above the higher of the foot and the target top, so the foot never
+      // swings into the side of a taller target pole. If the leg would fold below
+      // min_extension, first lift less (never below 5 cm over the target top), then draw
+      // the foot in less.
+      const float base = target_p ? std::max(foot.sole.y, target_p->height) : foot.sole.y;
+      const float least_lift = target_p ? std::max(0.0f, base + 0.05f - foot.sole.y) : 0.0f;
+      float lift = base - foot.sole.y + param("lift");
+      float tuck = param("tuck");
+      auto sole_at = [&](float lf, float tk) {
+        const glm::vec2 pulled = xz(foot.sole) + (under - xz(foot.sole)) * tk;
+        return glm::vec3(pulled.x, foot.sole.y + lf, pulled.y);
+      };
+      for (int i = 0; i < 60; ++i) {
+        if (glm::length(hip - ankle_position(sk, sole_at(lift, tuck), foot.yaw)) >= min_d) break;
+        if (lift > least_lift) {
+          lift = std::max(least_lift, lift * 0.9f);
+        } else if (tuck > 0.0f) {
+          tuck = std::max(0.0f, tuck - 0.05f);
+        } else {
+          break;
+        }
       }
-      k.position = glm::vec3(pulled.x, foot.sole.y + lift, pulled.y);
+      k.position = sole_at(lift, tuck);
       k.yaw = foot.yaw;
       break;
     }

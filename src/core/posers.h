@@ -92,7 +92,8 @@ bool on_pole_top(const Pole& pole, const glm::vec3& sole);
 //   PF1 ShiftFree  (a foot) direct: `target` given, the foot goes there (jumps; pivots);
 //                  otherwise the free foot goes to a clearance point between where it is
 //                  and `target_pole`, away from the support foot, so the legs never cross.
-//   PF2 LiftFoot   (free foot) lifts vertically by `lift`, drawn in under the hip by `tuck`.
+//   PF2 LiftFoot   (free foot) lifts vertically by `lift` (above the higher of its pole and
+//                  `target_pole`, if given), drawn in under the hip by `tuck`.
 //   PF3 PlaceFoot  (free foot) onto the top of `target_pole`; an error if out of reach.
 //                  (PT2 and PT3 take `target_pole` too, to keep it within reach.)
 //   PT1 ShiftWeight(pelvis) over the point `shift` of the way from the feet's middle to
@@ -109,7 +110,7 @@ struct PoserJob {
   const PoseState* state = nullptr;    // required: the pose before the key
   Poser poser = Poser::PT1;            // not manual
   std::optional<Side> side;            // foot posers: default the free foot; hand posers: required
-  int target_pole = -1;                // PF3 (required); PF1 clearance, PT2, PT3 rise (optional)
+  int target_pole = -1;                // PF3 (required); PF1 clearance, PF2, PT2, PT3 (optional)
   std::optional<glm::vec3> target;     // PF1 / PT3 direct mode: the sole / pelvis position
   std::optional<float> target_yaw;     // the heading the key turns to (default: unchanged)
   const PoserParams* params = nullptr; // overrides of the defaults; may be null

@@ -18,7 +18,8 @@ Performance small_stage() {
   p.poles = {Pole{0, {-0.35f, 0.0f}, 1.2f, 0.15f},  Pole{1, {0.35f, 0.0f}, 1.25f, 0.15f},
              Pole{2, {-0.35f, 0.65f}, 1.3f, 0.15f}, Pole{3, {0.35f, 0.65f}, 1.35f, 0.15f},
              Pole{4, {0.0f, 1.2f}, 1.4f, 0.15f},    Pole{5, {-0.35f, 2.0f}, 1.6f, 0.15f},
-             Pole{6, {0.35f, 2.0f}, 1.55f, 0.15f},  Pole{7, {0.0f, 6.0f}, 1.5f, 0.15f}};
+             Pole{6, {0.35f, 2.0f}, 1.55f, 0.15f},  Pole{7, {0.0f, 6.0f}, 1.5f, 0.15f},
+             Pole{8, {1.05f, 0.3f}, 2.2f, 0.15f}};
   p.start_left_pole = 1;
   p.start_right_pole = 0;
   return p;
@@ -105,6 +106,16 @@ void expect_clean(const Performance& p) {
   }
   static const Skeleton sk;
   EXPECT_EQ(check_reach(p, sk, 1.0 / 120.0), std::nullopt);
+  // No sole point passes through a pole.
+  for (double t = 0.0; t <= p.timeline.duration(); t += 1.0 / 120.0) {
+    for (TrackId id : {TrackId::left_foot, TrackId::right_foot}) {
+      const glm::vec3 sole = evaluate_track(p.timeline.track(id).keys, t, p.g).position;
+      for (const Pole& pole : p.poles) {
+        if (glm::length(glm::vec2(sole.x, sole.z) - pole.ground) > pole.radius) continue;
+        ASSERT_GE(sole.y, pole.height - 1e-3f) << track_name(id) << " inside pole " << pole.id << " at t = " << t;
+      }
+    }
+  }
 }
 
 TEST(Choreography, ContinuousTriangleStepFollowsTheSeed) {
@@ -227,7 +238,9 @@ TEST(Choreography, ErrorsNameTheItem) {
     p.routine = std::move(routine);
     const Timeline before = p.timeline;
     const auto err = generate_timeline(p);
-    EXPECT_EQ(p.timeline.key_count(), before.key_count());  // left as it was
+    if (err) {
+      EXPECT_EQ(p.timeline.key_count(), before.key_count());  // left as it was
+    }
     return err ? std::to_string(err->routine_index) + ": " + err->message : std::string("none");
   };
   std::string e = error_of({action("AS2", -1, 2), action("AS2", 42, -1)});
@@ -247,6 +260,13 @@ TEST(Choreography, ErrorsNameTheItem) {
   e = error_of({action("AS1", -1, -1), jump_to(7, 7, 4.0f)});
   EXPECT_NE(e.find("1: routine[1] (jump standing): jump from poles 1 and 0 to pole 7"), std::string::npos) << e;
   EXPECT_NE(e.find("least v0 7."), std::string::npos) << e;
+  // A fast low arc up onto a taller pole would land still rising.
+  e = error_of({jump_to(8, 8, 7.0f)});
+  EXPECT_NE(e.find("0: routine[0] (jump standing): the low arc at v0 7.00 m/s reaches pole 8 while still rising"),
+            std::string::npos) << e;
+  RoutineItem high = jump_to(8, 8, 7.0f);
+  high.jump.high_arc = true;
+  EXPECT_EQ(error_of({high}), "none");
   RoutineItem bad_kind = jump_to(5, 6, 4.5f);
   bad_kind.name = "somersault";
   e = error_of({bad_kind});

@@ -152,6 +152,22 @@ TEST(DemoPerformance, LimbsStayInReachAtEveryFrame) {
   EXPECT_EQ(check_reach(p, sk, 1.0 / p.fps), std::nullopt);
 }
 
+// A sole point never passes through a pole: over a top disc it is on or above the top.
+TEST(DemoPerformance, FeetNeverGoThroughAPole) {
+  const Performance& p = demo();
+  const int frames = frame_count(p.timeline.duration(), p.fps) * 4;
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / (4.0 * p.fps);
+    for (TrackId id : {TrackId::left_foot, TrackId::right_foot}) {
+      const glm::vec3 sole = evaluate_track(p.timeline.track(id).keys, t, p.g).position;
+      for (const Pole& pole : p.poles) {
+        if (glm::length(glm::vec2(sole.x, sole.z) - pole.ground) > pole.radius) continue;
+        ASSERT_GE(sole.y, pole.height - 1e-3f) << track_name(id) << " inside pole " << pole.id << " at t = " << t;
+      }
+    }
+  }
+}
+
 // The whole pipeline: every frame through the sampler, planted feet on their pole tops
 // within 1 mm and every limb reached.
 TEST(DemoPerformance, SamplesCleanlyOverItsWholeLength) {
