@@ -46,21 +46,21 @@ constexpr PoserParam kPH1[] = {
 };
 constexpr PoserParam kPH2[] = {
     {"width", 0.19f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.32f, -0.2f, 1.2f, "palm height above the pelvis (the hold), m"},
-    {"forward", 0.36f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
+    {"height", 0.50f, -0.2f, 1.2f, "palm height above the pelvis (the hold: the lion head before the face), m"},
+    {"forward", 0.32f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
     {"drop", 0.0f, 0.0f, 0.5f, "how far below the hold the hands go, m"},
 };
 constexpr PoserParam kPH3[] = {
     {"width", 0.18f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.42f, -0.2f, 1.2f, "palm height above the pelvis, m"},
+    {"height", 0.52f, -0.2f, 1.2f, "palm height above the pelvis, m"},
     {"forward", 0.30f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
     {"swing", 0.22f, 0.0f, 0.5f, "sideways travel of both hands, m"},
     {"direction", 1.0f, -1.0f, 1.0f, "+1 swings to the left, -1 to the right"},
 };
 constexpr PoserParam kPH4[] = {
     {"width", 0.15f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.46f, -0.2f, 1.2f, "palm height above the pelvis, m"},
-    {"reach", 0.44f, 0.0f, 0.7f, "palm distance in front of the pelvis, m"},
+    {"height", 0.52f, -0.2f, 1.2f, "palm height above the pelvis, m"},
+    {"reach", 0.42f, 0.0f, 0.7f, "palm distance in front of the pelvis, m"},
 };
 
 constexpr float kMinLimbMargin = 0.02f;  // metres beyond |L1 - L2| a limb keeps folded

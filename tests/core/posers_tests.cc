@@ -253,7 +253,7 @@ TEST_F(PosersTest, HandPosersMoveTheLionHead) {
   const glm::vec3 hold = palm(Poser::PH2, Side::left);
   EXPECT_GT(hold.x, 0.0f);
   EXPECT_LT(palm(Poser::PH2, Side::right).x, 0.0f);
-  EXPECT_GT(palm(Poser::PH1, Side::left).y, hold.y + 0.3f);                       // raise
+  EXPECT_GT(palm(Poser::PH1, Side::left).y, hold.y + 0.2f);                       // raise
   EXPECT_LT(palm(Poser::PH2, Side::left, {{"drop", 0.1f}}).y, hold.y - 0.09f);   // lower
   EXPECT_GT(palm(Poser::PH3, Side::right).x, palm(Poser::PH2, Side::right).x + 0.1f);  // swing left
   EXPECT_LT(palm(Poser::PH3, Side::left, {{"direction", -1.0f}}).x, hold.x - 0.1f);  // swing right
