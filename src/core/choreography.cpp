@@ -497,8 +497,12 @@ class Builder {
               job.target = takeoff[s].sole;
               job.target_yaw = takeoff[s].yaw;
             } else if (group_index == 1) {
-              const glm::vec3 off0 = *p0 - takeoff[s].sole, off1 = *p1 - land[s].sole;
-              job.target = p_mid - (off0 + (off1 - off0) * u_mid) +
+              // The leg offsets in the heading frame, blended and turned with the body,
+              // so the feet turn with a spinning jump instead of crossing.
+              const float yaw0 = st_.yaw, yaw_mid = lerp_yaw(st_.yaw, heading, u_mid);
+              const glm::vec3 off0 = rotate_yaw(-yaw0, *p0 - takeoff[s].sole);
+              const glm::vec3 off1 = rotate_yaw(-heading, *p1 - land[s].sole);
+              job.target = p_mid - rotate_yaw(yaw_mid, off0 + (off1 - off0) * u_mid) +
                            glm::vec3(0.0f, choreo_param(ip, "tuck_height"), 0.0f);
               job.target_yaw = lerp_yaw(takeoff[s].yaw, heading, u_mid);
             } else {
