@@ -80,6 +80,22 @@ BENCHMARK(BM_LbsFast1M)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LbsScalar1M)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dqs1M)->Unit(benchmark::kMillisecond);
 
+// validate() scans every joint index; its share of a skinning pass.
+void BM_Validate1M(benchmark::State& state) {
+  const Data& d = four_influences();
+  SkinningJob job;
+  job.palette = d.palette;
+  job.positions = d.positions;
+  job.normals = d.normals;
+  job.joints = d.joints;
+  job.weights = d.weights;
+  job.out_positions = const_cast<std::vector<glm::vec3>&>(d.out_positions);
+  job.out_normals = const_cast<std::vector<glm::vec3>&>(d.out_normals);
+  for (auto _ : state) benchmark::DoNotOptimize(job.validate());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(d.positions.size()));
+}
+BENCHMARK(BM_Validate1M)->Unit(benchmark::kMillisecond);
+
 const Data& performer() {
   static const Data data = [] {
     Data d;

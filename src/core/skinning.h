@@ -41,11 +41,12 @@ enum class SkinningMethod : uint8_t {
 };
 
 enum class SkinningPath : uint8_t {
-  fastest,  // AVX2 + FMA when the build has it (x86-64), else the scalar loop
+  fastest,  // AVX2 + FMA when the CPU has it (x86-64, checked once at run time),
+            // else the scalar loop; equal to the scalar path to ~1e-6
   scalar,   // plain C++ loop, the same on every machine (tests compare the two)
 };
 
-// True when SkinningPath::fastest uses AVX2 in this build.
+// True when SkinningPath::fastest runs the AVX2 + FMA code on this machine.
 bool skinning_has_simd();
 
 // Skins vertices [0, positions.size()) of a mesh. run() never allocates, so it can run
@@ -62,13 +63,14 @@ struct SkinningJob {
   std::span<const glm::u8vec4> joints;     // required: one per vertex, every index
                                            // < palette.size() (also for 0 weights)
   std::span<const glm::vec4> weights;      // required: one per vertex, >= 0, sum 1;
-                                           // zero weights are skipped
+                                           // a zero weight adds nothing (slots 2-3
+                                           // of zero are skipped)
   std::span<glm::vec3> out_positions;      // output: size >= positions.size()
   std::span<glm::vec3> out_normals;        // output when normals are given: size >=
                                            // positions.size(); unit (zero stays zero)
 
   // Checks sizes and that every joint index is < palette.size() (a scan of `joints`,
-  // about 2% of run()'s time). Outputs must not overlap inputs.
+  // about 3% of an LBS pass). Outputs must not overlap inputs.
   bool validate() const;
   // False (and nothing written) when validate() fails.
   bool run() const;
