@@ -48,10 +48,14 @@ struct IkResult {
 // `pose` (translations are left as they are: bones never stretch).
 // The bind pose's mid/end offsets must be collinear (straight limbs; validate() checks),
 // bind rotations identity, and pose's mid/end translations the bind ones.
+// With limits, mid_flex_max also shrinks the reach (shortfall counts from that shell), the
+// swivel is the feasible one nearest the request, else the one of least total excess
+// (radians) with result.limited set; the goal position is met either way when reachable.
 struct LimbIkJob {
   const Skeleton* skeleton = nullptr;  // required
   Limb limb = Limb::left_arm;
   glm::mat4 parent_model{1.0f};        // model matrix of limb_joints(limb).parent in this pose
+                                       // (rigid: orthonormal within 1e-3, no mirror)
   glm::vec3 goal_position{0.0f};       // model space, where the end joint (wrist/ankle) goes
   glm::quat goal_rotation = glm::identity<glm::quat>();  // model space, end joint orientation
   std::optional<glm::vec3> pole;       // model-space direction the mid joint should point to;
