@@ -75,7 +75,8 @@ void print_summary_line(const PoseSample& s) {
     }
   }
   std::printf("t %8.3f  pelvis (%6.3f, %6.3f, %6.3f) yaw %6.1f  left %-8s right %-8s  lion head (%6.3f, %6.3f, %6.3f)  %s\n",
-              s.time, p.x, p.y, p.z, rad_to_deg(s.tracks[0].yaw), planted(s.planted[0]).c_str(),
+              s.time, p.x, p.y, p.z, rad_to_deg(std::atan2(s.model[joint::pelvis][2].x, s.model[joint::pelvis][2].z)),
+              planted(s.planted[0]).c_str(),
               planted(s.planted[1]).c_str(), s.lion_head.translation.x, s.lion_head.translation.y,
               s.lion_head.translation.z, ik.c_str());
 }

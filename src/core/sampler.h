@@ -53,6 +53,14 @@ struct PoseSample {
 // pole p at the same position — and that rest position is on p's top disc (within
 // 1 mm of its height and inside its radius). The solved sole point of a planted foot
 // lies on the pole top whenever the IK goal is reachable.
+//
+// Limb goals: legs — the ankle at the sole point minus the yaw-turned sole offset, the
+// foot flat and turned to its yaw, the knee pointing between the toes and the hips;
+// arms — the wrist at the palm minus the grip offset, oriented by grip_rotation(), the
+// elbow down and out (the IK default). The swivel tracks add to each limb's swivel.
+// With apply_limits the hip, knee, shoulder and elbow keep limits_for()'s ranges; the
+// wrist and ankle do not (their orientation is prescribed, and meeting their limits by
+// swinging the knee or elbow elsewhere makes the swivel jump between frames).
 struct SamplePoseJob {
   const Performance* performance = nullptr;  // required; its timeline's keys are sampled
   const Skeleton* skeleton = nullptr;        // required
