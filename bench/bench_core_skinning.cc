@@ -1,6 +1,6 @@
 // CPU skinning speed: LBS and DQS on 1 M vertices with 4 influences each (positions +
 // normals), one core; items_per_second is vertices per second. Also the performer mesh
-// at its largest detail (~205 k vertices, mostly 1-2 influences).
+// at ~200 k vertices (segments 104, mostly 1-2 influences).
 #include "core/mesh.h"
 #include "core/rig.h"
 #include "core/skinning.h"
@@ -101,7 +101,7 @@ const Data& performer() {
     Data d;
     const Skeleton sk;
     MeshDetail detail;
-    detail.segments = 110;
+    detail.segments = 104;
     SkinnedMesh m = build_performer_mesh(sk, detail);
     d.palette = four_influences().palette;
     d.positions = std::move(m.positions);
@@ -132,7 +132,7 @@ void BM_BuildPerformerMesh(benchmark::State& state) {
   }
   state.counters["vertices"] = static_cast<double>(vertices);
 }
-BENCHMARK(BM_BuildPerformerMesh)->Arg(18)->Arg(32)->Arg(110)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildPerformerMesh)->Arg(18)->Arg(32)->Arg(104)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

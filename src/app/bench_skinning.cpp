@@ -3,7 +3,7 @@
 //   cpu_skin_verts_per_s       LBS, the fastest path this machine has
 //   cpu_skin_dqs_verts_per_s   dual-quaternion skinning
 //   cpu_skin_simd              1 when the fastest path is AVX2 + FMA
-//   performer_mesh_build_ms    build_performer_mesh at ~205 k vertices
+//   performer_mesh_build_ms    build_performer_mesh at ~200 k vertices (segments 104)
 // Each figure is the median of several timed runs after a warm-up run, timed on the
 // thread's CPU clock: a rate per second of one core's work, which a busy shared machine
 // (other processes taking turns on the core) does not distort. Google Benchmark's
@@ -103,7 +103,7 @@ const bool registered = register_bench("skin_cpu", [](nlohmann::json& report, co
   report["cpu_skin_simd"] = skinning_has_simd() ? 1 : 0;
   const Skeleton sk;
   MeshDetail detail;
-  detail.segments = 110;
+  detail.segments = 104;
   size_t vertices = 0;
   const double build = median_seconds(options.quick ? 1 : 3, [&] { vertices = build_performer_mesh(sk, detail).vertex_count(); });
   report["performer_mesh_build_ms"] = build * 1e3;

@@ -92,7 +92,7 @@ struct ChainJoint {
   float blend;
 };
 
-enum class PartKind { torso, arm, leg, foot };
+enum class PartKind { torso, arm, thumb, leg, foot };
 
 struct PartSpec {
   PartKind kind = PartKind::torso;
@@ -257,6 +257,8 @@ Color part_color(const PartSpec& p, const glm::vec3& q, float cos_phi, float sin
       if (q.y > 0.055f) return kRed;
       return kShoe;
     }
+    case PartKind::thumb:
+      return kSkin;
     case PartKind::foot:
       (void)cos_phi;
       return sin_phi < -0.55f ? kSole : kShoe;
@@ -362,6 +364,20 @@ std::vector<PartSpec> performer_parts(const Skeleton& sk) {
       a.cap1 = 0.015f * h;
       a.chain = {{clav, 0.0f, 0.0f}, {sh, s_sh, 0.045f * h}, {el, s_el, 0.04f * h}, {wr, s_wr, 0.02f * h}};
       parts.push_back(std::move(a));
+    }
+    {  // Thumb: from the heel of the palm, forward and along the hand.
+      PartSpec t;
+      t.kind = PartKind::thumb;
+      t.side = side;
+      t.origin = pos(wr) + glm::vec3(sx * 0.022f * h, -0.004f * h, 0.016f * h);
+      t.axis = glm::normalize(glm::vec3(sx * 0.55f, -0.1f, 0.83f));
+      t.u = glm::normalize(glm::cross(glm::vec3(0, 1, 0), t.axis));
+      auto st = [&](float s, float ru, float rv) { return Station{s * h, ru * h, rv * h, glm::vec3(0.0f)}; };
+      t.stations = {st(0.0f, 0.011f, 0.010f), st(0.03f, 0.009f, 0.008f), st(0.05f, 0.008f, 0.007f)};
+      t.cap0 = 0.01f * h;
+      t.cap1 = 0.008f * h;
+      t.chain = {{wr, 0.0f, 0.0f}};
+      parts.push_back(std::move(t));
     }
     const int hip = l ? joint::left_hip : joint::right_hip;
     const int knee = l ? joint::left_knee : joint::right_knee;

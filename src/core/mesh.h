@@ -51,8 +51,8 @@ struct SkinnedMesh {
 // shrinking to one pole vertex. So a part of length L metres has
 //   rings(L) = max(2, ceil(L * rings_per_metre) + 1) + 2 * (max(2, segments / 4) - 1)
 // rings, rings(L) * segments + 2 vertices and 2 * segments * rings(L) triangles.
-// performer_mesh_size() evaluates the sum over the 7 parts exactly. Roughly:
-// segments 18 -> ~5.4 k vertices, 32 (default) -> ~17 k, 110 -> ~205 k.
+// performer_mesh_size() evaluates the sum over the 9 parts exactly. For the default
+// 1.70 m skeleton: segments 17 -> 5.2 k vertices, 32 (default) -> 18.8 k, 104 -> 200 k.
 struct MeshDetail {
   int segments = 32;         // vertices around each ring, clamped to [6, 512]
   int rings_per_metre = 0;   // rings per metre along each part; <= 0 means
@@ -72,11 +72,11 @@ MeshSize performer_mesh_size(const Skeleton& skeleton, const MeshDetail& detail 
 MeshDetail performer_detail_for_vertices(const Skeleton& skeleton, size_t vertices);
 
 // The performer in the skeleton's bind pose: torso (hips, waist, wider chest,
-// shoulders), neck and head in one part; per side an arm (upper arm, forearm, hand),
-// a leg (thigh, shin) and a foot pointing forward (+Z) along the toe. Costume of a
-// southern lion dancer: black long-sleeved top with red cuffs, red sash at the waist,
-// gold trousers with red ankle cuffs, black shoes with white soles; skin-toned hands
-// and face, black hair.
+// shoulders), neck and head in one part; per side an arm (upper arm, forearm, flat
+// hand), a thumb, a leg (thigh, shin) and a foot pointing forward (+Z) along the toe.
+// Costume of a southern lion dancer: black long-sleeved top with red cuffs, red sash
+// at the waist, gold trousers with red ankle cuffs, black shoes with white soles;
+// skin-toned hands and face, black hair.
 //
 // Weights: every vertex takes the bone it lies on; across each joint the two adjacent
 // bones blend with a smoothstep over a region around the joint (a few centimetres),

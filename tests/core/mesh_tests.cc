@@ -161,7 +161,7 @@ TEST(PerformerMesh, VertexCountFollowsDetailFrom5kTo200k) {
   EXPECT_GT(performer_mesh_size(sk, low).vertices, 4000u);
   EXPECT_LT(performer_mesh_size(sk, low).vertices, 6500u);
   MeshDetail high;
-  high.segments = 110;
+  high.segments = 104;
   EXPECT_GT(performer_mesh_size(sk, high).vertices, 180000u);
   EXPECT_LT(performer_mesh_size(sk, high).vertices, 240000u);
   // Rings along and segments around both count.
@@ -198,7 +198,7 @@ TEST(PerformerMesh, ScalesWithTheSkeletonAndRefusesABadHeight) {
 TEST(PerformerMesh, TheLargestDetailBuildsAndStaysValid) {
   const Skeleton sk;
   MeshDetail d;
-  d.segments = 110;
+  d.segments = 104;
   const SkinnedMesh m = build_performer_mesh(sk, d);
   EXPECT_GT(m.vertex_count(), 180000u);
   expect_sane_geometry(m.positions, m.normals, m.indices, 1e-12);
