@@ -9,10 +9,7 @@
 #include <limits>
 #include <map>
 
-#if __has_include("core/choreography.h")
 #include "core/choreography.h"
-#define MEIHUA_UI_HAS_CHOREOGRAPHY 1
-#endif
 
 namespace meihua::ui {
 
@@ -504,11 +501,13 @@ Result set_gravity(EditorModel& model, double g, uint64_t merge) {
 }
 
 Result regenerate(EditorModel& model) {
-#ifdef MEIHUA_UI_HAS_CHOREOGRAPHY
   std::string error;
   const bool done = perform(model, "regenerate keys", kAllTracks | kJumpsPart, [&](Performance& doc) {
     try {
-      generate_timeline(doc);
+      if (auto problem = generate_timeline(doc)) {
+        error = problem->message;
+        return false;  // History::perform puts the old keys back
+      }
     } catch (const std::exception& e) {
       error = e.what();
       return false;
@@ -518,9 +517,6 @@ Result regenerate(EditorModel& model) {
   if (!done) return fail(model, "regenerate: " + (error.empty() ? std::string("the routine gave no keys") : error));
   model.selection.clear();
   return ok(model);
-#else
-  return fail(model, "regenerate: this build has no choreography (core/choreography.h)");
-#endif
 }
 
 // ---- files ------------------------------------------------------------------------------

@@ -176,6 +176,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     return result;
   };
   if (options.width < 320 || options.height < 240) return fail(2, "edit: the window must be at least 320x240");
+  if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(2, "edit: --viewport-scale must be in (0, 1]");
 
   auto w = std::make_unique<Window>();
   glfwSetErrorCallback(glfw_error);
@@ -342,17 +343,20 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     const int32_t vy = std::clamp(static_cast<int32_t>(std::lround(ui.viewport_pixels.y)), 0, static_cast<int32_t>(extent.height) - 1);
     const uint32_t vw = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.w)), int64_t{1}, static_cast<int64_t>(extent.width) - vx));
     const uint32_t vh = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.h)), int64_t{1}, static_cast<int64_t>(extent.height) - vy));
+    // The 3D image may be rendered smaller and scaled up by the blit (--viewport-scale).
+    const uint32_t rw = std::max(1u, static_cast<uint32_t>(std::lround(vw * options.viewport_scale)));
+    const uint32_t rh = std::max(1u, static_cast<uint32_t>(std::lround(vh * options.viewport_scale)));
     if (!w->renderer_made) {
       render::RendererOptions ro;
-      ro.width = vw;
-      ro.height = vh;
+      ro.width = rw;
+      ro.height = rh;
       if (render::Status s = render::createSceneRenderer(w->renderer, device, ro); !s) {
         return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
       }
       w->renderer_made = true;
-    } else if (w->renderer.width != vw || w->renderer.height != vh) {
+    } else if (w->renderer.width != rw || w->renderer.height != rh) {
       vkDeviceWaitIdle(device.device);
-      render::resizeSceneRenderer(w->renderer, device, vw, vh);
+      render::resizeSceneRenderer(w->renderer, device, rw, rh);
     }
     if (w->viewport_image.width != vw || w->viewport_image.height != vh) {
       if (w->viewport_image.image) render::destroyImage(w->viewport_image, device);
@@ -404,7 +408,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     blit.dstOffsets[1] = {static_cast<int32_t>(vw), static_cast<int32_t>(vh), 1};
     vkCmdBlitImage(cmd, w->renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                   &blit, VK_FILTER_NEAREST);
+                   &blit, rw == vw && rh == vh ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
     pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                      barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));

@@ -18,6 +18,7 @@ struct EditorOptions {
   int bench_frames = 0;             // > 0: time this many frames (playing, no vsync), then exit
   double autosave_interval = 30.0;  // seconds of edits between autosaves, > 0
   bool offer_recovery = true;       // ask to recover a newer autosave file at start
+  double viewport_scale = 1.0;      // the 3D view renders at this fraction of its size, (0, 1]
   bool print_geometry = false;      // window tests: print where the timeline and the curve handles
                                     // are on screen (stdout, a line each time it changes)
 };

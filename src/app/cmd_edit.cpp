@@ -21,6 +21,7 @@ struct EditArgs {
   int width = 1280, height = 720;
   double autosave = 30.0;
   bool no_recover = false;
+  double viewport_scale = 1.0;
   bool print_geometry = false;
 };
 
@@ -45,12 +46,13 @@ int run_edit(const EditArgs& a) {
   options.autosave_interval = a.autosave;
   options.offer_recovery = !a.no_recover;
   options.print_geometry = a.print_geometry;
+  options.viewport_scale = a.viewport_scale;
   const ui::EditorResult result = ui::run_editor(model, options);
   if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
   if (a.bench_frames > 0) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
-    std::printf("edit bench: %zu frames at %dx%d, median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
-                a.height, s.median, s.p95, s.mean);
+    std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
+                a.height, a.viewport_scale, s.median, s.p95, s.mean);
     static constexpr const char* kPhases[5] = {"events+ui", "gpu wait", "pose+scene", "acquire", "submit+present"};
     std::printf("  median ms by phase:");
     for (size_t p = 0; p < 5; ++p) {
@@ -74,6 +76,7 @@ const bool registered = register_command({"edit", "Open the editor window (timel
       sub.add_option("--height", a->height, "Window height (default 720)");
       sub.add_option("--autosave", a->autosave, "Seconds of edits between autosaves to FILE.autosave (default 30)");
       sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
+      sub.add_option("--viewport-scale", a->viewport_scale, "Render the 3D view at this fraction of its size and scale it up (default 1)");
       sub.add_flag("--print-geometry", a->print_geometry, "Print where the timeline and curve handles are on screen (window tests)");
       return [a] { return run_edit(*a); };
     }, 60});

@@ -6,3 +6,19 @@ set_tests_properties(cli.edit.missing_file PROPERTIES ENVIRONMENT "${MEIHUA_CLI_
 add_test(NAME cli.edit.bad_file COMMAND sh -c
   "$<TARGET_FILE:meihua> edit ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_syntax.json 2>&1 | grep -E 'bad_syntax.json:[0-9]+:[0-9]+' && { $<TARGET_FILE:meihua> edit ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_syntax.json; test $? -eq 2; }")
 set_tests_properties(cli.edit.bad_file PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+add_test(NAME cli.edit.no_display COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+  sh -c "$<TARGET_FILE:meihua> edit --screenshot no.png; test $? -eq 3")
+set_tests_properties(cli.edit.no_display PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+add_test(NAME cli.edit.bad_scale COMMAND sh -c "$<TARGET_FILE:meihua> edit --viewport-scale 0; test $? -eq 2")
+set_tests_properties(cli.edit.bad_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+find_program(MEIHUA_XVFB_RUN xvfb-run)
+if(MEIHUA_XVFB_RUN)
+  set(edit_shot_dir ${CMAKE_BINARY_DIR}/test-scratch/edit)
+  add_test(NAME cli.edit.screenshot COMMAND ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
+    sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --screenshot ${edit_shot_dir}/shot.png --after-frames 3 && test -s ${edit_shot_dir}/shot.png")
+  set_tests_properties(cli.edit.screenshot PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+endif()
+add_test(NAME cli.edit.window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/edit_window_test.sh
+  $<TARGET_FILE:meihua> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-scratch/edit-window)
+set_tests_properties(cli.edit.window PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};CMAKE_COMMAND=${CMAKE_COMMAND}"
+  SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

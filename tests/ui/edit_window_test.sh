@@ -64,6 +64,7 @@ read -r K TK TNEXT TNEXT2 X1 Y1 X2 Y2 FPS < <(awk '
     for (k = 1; k + 2 < n; k++) {
       if (interp[k] != "bezier") continue
       if (t[k] - t[k-1] < 5 * f || t[k+1] - t[k] < 5 * f || t[k+2] - t[k+1] < 8 * f) continue
+      if (t[k+2] - t[k] > 1.2) continue  # both must fit the zoomed-in view
       if (best < 0) best = k
       if (!(t[k] in span)) { best = k; break }   # a key that no jump span ends on
     }
@@ -91,9 +92,27 @@ WID=$(xdotool search --sync --onlyvisible --name "meihua edit" | head -n 1)
 [ -n "$WID" ] || fail "cannot find the editor window"
 xdotool windowfocus --sync "$WID" || true
 
-# 1. Drag key K by DX pixels (2.4 frames): press, move past the drag threshold, release.
-read -r KX KY DX < <(awk -v kx="$KEYS_X" -v ry="$ROWS_Y" -v rh="$ROW_H" -v s="$START" -v pps="$PPS" -v t="$TK" -v fps="$FPS" \
-  'BEGIN { x = kx + (t - s) * pps; printf "%d %d %d\n", int(x + 0.5), int(ry + 1.5 * rh + 0.5), int(2.4 * pps / fps + 0.5) }')
+# 1. Zoom in with the mouse wheel over key K (the time under the mouse stays put) until
+#    a frame is several pixels wide, then drag key K by DX pixels (2.4 frames).
+geometry() {
+  read -r KEYS_X ROWS_Y ROW_H RULER_Y RULER_H START PPS < <(grep '^geometry timeline' "$WORK/editor.log" | tail -n 1 |
+    awk '{ print $4, $6, $8, $10, $12, $14, $16 }')
+}
+key_xy() {
+  read -r KX KY < <(awk -v kx="$KEYS_X" -v ry="$ROWS_Y" -v rh="$ROW_H" -v s="$START" -v pps="$PPS" -v t="$1" \
+    'BEGIN { printf "%d %d\n", int(kx + (t - s) * pps + 0.5), int(ry + 1.5 * rh + 0.5) }')
+}
+key_xy "$TK"
+NOTCHES=$(awk -v pps="$PPS" 'BEGIN { n = 0; while (pps < 380) { pps *= 1.2; n++ } print n }')
+if [ "$NOTCHES" -gt 0 ]; then
+  xdotool mousemove "$KX" "$KY"; settle
+  for _ in $(seq 1 "$NOTCHES"); do xdotool click 4; sleep 0.1; done
+  settle 2
+  geometry
+  echo "zoomed in $NOTCHES wheel notches: start $START s, $PPS px/s"
+fi
+key_xy "$TK"
+DX=$(awk -v pps="$PPS" -v fps="$FPS" 'BEGIN { printf "%d", int(2.4 * pps / fps + 0.5) }')
 [ "$DX" -ge 4 ] || fail "the timeline is zoomed out too far to drag a few frames ($DX px)"
 xdotool mousemove "$KX" "$KY"; settle
 xdotool mousedown 1; settle
@@ -137,7 +156,17 @@ xdotool mousedown 1; settle
 xdotool mouseup 1; settle
 press i
 
-# 4. Save and quit.
+# 4. Closing with unsaved edits asks first: ctrl+Q opens the modal and the editor keeps
+#    running; Esc cancels. Then a resize (the swapchain is recreated), back to 1280x720.
+press ctrl q
+settle 1.5
+kill -0 $PID 2>/dev/null || fail "ctrl+Q closed the editor with unsaved edits without asking"
+press Escape
+xdotool windowsize "$WID" 1100 640; settle 2
+xdotool windowsize "$WID" 1280 720; settle 2
+kill -0 $PID 2>/dev/null || fail "the editor died when the window was resized"
+
+# 5. Save and quit.
 press ctrl s
 for _ in $(seq 1 100); do
   cmp -s "$WORK/perf.json" "$WORK/orig.json" || break
@@ -158,7 +187,7 @@ set -e
 [ $RC -eq 0 ] || fail "the editor exited with $RC"
 [ -f "$WORK/perf.json.autosave" ] && fail "the autosave file is left behind after saving"
 
-# 5. Exactly the three edits, nothing else.
+# 6. Exactly the three edits, nothing else.
 "$CMAKE" -DMODE=same -DORIG="$WORK/orig.json" -DSAVED="$WORK/perf.json" -P "$CHECK" || fail "more than the pelvis track changed"
 dump "$WORK/perf.json" > "$WORK/saved.dump" || fail "cannot read the saved file"
 awk -v k="$K" -v tdrag="$T_DRAG" -v tins="$T_INS" -v x1new="$X1_NEW" '
