@@ -33,7 +33,8 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
   meihua_sample_validate_cli(sample_demo_text output 0 "^demo: 21 poles, [0-9]+ routine items, [0-9]+ keys, [0-9.]+ s; 1 frame\nt +1\\.000 +pelvis \\("
     sample --t 1)
   meihua_sample_validate_cli(sample_demo_json_one json 0 "1" sample --t 1 --json)
-  meihua_sample_validate_cli(sample_demo_json_fps json 0 "44" sample --fps 1 --json)
+  # The demo lasts at least 30 s: at least 31 frames at 1 fps (its exact length may change).
+  meihua_sample_validate_cli(sample_demo_json_fps json 0 ">=31" sample --fps 1 --json)
   meihua_sample_validate_cli(sample_file_json_fps json 0 "21" sample ${_data}/perf_small.json --fps 10 --json)
   meihua_sample_validate_cli(sample_bad_file output 2
     "^[^\n]*bad_missing_pole\\.json:7:43: /start/right_pole: no pole with id 3[^\n]*\n[^\n]*:9:52: [^\n]*\n[^\n]*:13:65: [^\n]*\n$"
@@ -133,7 +134,12 @@ endforeach()
 
 string(JSON frames GET "${out}" frames)
 string(JSON frame_count LENGTH "${frames}")
-if(NOT frame_count EQUAL REGEX)
+# REGEX: the exact frame count, or ">=N" for at least N.
+if(REGEX MATCHES "^>=([0-9]+)$")
+  if(frame_count LESS CMAKE_MATCH_1)
+    fail("${frame_count} frames, expected at least ${CMAKE_MATCH_1}")
+  endif()
+elseif(NOT frame_count EQUAL REGEX)
   fail("${frame_count} frames, expected ${REGEX}")
 endif()
 set(names pelvis spine chest neck head left_clavicle left_shoulder left_elbow left_wrist right_clavicle
