@@ -18,14 +18,16 @@ const char* kChannelNames[] = {"x", "y", "z", "yaw"};
 
 float channel_value(const glm::vec3& p, float yaw, int c) { return c < 3 ? p[c] : yaw * kRadToDeg; }
 
-// The channel with the widest range over the track's keys (what moves the most).
-int auto_channel(const std::vector<Key>& keys, TrackId track) {
+// The channel with the widest range over the keys [first, last] (what moves the most).
+int auto_channel(const std::vector<Key>& keys, TrackId track, size_t first, size_t last) {
   if (is_swivel_track(track)) return 0;
   int best = 1;
   float best_range = -1.0f;
+  last = std::min(last, keys.empty() ? 0 : keys.size() - 1);
   for (int c = 0; c < 3; ++c) {
     float lo = 1e30f, hi = -1e30f;
-    for (const Key& k : keys) {
+    for (size_t i = first; i <= last && i < keys.size(); ++i) {
+      const Key& k = keys[i];
       lo = std::min(lo, k.position[c]);
       hi = std::max(hi, k.position[c]);
     }
@@ -162,7 +164,14 @@ void draw_curves(EditorUi& ui) {
     ImGui::EndCombo();
   }
   ImGui::SameLine();
-  const int auto_c = auto_channel(keys, track);
+  // Auto: what moves most around the active key (else over the whole track).
+  size_t first = 0, last = keys.size();
+  if (m.selection.active && m.selection.active->track == track && m.selection.active->index >= 0) {
+    const size_t i = static_cast<size_t>(m.selection.active->index);
+    first = i > 0 ? i - 1 : 0;
+    last = i + 1;
+  }
+  const int auto_c = auto_channel(keys, track, first, last);
   const int channel = is_swivel_track(track) ? 0 : (ui.channel < 0 ? auto_c : ui.channel);
   char channel_label[32];
   std::snprintf(channel_label, sizeof channel_label, "%s%s", is_swivel_track(track) ? "angle" : kChannelNames[channel],
@@ -179,7 +188,7 @@ void draw_curves(EditorUi& ui) {
   ImGui::PopItemWidth();
   ImGui::SameLine();
   preset_buttons(m);
-  if (ImGui::SmallButton("Frame all")) ui.curve_needs_frame = ui.curve_frame_all = true;
+  if (ImGui::SmallButton("All")) ui.curve_needs_frame = ui.curve_frame_all = true;
 
   const std::optional<KeyRef> active =
       m.selection.active && m.selection.active->track == track && m.selection.contains(*m.selection.active) ? m.selection.active : std::nullopt;
