@@ -15,7 +15,7 @@
 
 #if MEIHUA_HAS_RENDER
 #include "app/render_command.h"
-#include "app/render_scene.h"
+#include "render/performance_scene.h"
 #include "render/gpu_layout.h"
 #include "render/gpu_skinning.h"
 #include "render/offscreen.h"
@@ -128,7 +128,7 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
     if (render::Status s = render::createSceneRenderer(renderer, device, ro); s) {
       render::Offscreen offscreen;
       render::createOffscreen(offscreen, device);
-      const SceneSource source;
+      const render::PerformanceScene source;
       const int frames = options.quick ? 20 : 90;
       std::vector<double> ms;
       for (int i = 0; i < frames + 5; ++i) {

@@ -4,7 +4,7 @@
 #include "app/render_command.h"
 
 #if MEIHUA_HAS_RENDER
-#include "app/render_scene.h"
+#include "render/performance_scene.h"
 #include "core/performance_io.h"
 #include "render/image_io.h"
 #include "render/offscreen.h"
@@ -113,7 +113,7 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
     throw CommandError(kExitUsage, "render: --size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                                        " is out of range (1..16384 each)");
   }
-  std::optional<SceneSource> source;
+  std::optional<render::PerformanceScene> source;
   if (o.file.empty()) {
     source.emplace();
   } else {

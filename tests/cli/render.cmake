@@ -12,7 +12,7 @@ if(CMAKE_SCRIPT_MODE_FILE AND DEFINED EXE)
     message(FATAL_ERROR "stderr does not match '${EXPECT_STDERR}': ${err}")
   endif()
   string(STRIP "${err}" err_stripped)
-  if(err_stripped MATCHES "\n")
+  if(NOT EXPECT_CODE EQUAL 0 AND err_stripped MATCHES "\n")
     message(FATAL_ERROR "expected a one-line error, got: ${err}")
   endif()
   return()
@@ -39,4 +39,37 @@ if(TARGET meihua_render)
     -DEXPECT_CODE=3 "-DEXPECT_STDERR=no-such-gpu"
     -P ${CMAKE_CURRENT_LIST_FILE})
   set_tests_properties(cli.devices_bad_select PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+endif()
+
+if(TARGET meihua_render)
+  # Smoke test: three frames headless with validation on; any validation error makes
+  # the command exit 1 (render_to_directory checks the messenger's count).
+  add_test(NAME cli.render_frames COMMAND ${CMAKE_COMMAND}
+    -DEXE=$<TARGET_FILE:meihua> "-DARGS=render;--out;${CMAKE_BINARY_DIR}/cli-render;--frames;0:2;--size;160x90;--skinning;dqs"
+    -DEXPECT_CODE=0 -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(cli.render_frames PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+
+  add_test(NAME cli.render_wrote_png COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/cli-render/frame_00002.png)
+  set_tests_properties(cli.render_wrote_png PROPERTIES DEPENDS cli.render_frames PASS_REGULAR_EXPRESSION "PNG")
+
+  foreach(bad "size;0x90" "size;12by4" "frames;5:2" "frames;0:9999999" "camera;10,95,3" "skinning;xyz")
+    list(GET bad 0 opt)
+    list(GET bad 1 val)
+    string(MAKE_C_IDENTIFIER "${opt}_${val}" id)
+    add_test(NAME cli.render_bad_${id} COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:meihua> "-DARGS=render;--out;${CMAKE_BINARY_DIR}/cli-render-bad;--${opt};${val}"
+      -DEXPECT_CODE=2 -P ${CMAKE_CURRENT_LIST_FILE})
+    set_tests_properties(cli.render_bad_${id} PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+  endforeach()
+
+  add_test(NAME cli.render_missing_file COMMAND ${CMAKE_COMMAND}
+    -DEXE=$<TARGET_FILE:meihua> "-DARGS=render;${CMAKE_BINARY_DIR}/no-such-performance.json;--out;${CMAKE_BINARY_DIR}/cli-render-bad"
+    -DEXPECT_CODE=2 "-DEXPECT_STDERR=no-such-performance.json" -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(cli.render_missing_file PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+
+  add_test(NAME cli.render_no_driver COMMAND ${CMAKE_COMMAND}
+    -DEXE=$<TARGET_FILE:meihua> "-DARGS=render;--out;${CMAKE_BINARY_DIR}/cli-render-bad;--frames;0:0"
+    -DEXPECT_CODE=3 "-DEXPECT_STDERR=no Vulkan driver" -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(cli.render_no_driver PROPERTIES ENVIRONMENT
+    "${MEIHUA_CLI_ENV};VK_ICD_FILENAMES=${CMAKE_BINARY_DIR}/no-such-icd.json;VK_DRIVER_FILES=${CMAKE_BINARY_DIR}/no-such-icd.json")
 endif()

@@ -1,18 +1,17 @@
-#include "app/render_scene.h"
+#include "render/performance_scene.h"
 
-#if MEIHUA_HAS_RENDER
 #include "core/demo_performance.h"
 #include "core/sampler.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace meihua::app {
+namespace meihua::render {
 
-SceneSource::SceneSource() : performance_(make_demo_performance()) { init(); }
-SceneSource::SceneSource(Performance performance) : performance_(std::move(performance)) { init(); }
+PerformanceScene::PerformanceScene() : performance_(make_demo_performance()) { init(); }
+PerformanceScene::PerformanceScene(Performance performance) : performance_(std::move(performance)) { init(); }
 
-void SceneSource::init() {
+void PerformanceScene::init() {
   poles_.clear();
   for (const Pole& p : performance_.poles) poles_.push_back({p.id, p.ground.x, p.ground.y, p.height, p.radius});
   duration_ = std::max(0.0, performance_.timeline.duration());
@@ -29,9 +28,9 @@ void SceneSource::init() {
   }
 }
 
-render::SceneFrame SceneSource::frame(double t, float aspect) const {
+SceneFrame PerformanceScene::frame(double t, float aspect) const {
   t = std::clamp(t, 0.0, duration_);
-  render::SceneFrame f;
+  SceneFrame f;
   f.poles = poles_;
   f.time = static_cast<float>(t);
 
@@ -56,7 +55,7 @@ render::SceneFrame SceneSource::frame(double t, float aspect) const {
   }
 
   // Frame the stage, leaning a third of the way toward the performer.
-  f.camera = render::frame_stage(poles_, aspect);
+  f.camera = frame_stage(poles_, aspect);
   if (!f.joint_model.empty()) {
     const glm::vec3 pelvis(f.joint_model[0][3]);
     f.camera.target = glm::mix(f.camera.target, pelvis, 0.35f);
@@ -64,5 +63,4 @@ render::SceneFrame SceneSource::frame(double t, float aspect) const {
   return f;
 }
 
-}  // namespace meihua::app
-#endif
+}  // namespace meihua::render
