@@ -30,8 +30,7 @@ void main() {
   vec3 albedo = mix(floor_c, mat_c, on_mat);
   albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
 
-  vec3 n = vec3(0.0, 1.0, 0.0);
-  vec3 c = shade(albedo, n, in_world);
+  vec3 c = shade_floor(albedo, in_world);
   // Fade the floor's far edge into the horizon.
   float r = length(p) / scene.ground_color.w;
   c = mix(c, scene.sky_horizon.rgb, smoothstep(0.35, 1.0, r));

@@ -22,21 +22,29 @@ float sun_visibility(vec3 world_pos, vec3 normal) {
   vec3 s = clip.xyz / clip.w;
   vec2 uv = s.xy * 0.5 + 0.5;
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || s.z >= 1.0) return 1.0;
-  float texel = scene.params.x;
-  float sum = texture(shadow_map, vec3(uv, s.z));
-  sum += texture(shadow_map, vec3(uv + vec2(-1.5, -0.5) * texel, s.z));
-  sum += texture(shadow_map, vec3(uv + vec2(1.5, 0.5) * texel, s.z));
-  sum += texture(shadow_map, vec3(uv + vec2(-0.5, 1.5) * texel, s.z));
-  sum += texture(shadow_map, vec3(uv + vec2(0.5, -1.5) * texel, s.z));
-  float v = sum / 5.0;
+  float v = texture(shadow_map, vec3(uv, s.z));
+  if (scene.params.w > 0.5) {
+    // GPUs: four more taps for softer edges (lavapipe keeps the single 2x2 tap: it is
+    // most of the fragment cost there).
+    float texel = scene.params.x;
+    v += texture(shadow_map, vec3(uv + vec2(-1.5, -0.5) * texel, s.z));
+    v += texture(shadow_map, vec3(uv + vec2(1.5, 0.5) * texel, s.z));
+    v += texture(shadow_map, vec3(uv + vec2(-0.5, 1.5) * texel, s.z));
+    v += texture(shadow_map, vec3(uv + vec2(0.5, -1.5) * texel, s.z));
+    v /= 5.0;
+  }
   return mix(1.0, v, scene.sun_color.w);
 }
 
 vec3 sky_color(vec3 dir) {
   float up = clamp(dir.y, -1.0, 1.0);
   vec3 c = mix(scene.sky_horizon.rgb, scene.sky_zenith.rgb, pow(clamp(up, 0.0, 1.0), 0.35));
-  float sun = max(dot(dir, scene.sun_direction.xyz), 0.0);
-  c += scene.sun_color.rgb * (0.04 * pow(sun, 8.0) + 0.35 * pow(sun, 400.0));
+  // Sun glow ~ sun^8 and disc ~ sun^512, by squaring (pow is costly per pixel on lavapipe).
+  float s2 = max(dot(dir, scene.sun_direction.xyz), 0.0);
+  s2 *= s2; s2 *= s2; s2 *= s2;
+  float s8 = s2;
+  s2 *= s2; s2 *= s2; s2 *= s2; s2 *= s2; s2 *= s2; s2 *= s2;
+  c += scene.sun_color.rgb * (0.04 * s8 + 0.35 * s2);
   if (up < 0.0) c = mix(scene.sky_horizon.rgb, scene.ground_color.rgb * 0.6, clamp(-up * 4.0, 0.0, 1.0));
   return c;
 }
@@ -56,11 +64,22 @@ vec3 shade(vec3 albedo, vec3 n, vec3 world_pos) {
   float hemi = 0.5 + 0.5 * n.y;
   vec3 ambient = mix(scene.ground_color.rgb * 0.9, scene.sky_zenith.rgb * 1.1, hemi) * scene.params.z;
   vec3 h = normalize(l + v);
-  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25 * vis * ndl;
-  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.25;
+  float sp = max(dot(n, h), 0.0);
+  sp *= sp; sp *= sp; sp *= sp; sp *= sp; sp *= sp;  // ^32
+  float spec = sp * 0.25 * vis * ndl;
+  float f = 1.0 - max(dot(n, v), 0.0);
+  float rim = f * f * f * 0.25;
   vec3 c = albedo * (ambient + scene.sun_color.rgb * ndl * vis) + scene.sun_color.rgb * spec +
            scene.sky_horizon.rgb * rim * (0.4 + 0.6 * hemi);
   return apply_haze(c, world_pos);
+}
+
+// The floor: diffuse + ambient only (it covers most pixels; no highlights to show).
+vec3 shade_floor(vec3 albedo, vec3 world_pos) {
+  float ndl = max(scene.sun_direction.y, 0.0);
+  float vis = ndl > 0.0 ? sun_visibility(world_pos, vec3(0.0, 1.0, 0.0)) : 0.0;
+  vec3 ambient = scene.sky_zenith.rgb * 1.1 * scene.params.z;
+  return apply_haze(albedo * (ambient + scene.sun_color.rgb * ndl * vis), world_pos);
 }
 
 #endif

@@ -76,7 +76,7 @@ struct SceneUniforms {
   vec4 sky_horizon;      // rgb linear
   vec4 ground_color;     // rgb linear (floor base colour), w = floor radius, metres
   vec4 highlight;        // xyz world point, w = radius (0: none)
-  vec4 params;           // x = shadow texel size (1/size), y = time seconds, z = ambient, w unused
+  vec4 params;           // x = shadow texel size (1/size), y = time seconds, z = ambient, w = 1: 5-tap PCF
 };
 
 // Per draw. 80 bytes (the limit is 128).

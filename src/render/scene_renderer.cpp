@@ -284,6 +284,7 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   while (samples > 1 && !(device.color_depth_samples & samples)) samples >>= 1;
   r.samples = static_cast<VkSampleCountFlagBits>(samples);
   r.shadow_size = options.shadow_map_size ? options.shadow_map_size : (device.is_cpu ? 1024u : 2048u);
+  r.soft_shadows = !device.is_cpu;
 
   // Shadow map: D16 is enough for a stage a few metres deep; filter it if we can.
   VkFormat shadow_format = VK_FORMAT_D16_UNORM;
@@ -375,7 +376,7 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   writes[1].pImageInfo = &shadow_info;
   vkUpdateDescriptorSets(device.device, 2, writes, 0, nullptr);
 
-  PipelineDesc sky{spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE, false, false};
+  PipelineDesc sky{spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE, true, false};
   sky.samples = r.samples;
   r.sky_pipeline = createPipeline(device, r.pipeline_layout, sky);
   PipelineDesc floor{spv_floor_vert, spv_floor_frag, VertexInput::none, VK_CULL_MODE_NONE};
@@ -490,7 +491,7 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   u.sky_horizon = glm::vec4(0.70f, 0.58f, 0.46f, 1.0f);
   u.ground_color = glm::vec4(0.15f, 0.13f, 0.12f, 60.0f);
   u.highlight = frame.highlight ? glm::vec4(*frame.highlight, 0.06f) : glm::vec4(0.0f);
-  u.params = glm::vec4(1.0f / static_cast<float>(r.shadow_size), frame.time, 0.55f, 0.0f);
+  u.params = glm::vec4(1.0f / static_cast<float>(r.shadow_size), frame.time, 0.55f, r.soft_shadows ? 1.0f : 0.0f);
   std::memcpy(r.uniforms.data, &u, sizeof(u));
 
   // Overlay: each jump arc as a ribbon facing the camera, plus the highlight marker.
@@ -610,16 +611,18 @@ void recordSceneFrame(const SceneRenderer& r, VkCommandBuffer cmd) {
   setViewport(cmd, r.width, r.height);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
 
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sky_pipeline);
-  pushDraw(r, cmd, glm::mat4(1.0f), glm::vec4(1.0f));
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  // Near to far, so depth testing skips the hidden fragments: the solids, the floor,
+  // then the sky only where nothing else was drawn (depth still at the clear value 1).
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
+  drawSolids(r, cmd);
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.floor_pipeline);
   pushDraw(r, cmd, glm::translate(glm::mat4(1.0f), r.mat_centre), glm::vec4(r.mat_half, 0.0f, 0.0f));
   vkCmdDraw(cmd, 6, 1, 0, 0);
 
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
-  drawSolids(r, cmd);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sky_pipeline);
+  pushDraw(r, cmd, glm::mat4(1.0f), glm::vec4(1.0f));
+  vkCmdDraw(cmd, 3, 1, 0, 0);
 
   if (r.overlay.index_count > 0) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.overlay_pipeline);

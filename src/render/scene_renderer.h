@@ -48,6 +48,7 @@ struct SceneRenderer {
   uint32_t width = 0, height = 0;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   uint32_t shadow_size = 0;
+  bool soft_shadows = false;  // 5-tap PCF (GPUs) instead of one 2x2 tap (CPU devices)
   size_t performer_vertices = 0, performer_triangles = 0, lion_triangles = 0;
 
   Image color;          // R8G8B8A8_SRGB, single-sample: the result
