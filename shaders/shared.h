@@ -60,7 +60,7 @@ struct DrawVertex {
 struct SkinPush {
   uint vertex_count;
   uint joint_count;
-  uint mode;       // kSkinLbs or kSkinDqs
+  uint mode;       // kSkinLbs or kSkinDqs (informational: the pipeline is specialised on it)
   uint padding;
 };
 

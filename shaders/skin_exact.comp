@@ -7,6 +7,9 @@
 #include "dq.glsl"
 
 layout(local_size_x = 256) in;
+// The method is a specialisation constant (one pipeline each), so each pipeline holds
+// only its own path: measurably faster on lavapipe than a branch on a push constant.
+layout(constant_id = 0) const uint kMethod = kSkinLbs;
 
 layout(std430, binding = 0) readonly buffer Input { SkinVertexExact vertices_in[]; };
 layout(std430, binding = 1) writeonly buffer Output { SkinnedVertexExact vertices_out[]; };
@@ -21,7 +24,7 @@ void main() {
   vec3 p = v.position.xyz;
   vec3 n = v.normal.xyz;
   vec3 po, no;
-  if (push.mode == kSkinLbs) {
+  if (kMethod == kSkinLbs) {
     mat4 m = palette[v.joints.x] * v.weights.x + palette[v.joints.y] * v.weights.y +
              palette[v.joints.z] * v.weights.z + palette[v.joints.w] * v.weights.w;
     po = (m * vec4(p, 1.0)).xyz;

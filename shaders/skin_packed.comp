@@ -9,6 +9,9 @@
 #include "dq.glsl"
 
 layout(local_size_x = 256) in;
+// The method is a specialisation constant (one pipeline each), so each pipeline holds
+// only its own path: measurably faster on lavapipe than a branch on a push constant.
+layout(constant_id = 0) const uint kMethod = kSkinLbs;
 
 layout(std430, binding = 0) readonly buffer Input { SkinVertexPacked vertices_in[]; };
 layout(std430, binding = 1) writeonly buffer Output { DrawVertex vertices_out[]; };
@@ -31,7 +34,7 @@ void main() {
   uvec4 j = (uvec4(a.w) >> uvec4(0, 8, 16, 24)) & 255u;
   vec4 w = vec4((uvec4(b.w) >> uvec4(0, 8, 16, 24)) & 255u) * (1.0 / 255.0);
   vec3 po, no;
-  if (push.mode == kSkinLbs) {
+  if (kMethod == kSkinLbs) {
     int base0 = int(j.x) * 3, base1 = int(j.y) * 3, base2 = int(j.z) * 3, base3 = int(j.w) * 3;
     vec4 r0 = texelFetch(palette, base0) * w.x + texelFetch(palette, base1) * w.y +
               texelFetch(palette, base2) * w.z + texelFetch(palette, base3) * w.w;

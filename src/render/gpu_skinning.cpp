@@ -130,13 +130,18 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
                                              ? std::span<const uint32_t>(spv_skin_exact_comp)
                                              : std::span<const uint32_t>(spv_skin_packed_comp);
   VkShaderModule module = createShaderModule(device, code);
-  VkComputePipelineCreateInfo pipe{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  pipe.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  pipe.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pipe.stage.module = module;
-  pipe.stage.pName = "main";
-  pipe.layout = result.pipeline_layout;
-  VK_CHECK(vkCreateComputePipelines(device.device, VK_NULL_HANDLE, 1, &pipe, nullptr, &result.pipeline));
+  for (uint32_t method = 0; method < 2; ++method) {
+    const VkSpecializationMapEntry entry{0, 0, sizeof(uint32_t)};
+    const VkSpecializationInfo spec{1, &entry, sizeof(uint32_t), &method};
+    VkComputePipelineCreateInfo pipe{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pipe.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    pipe.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pipe.stage.module = module;
+    pipe.stage.pName = "main";
+    pipe.stage.pSpecializationInfo = &spec;
+    pipe.layout = result.pipeline_layout;
+    VK_CHECK(vkCreateComputePipelines(device.device, VK_NULL_HANDLE, 1, &pipe, nullptr, &result.pipelines[method]));
+  }
   vkDestroyShaderModule(device.device, module, nullptr);
 
   VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
@@ -175,7 +180,9 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
 
 void destroySkinningPass(SkinningPass& pass, const Device& device) {
   if (pass.descriptor_pool) vkDestroyDescriptorPool(device.device, pass.descriptor_pool, nullptr);
-  if (pass.pipeline) vkDestroyPipeline(device.device, pass.pipeline, nullptr);
+  for (VkPipeline p : pass.pipelines) {
+    if (p) vkDestroyPipeline(device.device, p, nullptr);
+  }
   if (pass.pipeline_layout) vkDestroyPipelineLayout(device.device, pass.pipeline_layout, nullptr);
   if (pass.set_layout) vkDestroyDescriptorSetLayout(device.device, pass.set_layout, nullptr);
   if (pass.palette_view) vkDestroyBufferView(device.device, pass.palette_view, nullptr);
@@ -213,7 +220,7 @@ void recordSkinning(const SkinningPass& pass, VkCommandBuffer cmd, SkinningMetho
                                                VK_ACCESS_SHADER_WRITE_BIT);
   vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 1, &before, 0, nullptr);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass.pipeline);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass.pipelines[mode == SkinningMethod::dqs ? 1 : 0]);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass.pipeline_layout, 0, 1, &pass.set, 0, nullptr);
   const gpu::SkinPush push{pass.vertex_count, pass.joint_count, static_cast<uint32_t>(mode), 0};
   vkCmdPushConstants(cmd, pass.pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);

@@ -46,7 +46,7 @@ struct SkinningPass {
   VkBufferView palette_view = VK_NULL_HANDLE;  // packed only
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkPipeline pipelines[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // indexed by SkinningMethod (lbs, dqs)
   VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
 };
