@@ -8,6 +8,7 @@
 // The seeks use make_stepping_performance (the same motion at both key counts). Each
 // figure is the median of several runs after a warm-up run, in thread CPU time, so other
 // processes on a shared machine do not inflate it.
+#include "app/bench_timing.h"
 #include "app/command.h"
 #include "core/demo_performance.h"
 #include "core/sampler.h"
@@ -20,25 +21,6 @@
 
 namespace meihua::app {
 namespace {
-
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-template <typename F>
-double median_seconds(int runs, F&& f) {
-  f();
-  std::vector<double> t;
-  for (int r = 0; r < runs; ++r) {
-    const double t0 = thread_seconds();
-    f();
-    t.push_back(thread_seconds() - t0);
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 // Microseconds per pose over `times`, repeated `passes` times per run.
 double us_per_pose(const Performance& perf, const Skeleton& skeleton, const std::vector<double>& times, int passes,

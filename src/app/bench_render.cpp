@@ -11,6 +11,7 @@
 //                             (wall time of update + record + submit + wait)
 //   render_png_fps            `meihua render` of demo frames at 640x360 to PNG files
 //                             (frame loop wall time, PNG encoding on worker threads)
+#include "app/bench_timing.h"
 #include "app/command.h"
 
 #if MEIHUA_HAS_RENDER
@@ -28,11 +29,6 @@
 
 namespace meihua::app {
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());

@@ -8,6 +8,7 @@
 // thread's CPU clock: a rate per second of one core's work, which a busy shared machine
 // (other processes taking turns on the core) does not distort. Google Benchmark's
 // items_per_second (bench/bench_core_skinning.cc) is measured the same way.
+#include "app/bench_timing.h"
 #include "app/command.h"
 #include "core/mesh.h"
 #include "core/rig.h"
@@ -22,12 +23,6 @@
 
 namespace meihua::app {
 namespace {
-
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 struct SkinData {
   std::vector<glm::mat4> palette;
@@ -65,19 +60,6 @@ SkinData make_data(size_t vertices) {
   d.out_positions.resize(vertices);
   d.out_normals.resize(vertices);
   return d;
-}
-
-template <typename F>
-double median_seconds(int runs, F&& f) {
-  f();  // warm-up: page-faults the outputs in
-  std::vector<double> t;
-  for (int r = 0; r < runs; ++r) {
-    const double t0 = thread_seconds();
-    f();
-    t.push_back(thread_seconds() - t0);
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
 }
 
 double skin_rate(SkinData& d, SkinningMethod method, int runs) {
