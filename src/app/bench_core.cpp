@@ -1,12 +1,13 @@
 // `meihua bench` section "core": one ease evaluation, one limb IK solve, whole-skeleton
-// FK, timed with std::chrono (median of a few repeats).
+// FK: median of a few repeats, in thread CPU time (app/bench_timing.h), so other processes
+// on a shared machine do not inflate the figures.
+#include "app/bench_timing.h"
 #include "app/command.h"
 #include "core/easing.h"
 #include "core/ik.h"
 #include "core/rig.h"
 
 #include <algorithm>
-#include <chrono>
 #include <random>
 #include <vector>
 
@@ -18,16 +19,8 @@ volatile double g_sink = 0.0;
 
 template <class Body>
 double median_ns_per_call(int repeats, int calls, Body&& body) {
-  std::vector<double> ns;
   body(calls / 10 + 1);  // warm-up
-  for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    body(calls);
-    const auto t1 = std::chrono::steady_clock::now();
-    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / calls);
-  }
-  std::sort(ns.begin(), ns.end());
-  return ns[ns.size() / 2];
+  return median_seconds(repeats, [&] { body(calls); }) * 1e9 / calls;
 }
 
 // Goals the timeline produces: reachable, the end joint continuing the lower bone.
