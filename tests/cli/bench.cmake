@@ -1,0 +1,52 @@
+# `meihua bench --json` is a contract: one flat JSON object whose figures later tools read.
+# Run as `cmake -DEXE=... -DKEYS=a,b -P bench.cmake`, this file runs the quick bench and
+# checks that the report is flat, every value is a positive finite number (but `device`, a
+# non-empty string), and every key in KEYS is there.
+if(CMAKE_SCRIPT_MODE_FILE AND DEFINED EXE)
+  execute_process(COMMAND ${EXE} bench --quick --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "meihua bench exited ${rc}: ${err}")
+  endif()
+  string(JSON type ERROR_VARIABLE json_error TYPE "${out}")
+  if(json_error OR NOT type STREQUAL "OBJECT")
+    message(FATAL_ERROR "not a JSON object: ${json_error}\n${out}")
+  endif()
+  string(JSON n LENGTH "${out}")
+  math(EXPR last "${n} - 1")
+  foreach(i RANGE ${last})
+    string(JSON key MEMBER "${out}" ${i})
+    string(JSON t TYPE "${out}" "${key}")
+    string(JSON v GET "${out}" "${key}")
+    if(key STREQUAL "device")
+      if(NOT t STREQUAL "STRING" OR v STREQUAL "")
+        message(FATAL_ERROR "device must be a non-empty string, got ${t} '${v}'")
+      endif()
+    elseif(NOT t STREQUAL "NUMBER")
+      message(FATAL_ERROR "${key} is ${t}, not a number: the report must be flat")
+    elseif(NOT v MATCHES "^[0-9]" OR v MATCHES "^0(\\.0*)?$")
+      # cpu_skin_simd and the *_share figures may legitimately be 0.
+      if(NOT key MATCHES "(_share|_simd)$")
+        message(FATAL_ERROR "${key} = ${v}: expected a positive figure")
+      endif()
+    endif()
+  endforeach()
+  string(REPLACE "," ";" keys "${KEYS}")
+  foreach(key ${keys})
+    string(JSON v ERROR_VARIABLE missing GET "${out}" "${key}")
+    if(missing)
+      message(FATAL_ERROR "the report lacks ${key}")
+    endif()
+  endforeach()
+  return()
+endif()
+
+set(bench_keys ease_ns ik_solve_ns fk_us pose_eval_us seek_10k_over_10 cpu_skin_verts_per_s)
+if(TARGET meihua_render)
+  list(APPEND bench_keys gpu_skin_verts_per_s memcpy_gb_per_s skin_bandwidth_fraction
+       frame_ms_median frame_ms_p95 render_png_fps device)
+endif()
+string(REPLACE ";" "," bench_keys_arg "${bench_keys}")
+add_test(NAME cli.bench_report_shape
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:meihua> "-DKEYS=${bench_keys_arg}"
+          -P ${CMAKE_CURRENT_LIST_FILE})
+set_tests_properties(cli.bench_report_shape PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
