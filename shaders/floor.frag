@@ -3,7 +3,13 @@
 #include "scene.glsl"
 
 layout(location = 0) in vec3 in_world;
+layout(location = 1) in vec4 in_shadow_haze;
+layout(location = 2) in float in_fade;
 layout(location = 0) out vec4 out_color;
+
+// Whether this pipeline looks up the shadow map (the part of the floor where shadows can
+// fall) or not (the rest): a specialisation constant, as a branch would cost both sides.
+layout(constant_id = 1) const bool kFloorShadows = true;
 
 // Anti-aliased line mask for a grid of `spacing` metres, `width` in pixels.
 float grid_line(vec2 p, float spacing, float width) {
@@ -15,6 +21,7 @@ float grid_line(vec2 p, float spacing, float width) {
 void main() {
   vec2 p = in_world.xz;
   // The stage mat: draw.model[3].xz is its centre, draw.tint.xy its half size (metres).
+  // (Where it lies outside the shadowed rectangle is floor without shadows, which is right.)
   vec2 centre = draw.model[3].xz;
   vec2 half_size = draw.tint.xy;
   vec2 q = abs(p - centre) - half_size;
@@ -30,9 +37,9 @@ void main() {
   vec3 albedo = mix(floor_c, mat_c, on_mat);
   albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
 
-  vec3 c = shade_floor(albedo, in_world);
+  float vis = kFloorShadows ? sun_visibility(in_shadow_haze.xyz) : 1.0;
+  vec3 c = shade_floor(albedo, vis, in_shadow_haze.w);
   // Fade the floor's far edge into the horizon.
-  float r = length(p) / scene.ground_color.w;
-  c = mix(c, scene.sky_horizon.rgb, smoothstep(0.35, 1.0, r));
+  c = mix(c, scene.sky_horizon.rgb, in_fade);
   out_color = vec4(c, 1.0);
 }

@@ -5,6 +5,7 @@
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec3 in_color;
+layout(location = 3) in vec4 in_shadow_haze;
 layout(location = 0) out vec4 out_color;
 
 void main() {
@@ -14,5 +15,5 @@ void main() {
   }
   vec3 n = normalize(in_normal);
   if (!gl_FrontFacing) n = -n;
-  out_color = vec4(shade(in_color, n, in_world), 1.0);
+  out_color = vec4(shade(in_color, n, in_world, in_shadow_haze.xyz, in_shadow_haze.w), 1.0);
 }

@@ -23,6 +23,7 @@ using uint = uint32_t;
 MEIHUA_CONST kSkinLbs = 0u;  // SkinPush.mode: linear blend skinning
 MEIHUA_CONST kSkinDqs = 1u;  //                dual-quaternion skinning
 MEIHUA_CONST kSkinGroupSize = 256u;  // local_size_x of both skinning shaders
+MEIHUA_CONST kSkyCells = 24u;    // the sky as kSkyCells^2 quads over the screen (sky.vert)
 
 // ---- exact skinning path (float in, float out; the 1e-5 reference check) ---------
 // Bind-pose input, one per vertex.
@@ -76,7 +77,7 @@ struct SceneUniforms {
   vec4 sky_horizon;      // rgb linear
   vec4 ground_color;     // rgb linear (floor base colour), w = floor radius, metres
   vec4 highlight;        // xyz world point, w = radius (0: none)
-  vec4 params;           // x = shadow texel size (1/size), y = time seconds, z = ambient, w = 1: 5-tap PCF
+  vec4 params;           // x = shadow texel size (1/size), y = time seconds, z = ambient, w = 1: 5-tap PCF (informational: pipelines are specialised on it)
 };
 
 // Per draw. 80 bytes (the limit is 128).

@@ -1,15 +1,16 @@
 #version 450
-// One triangle over the screen at the far plane; the fragment shader paints the sky.
-// The view ray is interpolated in homogeneous form (exact under perspective), so the
-// fragment shader does no matrix work.
+// The sky: a grid of kSkyCells x kSkyCells quads over the screen at the far plane (6 * kSkyCells^2
+// vertices from gl_VertexIndex). The sky colour is smooth in the view direction, so it is
+// evaluated here per vertex and interpolated; sky.frag only writes it. (The sun's disc is
+// too small for a vertex grid and is left out: the glow shows where the sun is.)
 #extension GL_GOOGLE_include_directive : require
 #include "scene.glsl"
 
-layout(location = 0) out vec4 out_far;
+layout(location = 0) out vec3 out_color;
 
 void main() {
-  vec2 p = vec2((gl_VertexIndex << 1) & 2, gl_VertexIndex & 2);
-  vec2 ndc = p * 2.0 - 1.0;
-  out_far = scene.inv_view_proj * vec4(ndc, 1.0, 1.0);
+  vec2 ndc = grid_vertex(gl_VertexIndex, int(kSkyCells)) * 2.0 - 1.0;
+  vec4 far = scene.inv_view_proj * vec4(ndc, 1.0, 1.0);
+  out_color = sky_color(normalize(far.xyz / far.w - scene.camera_position.xyz));
   gl_Position = vec4(ndc, 1.0, 1.0);
 }

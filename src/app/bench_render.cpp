@@ -9,6 +9,8 @@
 //                             (2 x memcpy bytes/s): 1.0 would be memory-bound
 //   frame_ms_median/_p95      the demo at 1280x720 offscreen, shadows on, no readback
 //                             (wall time of update + record + submit + wait)
+//   frame_cpu_ms              CPU time of all threads per frame, mean (on lavapipe: how
+//                             much of the cores a frame takes; ~2x the wall time on 2 cores)
 //   render_png_fps            `meihua render` of demo frames at 640x360 to PNG files
 //                             (frame loop wall time, PNG encoding on worker threads)
 #include "app/bench_timing.h"
@@ -125,15 +127,18 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
       render::Offscreen offscreen;
       render::createOffscreen(offscreen, device);
       const render::PerformanceScene source;
-      const int frames = options.quick ? 20 : 90;
+      const int frames = options.quick ? 20 : 150;
       std::vector<double> ms;
+      double cpu_start = 0.0;
       for (int i = 0; i < frames + 5; ++i) {
+        if (i == 5) cpu_start = process_seconds();
         const double t = std::fmod(i / 30.0, std::max(source.duration(), 1e-3));
         const render::SceneFrame frame = source.frame(t, 1280.0f / 720.0f);
         const auto t0 = std::chrono::steady_clock::now();
         render::renderFrame(offscreen, device, renderer, frame, nullptr);
         if (i >= 5) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       }
+      report["frame_cpu_ms"] = (process_seconds() - cpu_start) * 1e3 / frames;
       report["frame_ms_median"] = median(ms);
       report["frame_ms_p95"] = percentile(ms, 0.95);
       report["frame_triangles"] = static_cast<double>(renderer.performer_triangles + renderer.lion_triangles +

@@ -16,6 +16,13 @@ inline double thread_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// CPU time of every thread of this process, seconds (lavapipe's rasteriser threads too).
+inline double process_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Median of `v` (0 for an empty list).
 inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

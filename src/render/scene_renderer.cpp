@@ -23,6 +23,8 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 // Where the sun is (toward it), the light colours and the sky: a warm late afternoon.
 const glm::vec3 kSunDirection = glm::normalize(glm::vec3(-0.45f, 0.80f, 0.50f));
+constexpr float kFloorHalfSize = 60.0f;  // metres: the floor square fades into the horizon
+constexpr float kFloorCellSize = 3.75f;  // metres: the floor grid the haze is interpolated over
 
 enum class VertexInput { none, mesh, position_only };
 
@@ -36,6 +38,8 @@ struct PipelineDesc {
   bool color = true;
   VkFormat depth_format = kDepthFormat;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  VkBool32 soft_shadows = VK_FALSE;  // specialisation constant 0 of the fragment shaders
+  VkBool32 floor_shadows = VK_TRUE;  // specialisation constant 1 (floor.frag)
 };
 
 VkPipeline createPipeline(const Device& device, VkPipelineLayout layout, const PipelineDesc& d) {
@@ -49,6 +53,10 @@ VkPipeline createPipeline(const Device& device, VkPipelineLayout layout, const P
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = frag;
   stages[1].pName = "main";
+  const VkSpecializationMapEntry entries[2] = {{0, offsetof(PipelineDesc, soft_shadows), sizeof(VkBool32)},
+                                                {1, offsetof(PipelineDesc, floor_shadows), sizeof(VkBool32)}};
+  VkSpecializationInfo specialization{2, entries, sizeof(PipelineDesc), &d};
+  stages[1].pSpecializationInfo = &specialization;
 
   VkVertexInputBindingDescription bindings[2] = {{0, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
                                                  {1, sizeof(glm::u8vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
@@ -248,6 +256,20 @@ void bindMesh(VkCommandBuffer cmd, VkBuffer vertices, VkBuffer colors, VkBuffer 
   vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);
 }
 
+// One rectangle of the floor (min x, min z, max x, max z), as a grid of cells of about
+// kFloorCellSize (floor.vert reads the push constants this way).
+void drawFloorRect(const SceneRenderer& r, VkCommandBuffer cmd, const glm::vec4& rect) {
+  const glm::vec2 size(rect.z - rect.x, rect.w - rect.y);
+  if (!(size.x > 0.0f) || !(size.y > 0.0f)) return;
+  const glm::vec2 cells = glm::clamp(glm::ceil(size / kFloorCellSize), glm::vec2(1.0f), glm::vec2(64.0f));
+  glm::mat4 m(0.0f);
+  m[0] = rect;
+  m[1] = glm::vec4(cells, 0.0f, 0.0f);
+  m[3] = glm::vec4(r.mat_centre, 1.0f);
+  pushDraw(r, cmd, m, glm::vec4(r.mat_half, 0.0f, 0.0f));
+  vkCmdDraw(cmd, 6u * static_cast<uint32_t>(cells.x) * static_cast<uint32_t>(cells.y), 1, 0, 0);
+}
+
 // The draws that cast shadows and are lit: poles, performer, lion head.
 void drawSolids(const SceneRenderer& r, VkCommandBuffer cmd) {
   const glm::vec4 lit(1.0f, 1.0f, 1.0f, 0.0f);
@@ -314,9 +336,12 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 
   // Meshes: the level of detail follows the device (lavapipe's raster budget, PLATFORM.md).
   MeshDetail performer_detail = options.performer_detail;
-  if (performer_detail.segments == 0) performer_detail.segments = device.is_cpu ? 24 : 48;
+  if (performer_detail.segments == 0) {
+    performer_detail.segments = device.is_cpu ? 16 : 48;
+    if (performer_detail.rings_per_metre == 0 && device.is_cpu) performer_detail.rings_per_metre = 24;
+  }
   MeshDetail lion_detail = options.lion_detail;
-  if (lion_detail.segments == 0) lion_detail.segments = device.is_cpu ? 20 : 40;
+  if (lion_detail.segments == 0) lion_detail.segments = device.is_cpu ? 16 : 40;
   const SkinnedMesh performer = build_performer_mesh(r.skeleton, performer_detail);
   r.performer_vertices = performer.vertex_count();
   r.performer_triangles = performer.triangle_count();
@@ -378,12 +403,17 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 
   PipelineDesc sky{spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE, true, false};
   sky.samples = r.samples;
+  sky.soft_shadows = r.soft_shadows;
   r.sky_pipeline = createPipeline(device, r.pipeline_layout, sky);
   PipelineDesc floor{spv_floor_vert, spv_floor_frag, VertexInput::none, VK_CULL_MODE_NONE};
   floor.samples = r.samples;
+  floor.soft_shadows = r.soft_shadows;
   r.floor_pipeline = createPipeline(device, r.pipeline_layout, floor);
+  floor.floor_shadows = VK_FALSE;
+  r.floor_unshadowed_pipeline = createPipeline(device, r.pipeline_layout, floor);
   PipelineDesc mesh{spv_mesh_vert, spv_mesh_frag, VertexInput::mesh, VK_CULL_MODE_BACK_BIT};
   mesh.samples = r.samples;
+  mesh.soft_shadows = r.soft_shadows;
   r.mesh_pipeline = createPipeline(device, r.pipeline_layout, mesh);
   PipelineDesc overlay = mesh;
   overlay.cull = VK_CULL_MODE_NONE;
@@ -399,7 +429,8 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 void destroySceneRenderer(SceneRenderer& r, const Device& device) {
   if (!device.device) return;
   vkDeviceWaitIdle(device.device);
-  for (VkPipeline p : {r.shadow_pipeline, r.overlay_pipeline, r.mesh_pipeline, r.floor_pipeline, r.sky_pipeline}) {
+  for (VkPipeline p : {r.shadow_pipeline, r.overlay_pipeline, r.mesh_pipeline, r.floor_pipeline,
+                       r.floor_unshadowed_pipeline, r.sky_pipeline}) {
     if (p) vkDestroyPipeline(device.device, p, nullptr);
   }
   if (r.descriptor_pool) vkDestroyDescriptorPool(device.device, r.descriptor_pool, nullptr);
@@ -473,6 +504,22 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   r.mat_centre = glm::vec3((pole_lo.x + pole_hi.x) * 0.5f, 0.0f, (pole_lo.z + pole_hi.z) * 0.5f);
   r.mat_half = glm::vec2(pole_hi.x - pole_lo.x, pole_hi.z - pole_lo.z) * 0.5f + glm::vec2(0.9f);
 
+  // Where on the floor a shadow can fall: the caster bounds and their projection along
+  // the sun onto y = 0, with a margin. The floor outside it is drawn without shadow lookups.
+  {
+    glm::vec2 flo(lo.x, lo.z), fhi(hi.x, hi.z);
+    for (int c = 0; c < 8; ++c) {
+      const glm::vec3 p((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+      const glm::vec2 q = glm::vec2(p.x, p.z) - glm::vec2(kSunDirection.x, kSunDirection.z) * (p.y / kSunDirection.y);
+      flo = glm::min(flo, q);
+      fhi = glm::max(fhi, q);
+    }
+    const float edge = kFloorHalfSize;
+    flo = glm::clamp(flo - glm::vec2(0.5f), glm::vec2(-edge), glm::vec2(edge));
+    fhi = glm::clamp(fhi + glm::vec2(0.5f), glm::vec2(-edge), glm::vec2(edge));
+    r.floor_shadow_rect = glm::vec4(flo, glm::max(flo, fhi));
+  }
+
   const glm::vec3 centre = (lo + hi) * 0.5f;
   const float radius = std::max(1.0f, 0.5f * glm::length(hi - lo) + 0.3f);
   const glm::mat4 light_view = glm::lookAt(centre + kSunDirection * (radius * 2.0f), centre, glm::vec3(0, 1, 0));
@@ -489,7 +536,7 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   u.sun_color = glm::vec4(glm::vec3(1.0f, 0.90f, 0.76f) * 2.4f, 0.85f);
   u.sky_zenith = glm::vec4(0.05f, 0.14f, 0.42f, 1.0f);
   u.sky_horizon = glm::vec4(0.70f, 0.58f, 0.46f, 1.0f);
-  u.ground_color = glm::vec4(0.15f, 0.13f, 0.12f, 60.0f);
+  u.ground_color = glm::vec4(0.15f, 0.13f, 0.12f, kFloorHalfSize);
   u.highlight = frame.highlight ? glm::vec4(*frame.highlight, 0.06f) : glm::vec4(0.0f);
   u.params = glm::vec4(1.0f / static_cast<float>(r.shadow_size), frame.time, 0.55f, r.soft_shadows ? 1.0f : 0.0f);
   std::memcpy(r.uniforms.data, &u, sizeof(u));
@@ -616,13 +663,21 @@ void recordSceneFrame(const SceneRenderer& r, VkCommandBuffer cmd) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
   drawSolids(r, cmd);
 
+  // The floor: where shadows can fall with the shadowed pipeline, the four rectangles
+  // around it without.
+  const glm::vec4 in = r.floor_shadow_rect;
+  const float e = kFloorHalfSize;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.floor_pipeline);
-  pushDraw(r, cmd, glm::translate(glm::mat4(1.0f), r.mat_centre), glm::vec4(r.mat_half, 0.0f, 0.0f));
-  vkCmdDraw(cmd, 6, 1, 0, 0);
+  drawFloorRect(r, cmd, in);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.floor_unshadowed_pipeline);
+  drawFloorRect(r, cmd, {-e, -e, e, in.y});
+  drawFloorRect(r, cmd, {-e, in.w, e, e});
+  drawFloorRect(r, cmd, {-e, in.y, in.x, in.w});
+  drawFloorRect(r, cmd, {in.z, in.y, e, in.w});
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sky_pipeline);
   pushDraw(r, cmd, glm::mat4(1.0f), glm::vec4(1.0f));
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdDraw(cmd, 6 * gpu::kSkyCells * gpu::kSkyCells, 1, 0, 0);
 
   if (r.overlay.index_count > 0) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.overlay_pipeline);

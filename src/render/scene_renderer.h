@@ -29,8 +29,12 @@ struct RendererOptions {
   uint32_t shadow_map_size = 0;  // texels per side; 0 = auto: 1024 on CPU devices, 2048 on GPUs
   SkinningMethod skinning = SkinningMethod::lbs;
   Proportions proportions;       // the performer's skeleton
-  MeshDetail performer_detail{}; // segments 0 = auto: 24 on CPU devices, 48 on GPUs
-  MeshDetail lion_detail{};      // segments 0 = auto: 20 on CPU devices, 40 on GPUs
+  // Levels of detail. segments 0 = auto: the performer gets 16 segments and 24 rings a
+  // metre on CPU devices (~5.8 k triangles: it is ~150 px tall in a framed 720p view), 48
+  // and the default rings on GPUs; the lion head 16 segments on CPU devices (~3.6 k
+  // triangles), 40 on GPUs.
+  MeshDetail performer_detail{0, 0};
+  MeshDetail lion_detail{0, 0};
 };
 
 // A mesh drawn with the scene pipelines: DrawVertex positions + sRGB colours + indices.
@@ -74,7 +78,8 @@ struct SceneRenderer {
   VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkPipeline sky_pipeline = VK_NULL_HANDLE;
-  VkPipeline floor_pipeline = VK_NULL_HANDLE;
+  VkPipeline floor_pipeline = VK_NULL_HANDLE;             // where shadows can fall
+  VkPipeline floor_unshadowed_pipeline = VK_NULL_HANDLE;  // the rest: no shadow lookups
   VkPipeline mesh_pipeline = VK_NULL_HANDLE;         // back faces culled
   VkPipeline overlay_pipeline = VK_NULL_HANDLE;      // two-sided, unlit
   VkPipeline shadow_pipeline = VK_NULL_HANDLE;
@@ -85,6 +90,7 @@ struct SceneRenderer {
   bool show_lion = true;
   glm::vec3 mat_centre{0.0f};
   glm::vec2 mat_half{3.0f};
+  glm::vec4 floor_shadow_rect{0.0f};  // min x, min z, max x, max z: where floor shadows can fall
   SkinningMethod skinning = SkinningMethod::lbs;
 };
 
