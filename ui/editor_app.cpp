@@ -37,6 +37,11 @@ double now_seconds() {
   return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
 }
 
+// The fixed panels draw no background of their own (ImGuiWindowFlags_NoBackground): the
+// swapchain image is cleared to this colour instead, which saves lavapipe blending one
+// window-sized layer a frame. Popups and modals keep theirs (WindowBg is the same colour).
+const ImVec4 kPanelBackground(0.13f, 0.14f, 0.16f, 1.0f);
+
 void style_editor() {
   ImGui::StyleColorsDark();
   ImGuiStyle& s = ImGui::GetStyle();
@@ -47,7 +52,7 @@ void style_editor() {
   s.FramePadding = ImVec2(6, 3);
   s.ItemSpacing = ImVec2(7, 4);
   ImVec4* c = s.Colors;
-  c[ImGuiCol_WindowBg] = ImVec4(0.13f, 0.14f, 0.16f, 1.0f);
+  c[ImGuiCol_WindowBg] = kPanelBackground;
   c[ImGuiCol_TitleBg] = ImVec4(0.10f, 0.11f, 0.13f, 1.0f);
   c[ImGuiCol_TitleBgActive] = ImVec4(0.16f, 0.20f, 0.28f, 1.0f);
   c[ImGuiCol_MenuBarBg] = ImVec4(0.10f, 0.11f, 0.13f, 1.0f);
@@ -78,6 +83,7 @@ struct Window {
   bool renderer_made = false;
   render::Image viewport_image;       // the scene in the swapchain's channel order (sRGB)
   render::Buffer readback;            // screenshot pixels
+  VkQueryPool timestamps = VK_NULL_HANDLE;  // bench: start, scene drawn, copied, UI drawn
 
   ~Window() {
     if (device.device) vkDeviceWaitIdle(device.device);
@@ -92,6 +98,7 @@ struct Window {
       for (VkSemaphore s : rendered) vkDestroySemaphore(device.device, s, nullptr);
       if (acquired) vkDestroySemaphore(device.device, acquired, nullptr);
       if (fence) vkDestroyFence(device.device, fence, nullptr);
+      if (timestamps) vkDestroyQueryPool(device.device, timestamps, nullptr);
       if (pool) vkDestroyCommandPool(device.device, pool, nullptr);
       destroySwapchain(swapchain, device, true);
       render::destroyDevice(device);
@@ -221,6 +228,12 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   VK_CHECK(vkCreateFence(device.device, &fi, nullptr, &w->fence));
   VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &w->acquired));
+  if (options.bench_frames > 0 && device.properties.limits.timestampComputeAndGraphics) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = 4;
+    VK_CHECK(vkCreateQueryPool(device.device, &qi, nullptr, &w->timestamps));
+  }
 
   // Dear ImGui with its GLFW and Vulkan backends (1.86: the render pass is an argument).
   IMGUI_CHECKVERSION();
@@ -316,7 +329,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     ImGui::Render();
     if (ui.quit) break;
     if (options.print_geometry) print_geometry(ui, model);
-    std::array<double, 5> phase{};
+    std::array<double, 6> phase{};
     double mark = now_seconds();
     auto lap = [&](int i) {
       const double t = now_seconds();
@@ -342,6 +355,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       render::RendererOptions ro;
       ro.width = rw;
       ro.height = rh;
+      // In the swapchain's channel order, so that at scale 1 the result is copied in.
+      if (w->swapchain.srgb_twin == VK_FORMAT_B8G8R8A8_SRGB) ro.color_format = VK_FORMAT_B8G8R8A8_SRGB;
       if (render::Status s = render::createSceneRenderer(w->renderer, device, ro); !s) {
         return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
       }
@@ -350,7 +365,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       vkDeviceWaitIdle(device.device);
       render::resizeSceneRenderer(w->renderer, device, rw, rh);
     }
-    if (w->viewport_image.width != vw || w->viewport_image.height != vh) {
+    if ((rw != vw || rh != vh || w->renderer.options.color_format != w->swapchain.srgb_twin) &&
+        (w->viewport_image.width != vw || w->viewport_image.height != vh)) {
       if (w->viewport_image.image) render::destroyImage(w->viewport_image, device);
       render::createImage(w->viewport_image, device, vw, vh, w->swapchain.srgb_twin,
                           VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
@@ -386,27 +402,37 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    if (w->timestamps) {
+      vkCmdResetQueryPool(cmd, w->timestamps, 0, 4);
+      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, w->timestamps, 0);
+    }
     render::recordSceneFrame(w->renderer, cmd);
-    // Scene (RGBA sRGB) -> viewport image (swapchain order, sRGB): the blit swizzles, and
-    // sRGB on both sides keeps the bytes; a plain copy then moves them into the UNORM
-    // swapchain image unchanged, where ImGui draws as it expects.
-    const VkImage vimg = w->viewport_image.image;
+    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 1);
+    // The scene result (sRGB bytes) goes into the UNORM swapchain image unchanged, where
+    // ImGui draws as it expects. In the swapchain's channel order and at scale 1 that is a
+    // plain copy; otherwise a blit into the viewport image (swapchain order, sRGB: the
+    // blit swizzles and scales, sRGB on both sides keeps the bytes), then a copy.
     const VkImage simg = w->swapchain.images[image_index];
-    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                     barrier(vimg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-    VkImageBlit blit{};
-    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    blit.srcOffsets[1] = {static_cast<int32_t>(w->renderer.width), static_cast<int32_t>(w->renderer.height), 1};
-    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    blit.dstOffsets[1] = {static_cast<int32_t>(vw), static_cast<int32_t>(vh), 1};
-    vkCmdBlitImage(cmd, w->renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                   &blit, rw == vw && rh == vh ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
-    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                     barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+    const bool direct = rw == vw && rh == vh && w->renderer.options.color_format == w->swapchain.srgb_twin;
+    const VkImage copy_source = direct ? w->renderer.color.image : w->viewport_image.image;
+    if (!direct) {
+      const VkImage vimg = w->viewport_image.image;
+      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       barrier(vimg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+      VkImageBlit blit{};
+      blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      blit.srcOffsets[1] = {static_cast<int32_t>(w->renderer.width), static_cast<int32_t>(w->renderer.height), 1};
+      blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      blit.dstOffsets[1] = {static_cast<int32_t>(vw), static_cast<int32_t>(vh), 1};
+      vkCmdBlitImage(cmd, w->renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     1, &blit, rw == vw && rh == vh ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
+      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+    }
     pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                      barrier(simg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-    const VkClearColorValue background{{0.11f, 0.12f, 0.14f, 1.0f}};
+    const VkClearColorValue background{{kPanelBackground.x, kPanelBackground.y, kPanelBackground.z, 1.0f}};
     const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     vkCmdClearColorImage(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &range);
     pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -417,7 +443,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     copy.dstOffset = {vx, vy, 0};
     copy.extent = {vw, vh, 1};
-    vkCmdCopyImage(cmd, vimg, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    vkCmdCopyImage(cmd, copy_source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 2);
     pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
                      barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
@@ -428,6 +455,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
     ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
+    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 3);
     if (shoot) {
       pipeline_barrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        barrier(simg, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
@@ -453,6 +481,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     submit.signalSemaphoreCount = 1;
     submit.pSignalSemaphores = &w->rendered[image_index];
     VK_CHECK(vkQueueSubmit(device.queue, 1, &submit, w->fence));
+    lap(4);
     VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     present.waitSemaphoreCount = 1;
     present.pWaitSemaphores = &w->rendered[image_index];
@@ -480,10 +509,18 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     }
     ++frame;
     if (benching) {
-      lap(4);
+      lap(5);
       if (frame > warmup) {
         result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
         result.phase_ms.push_back(phase);
+        if (w->timestamps) {
+          uint64_t t[4] = {};
+          VK_CHECK(vkGetQueryPoolResults(device.device, w->timestamps, 0, 4, sizeof(t), t, sizeof(uint64_t),
+                                         VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+          const double period_ms = device.properties.limits.timestampPeriod * 1e-6;
+          result.gpu_ms.push_back({static_cast<double>(t[1] - t[0]) * period_ms, static_cast<double>(t[2] - t[1]) * period_ms,
+                                   static_cast<double>(t[3] - t[2]) * period_ms});
+        }
       }
       if (static_cast<int>(result.frame_ms.size()) >= options.bench_frames) break;
     }

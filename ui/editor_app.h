@@ -28,8 +28,12 @@ struct EditorResult {
   std::string message;              // one line when exit_code != 0
   std::vector<double> frame_ms;     // bench: wall time of each timed frame
   // bench: per timed frame, ms spent in: 0 events + UI, 1 waiting for the previous frame
-  // (GPU), 2 pose + scene update, 3 acquire, 4 record + submit + present.
-  std::vector<std::array<double, 5>> phase_ms;
+  // (GPU), 2 pose + scene update, 3 acquire, 4 record + submit, 5 present (on lavapipe
+  // this waits for the frame to be drawn, then hands the image to the X server).
+  std::vector<std::array<double, 6>> phase_ms;
+  // bench: per timed frame, GPU ms (timestamps) of: 0 the 3D scene, 1 clearing and copying
+  // it into the swapchain image, 2 ImGui's pass. Empty when the device has no timestamps.
+  std::vector<std::array<double, 3>> gpu_ms;
   uint64_t validation_errors = 0;
 };
 

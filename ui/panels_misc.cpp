@@ -15,7 +15,8 @@ namespace meihua::ui {
 namespace {
 
 constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                         ImGuiWindowFlags_NoBackground;  // the swapchain is cleared to WindowBg
 constexpr float kRadToDeg = 57.29577951308232f;
 
 void place(const Rect& r) {
@@ -103,7 +104,7 @@ void draw_viewport(EditorUi& ui) {
   EditorModel& m = *ui.model;
   place(ui.layout.viewport);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  const bool open = ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
+  const bool open = ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar |
                                                            ImGuiWindowFlags_NoScrollWithMouse);
   ImGui::PopStyleVar();
   if (!open) {
@@ -254,7 +255,8 @@ void draw_status_bar(EditorUi& ui) {
   EditorModel& m = *ui.model;
   place(ui.layout.status);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 3));
-  ImGui::Begin("##status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  ImGui::Begin("##status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                     ImGuiWindowFlags_NoBackground);
   ImGui::PopStyleVar();
   ImGui::Text("%s", m.dirty() ? "modified" : "saved");
   ImGui::SameLine(90);

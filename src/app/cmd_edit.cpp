@@ -53,12 +53,21 @@ int run_edit(const EditArgs& a) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
     std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
                 a.height, a.viewport_scale, s.median, s.p95, s.mean);
-    static constexpr const char* kPhases[5] = {"events+ui", "gpu wait", "pose+scene", "acquire", "submit+present"};
+    static constexpr const char* kPhases[6] = {"events+ui", "gpu wait", "pose+scene", "acquire", "record+submit", "present"};
     std::printf("  median ms by phase:");
-    for (size_t p = 0; p < 5; ++p) {
+    for (size_t p = 0; p < 6; ++p) {
       std::vector<double> v;
       for (const auto& f : result.phase_ms) v.push_back(f[p]);
-      std::printf(" %s %.2f%s", kPhases[p], ui::frame_stats(v).median, p < 4 ? "," : "\n");
+      std::printf(" %s %.2f%s", kPhases[p], ui::frame_stats(v).median, p < 5 ? "," : "\n");
+    }
+    if (!result.gpu_ms.empty()) {
+      static constexpr const char* kPasses[3] = {"scene", "clear+copy", "imgui"};
+      std::printf("  median GPU ms by pass:");
+      for (size_t p = 0; p < 3; ++p) {
+        std::vector<double> v;
+        for (const auto& f : result.gpu_ms) v.push_back(f[p]);
+        std::printf(" %s %.2f%s", kPasses[p], ui::frame_stats(v).median, p < 2 ? "," : "\n");
+      }
     }
   }
   if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());

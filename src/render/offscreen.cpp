@@ -1,6 +1,7 @@
 #include "render/offscreen.h"
 
 #include <cstring>
+#include <utility>
 
 namespace meihua::render {
 
@@ -61,6 +62,9 @@ void renderFrame(Offscreen& o, const Device& device, SceneRenderer& renderer, co
     const size_t bytes = size_t(renderer.width) * renderer.height * 4;
     rgba->resize(bytes);
     std::memcpy(rgba->data(), renderer.readback.data, bytes);
+    if (renderer.options.color_format == VK_FORMAT_B8G8R8A8_SRGB) {
+      for (size_t i = 0; i < bytes; i += 4) std::swap((*rgba)[i], (*rgba)[i + 2]);
+    }
   }
 }
 

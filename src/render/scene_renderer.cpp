@@ -18,13 +18,14 @@
 namespace meihua::render {
 namespace {
 
-constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 // Where the sun is (toward it), the light colours and the sky: a warm late afternoon.
 const glm::vec3 kSunDirection = glm::normalize(glm::vec3(-0.45f, 0.80f, 0.50f));
 constexpr float kFloorHalfSize = 60.0f;  // metres: the floor square fades into the horizon
 constexpr float kFloorCellSize = 3.75f;  // metres: the floor grid the haze is interpolated over
+constexpr float kFloorShadowMargin = 0.5f;   // metres around where floor shadows can fall
+constexpr float kFloorSeamOverlap = 0.25f;   // metres the unshadowed floor overlaps it (< margin)
 
 enum class VertexInput { none, mesh, position_only };
 
@@ -36,6 +37,7 @@ struct PipelineDesc {
   bool depth_test = true, depth_write = true;
   bool depth_bias = false;
   bool color = true;
+  VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;
   VkFormat depth_format = kDepthFormat;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   VkBool32 soft_shadows = VK_FALSE;  // specialisation constant 0 of the fragment shaders
@@ -105,7 +107,7 @@ VkPipeline createPipeline(const Device& device, VkPipelineLayout layout, const P
   dynamic.dynamicStateCount = 2;
   dynamic.pDynamicStates = dynamic_states;
 
-  const VkFormat color_format = kColorFormat;
+  const VkFormat color_format = d.color_format;
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
   rendering.colorAttachmentCount = d.color ? 1 : 0;
   rendering.pColorAttachmentFormats = &color_format;
@@ -196,10 +198,10 @@ bool same_poles(const std::vector<ScenePole>& a, const std::vector<ScenePole>& b
 void createTargets(SceneRenderer& r, const Device& device, uint32_t width, uint32_t height) {
   r.width = std::max(1u, width);
   r.height = std::max(1u, height);
-  createImage(r.color, device, r.width, r.height, kColorFormat,
+  createImage(r.color, device, r.width, r.height, r.options.color_format,
               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
   if (r.samples != VK_SAMPLE_COUNT_1_BIT) {
-    createImage(r.color_msaa, device, r.width, r.height, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, r.samples);
+    createImage(r.color_msaa, device, r.width, r.height, r.options.color_format, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, r.samples);
   }
   createImage(r.depth, device, r.width, r.height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, r.samples);
   createBuffer(r.readback, device, VkDeviceSize(r.width) * r.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -270,14 +272,17 @@ void drawFloorRect(const SceneRenderer& r, VkCommandBuffer cmd, const glm::vec4&
   vkCmdDraw(cmd, 6u * static_cast<uint32_t>(cells.x) * static_cast<uint32_t>(cells.y), 1, 0, 0);
 }
 
-// The draws that cast shadows and are lit: poles, performer, lion head.
-void drawSolids(const SceneRenderer& r, VkCommandBuffer cmd) {
+// The draws that cast shadows and are lit: the poles (drawStage), the performer and the
+// lion head (drawPerformer).
+void drawStage(const SceneRenderer& r, VkCommandBuffer cmd) {
+  if (r.stage.index_count == 0) return;
+  bindMesh(cmd, r.stage.vertices.buffer, r.stage.colors.buffer, r.stage.indices.buffer);
+  pushDraw(r, cmd, glm::mat4(1.0f), glm::vec4(1.0f, 1.0f, 1.0f, 0.0f));
+  vkCmdDrawIndexed(cmd, r.stage.index_count, 1, 0, 0, 0);
+}
+
+void drawPerformer(const SceneRenderer& r, VkCommandBuffer cmd) {
   const glm::vec4 lit(1.0f, 1.0f, 1.0f, 0.0f);
-  if (r.stage.index_count > 0) {
-    bindMesh(cmd, r.stage.vertices.buffer, r.stage.colors.buffer, r.stage.indices.buffer);
-    pushDraw(r, cmd, glm::mat4(1.0f), lit);
-    vkCmdDrawIndexed(cmd, r.stage.index_count, 1, 0, 0, 0);
-  }
   bindMesh(cmd, r.skin.output.buffer, r.performer_colors.buffer, r.performer_indices.buffer);
   pushDraw(r, cmd, glm::mat4(1.0f), lit);
   vkCmdDrawIndexed(cmd, r.performer_index_count, 1, 0, 0, 0);
@@ -295,6 +300,10 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   if (options.width == 0 || options.height == 0 || options.width > 16384 || options.height > 16384) {
     return Status::error(Status::failed, "renderer size " + std::to_string(options.width) + "x" +
                                              std::to_string(options.height) + " is out of range (1..16384)");
+  }
+  if (options.color_format != VK_FORMAT_R8G8B8A8_SRGB && options.color_format != VK_FORMAT_B8G8R8A8_SRGB) {
+    return Status::error(Status::failed, "renderer colour format " + std::to_string(options.color_format) +
+                                             " is not R8G8B8A8_SRGB or B8G8R8A8_SRGB");
   }
   r.options = options;
   r.commands = device.commands;
@@ -319,7 +328,9 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   }
   const bool linear = fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
   createImage(r.shadow, device, r.shadow_size, r.shadow_size, shadow_format,
-              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  createImage(r.shadow_static, device, r.shadow_size, r.shadow_size, shadow_format,
+              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   sampler.magFilter = sampler.minFilter = linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
   sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
@@ -403,16 +414,19 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 
   PipelineDesc sky{spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE, true, false};
   sky.samples = r.samples;
+  sky.color_format = options.color_format;
   sky.soft_shadows = r.soft_shadows;
   r.sky_pipeline = createPipeline(device, r.pipeline_layout, sky);
   PipelineDesc floor{spv_floor_vert, spv_floor_frag, VertexInput::none, VK_CULL_MODE_NONE};
   floor.samples = r.samples;
+  floor.color_format = options.color_format;
   floor.soft_shadows = r.soft_shadows;
   r.floor_pipeline = createPipeline(device, r.pipeline_layout, floor);
   floor.floor_shadows = VK_FALSE;
   r.floor_unshadowed_pipeline = createPipeline(device, r.pipeline_layout, floor);
   PipelineDesc mesh{spv_mesh_vert, spv_mesh_frag, VertexInput::mesh, VK_CULL_MODE_BACK_BIT};
   mesh.samples = r.samples;
+  mesh.color_format = options.color_format;
   mesh.soft_shadows = r.soft_shadows;
   r.mesh_pipeline = createPipeline(device, r.pipeline_layout, mesh);
   PipelineDesc overlay = mesh;
@@ -445,6 +459,7 @@ void destroySceneRenderer(SceneRenderer& r, const Device& device) {
   destroyBuffer(r.uniforms, device);
   destroyTargets(r, device);
   if (r.shadow_sampler) vkDestroySampler(device.device, r.shadow_sampler, nullptr);
+  destroyImage(r.shadow_static, device);
   destroyImage(r.shadow, device);
   if (r.upload_pool) vkDestroyCommandPool(device.device, r.upload_pool, nullptr);
   r = {};
@@ -470,7 +485,8 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   r.show_lion = frame.show_lion_head;
 
   // The stage: rebuilt only when the poles change.
-  if (!same_poles(frame.poles, r.stage_poles) || r.stage.vertices.buffer == VK_NULL_HANDLE) {
+  const bool stage_changed = !same_poles(frame.poles, r.stage_poles) || r.stage.vertices.buffer == VK_NULL_HANDLE;
+  if (stage_changed) {
     vkDeviceWaitIdle(device.device);
     destroyDrawMesh(r.stage, device);
     Geometry g;
@@ -483,16 +499,29 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   }
 
   // Bounds of the stage (the poles and the performer): the mat, the sun's frustum.
-  glm::vec3 lo(1e9f), hi(-1e9f);
+  glm::vec3 pole_box_lo(1e9f), pole_box_hi(-1e9f);
   for (const ScenePole& p : frame.poles) {
-    lo = glm::min(lo, glm::vec3(p.x - p.radius, 0.0f, p.z - p.radius));
-    hi = glm::max(hi, glm::vec3(p.x + p.radius, p.height, p.z + p.radius));
+    pole_box_lo = glm::min(pole_box_lo, glm::vec3(p.x - p.radius, 0.0f, p.z - p.radius));
+    pole_box_hi = glm::max(pole_box_hi, glm::vec3(p.x + p.radius, p.height, p.z + p.radius));
   }
   const glm::vec3 root = frame.joint_model.empty() ? glm::vec3(0.0f) : glm::vec3(frame.joint_model[0][3]);
-  lo = glm::min(lo, root - glm::vec3(1.2f, root.y, 1.2f));
-  hi = glm::max(hi, root + glm::vec3(1.2f, 1.3f, 1.2f));
-  r.mat_centre = glm::vec3((lo.x + hi.x) * 0.5f, 0.0f, (lo.z + hi.z) * 0.5f);
-  glm::vec3 pole_lo = lo, pole_hi = hi;
+  const glm::vec3 performer_lo = root - glm::vec3(1.2f, root.y, 1.2f), performer_hi = root + glm::vec3(1.2f, 1.3f, 1.2f);
+  // The sun's frustum covers the poles with room for the performer above and around them,
+  // and follows the performer only when it leaves that box: then the cached pole shadows
+  // are redrawn (rarely; never in the demo).
+  const bool inside = glm::all(glm::greaterThanEqual(performer_lo, r.light_lo)) && glm::all(glm::lessThanEqual(performer_hi, r.light_hi));
+  if (stage_changed || !inside) {
+    glm::vec3 box_lo = performer_lo, box_hi = performer_hi;
+    if (!frame.poles.empty()) {
+      box_lo = glm::min(box_lo, pole_box_lo - glm::vec3(1.2f, 0.0f, 1.2f));
+      box_hi = glm::max(box_hi, pole_box_hi + glm::vec3(1.2f, 2.2f, 1.2f));
+    }
+    r.light_lo = box_lo;
+    r.light_hi = box_hi;
+    r.shadow_static_pending = true;
+  }
+  const glm::vec3 lo = r.light_lo, hi = r.light_hi;
+  glm::vec3 pole_lo = performer_lo, pole_hi = performer_hi;
   if (!frame.poles.empty()) {
     pole_lo = glm::vec3(1e9f);
     pole_hi = glm::vec3(-1e9f);
@@ -515,8 +544,8 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
       fhi = glm::max(fhi, q);
     }
     const float edge = kFloorHalfSize;
-    flo = glm::clamp(flo - glm::vec2(0.5f), glm::vec2(-edge), glm::vec2(edge));
-    fhi = glm::clamp(fhi + glm::vec2(0.5f), glm::vec2(-edge), glm::vec2(edge));
+    flo = glm::clamp(flo - glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
+    fhi = glm::clamp(fhi + glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
     r.floor_shadow_rect = glm::vec4(flo, glm::max(flo, fhi));
   }
 
@@ -578,32 +607,62 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   r.overlay.index_count = static_cast<uint32_t>(g.indices.size());
 }
 
-void recordSceneFrame(const SceneRenderer& r, VkCommandBuffer cmd) {
+void recordSceneFrame(SceneRenderer& r, VkCommandBuffer cmd) {
   const DeviceCommands* vk = &r.commands;
   recordSkinning(r.skin, cmd, r.skinning);
 
-  // Shadow pass.
-  VkImageMemoryBarrier to_depth = imageBarrier(r.shadow.image, VK_ACCESS_SHADER_READ_BIT,
-                                               VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                               VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
-                       VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT, 0, 0,
-                       nullptr, 0, nullptr, 1, &to_depth);
+  // Shadow pass: the cached pole depth (redrawn when pending), copied into the shadow map,
+  // then the performer and the lion head drawn over it.
   VkRenderingAttachmentInfo shadow_depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  shadow_depth.imageView = r.shadow.view;
   shadow_depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   shadow_depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   shadow_depth.clearValue.depthStencil = {1.0f, 0};
   VkRenderingInfo shadow_info{VK_STRUCTURE_TYPE_RENDERING_INFO};
   shadow_info.renderArea = {{0, 0}, {r.shadow_size, r.shadow_size}};
   shadow_info.layerCount = 1;
   shadow_info.pDepthAttachment = &shadow_depth;
+  const VkPipelineStageFlags depth_stages = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  if (r.shadow_static_pending) {
+    VkImageMemoryBarrier to_depth = imageBarrier(r.shadow_static.image, VK_ACCESS_TRANSFER_READ_BIT,
+                                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, depth_stages, 0, 0, nullptr, 0, nullptr, 1, &to_depth);
+    shadow_depth.imageView = r.shadow_static.view;
+    shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    vk->begin_rendering(cmd, &shadow_info);
+    setViewport(cmd, r.shadow_size, r.shadow_size);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
+    drawStage(r, cmd);
+    vk->end_rendering(cmd);
+    VkImageMemoryBarrier to_src = imageBarrier(r.shadow_static.image, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                               VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
+    vkCmdPipelineBarrier(cmd, depth_stages, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &to_src);
+    r.shadow_static_pending = false;
+  }
+  VkImageMemoryBarrier to_dst = imageBarrier(r.shadow.image, VK_ACCESS_SHADER_READ_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                                             VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1,
+                       &to_dst);
+  VkImageCopy copy{};
+  copy.srcSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+  copy.dstSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+  copy.extent = {r.shadow_size, r.shadow_size, 1};
+  vkCmdCopyImage(cmd, r.shadow_static.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, r.shadow.image,
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  VkImageMemoryBarrier to_depth = imageBarrier(r.shadow.image, VK_ACCESS_TRANSFER_WRITE_BIT,
+                                               VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                               VK_IMAGE_ASPECT_DEPTH_BIT);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, depth_stages, 0, 0, nullptr, 0, nullptr, 1, &to_depth);
+  shadow_depth.imageView = r.shadow.view;
+  shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   vk->begin_rendering(cmd, &shadow_info);
   setViewport(cmd, r.shadow_size, r.shadow_size);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
-  drawSolids(r, cmd);
+  drawPerformer(r, cmd);
   vk->end_rendering(cmd);
 
   VkImageMemoryBarrier barriers[4];
@@ -661,19 +720,23 @@ void recordSceneFrame(const SceneRenderer& r, VkCommandBuffer cmd) {
   // Near to far, so depth testing skips the hidden fragments: the solids, the floor,
   // then the sky only where nothing else was drawn (depth still at the clear value 1).
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
-  drawSolids(r, cmd);
+  drawStage(r, cmd);
+  drawPerformer(r, cmd);
 
   // The floor: where shadows can fall with the shadowed pipeline, the four rectangles
-  // around it without.
+  // around it without. Their grids do not share vertices along the seams, so each outer
+  // rectangle reaches kFloorSeamOverlap into its neighbours (no cracks at T-junctions);
+  // the overlap lies inside the shadowed rectangle's margin, where no shadow falls, so
+  // both pipelines shade it alike.
   const glm::vec4 in = r.floor_shadow_rect;
-  const float e = kFloorHalfSize;
+  const float e = kFloorHalfSize, o = kFloorSeamOverlap;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.floor_pipeline);
   drawFloorRect(r, cmd, in);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.floor_unshadowed_pipeline);
-  drawFloorRect(r, cmd, {-e, -e, e, in.y});
-  drawFloorRect(r, cmd, {-e, in.w, e, e});
-  drawFloorRect(r, cmd, {-e, in.y, in.x, in.w});
-  drawFloorRect(r, cmd, {in.z, in.y, e, in.w});
+  drawFloorRect(r, cmd, {-e, -e, e, in.y + o});
+  drawFloorRect(r, cmd, {-e, in.w - o, e, e});
+  drawFloorRect(r, cmd, {-e, in.y - o, in.x + o, in.w + o});
+  drawFloorRect(r, cmd, {in.z - o, in.y - o, e, in.w + o});
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sky_pipeline);
   pushDraw(r, cmd, glm::mat4(1.0f), glm::vec4(1.0f));

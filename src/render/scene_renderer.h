@@ -2,11 +2,11 @@
 // the GPU, lion head, poles, floor, jump arcs, highlight) with a sun and a shadow map
 // into its own sRGB colour + depth target. Knows nothing of windows or UI.
 //
-// For a window (the editor): call recordSceneFrame into your command buffer, then blit
-// `renderer.color.image` (VK_FORMAT_R8G8B8A8_SRGB, single-sample) into your swapchain
+// For a window (the editor): call recordSceneFrame into your command buffer, then copy or
+// blit `renderer.color.image` (options.color_format, single-sample) into your swapchain
 // image: recordSceneFrame leaves it in VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL and visible
-// to transfer reads (stage TRANSFER, access TRANSFER_READ), so a vkCmdBlitImage right
-// after needs no barrier on it.
+// to transfer reads (stage TRANSFER, access TRANSFER_READ), so a vkCmdCopyImage or
+// vkCmdBlitImage right after needs no barrier on it.
 // Headless: see offscreen.h.
 //
 // Frames in flight: the renderer has one set of per-frame buffers. updateSceneFrame
@@ -27,6 +27,9 @@ struct RendererOptions {
   uint32_t width = 1280, height = 720;   // colour target size, pixels, >= 1
   uint32_t msaa = 0;             // samples (1, 2, 4, 8); 0 = auto: 1 on CPU devices, 4 on GPUs
   uint32_t shadow_map_size = 0;  // texels per side; 0 = auto: 1024 on CPU devices, 2048 on GPUs
+  // The result's format: R8G8B8A8_SRGB (headless, PNG order) or B8G8R8A8_SRGB (a window
+  // whose swapchain is B8G8R8A8: the editor copies the result in without a blit).
+  VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;
   SkinningMethod skinning = SkinningMethod::lbs;
   Proportions proportions;       // the performer's skeleton
   // Levels of detail. segments 0 = auto: the performer gets 16 segments and 24 rings a
@@ -55,10 +58,14 @@ struct SceneRenderer {
   bool soft_shadows = false;  // 5-tap PCF (GPUs) instead of one 2x2 tap (CPU devices)
   size_t performer_vertices = 0, performer_triangles = 0, lion_triangles = 0;
 
-  Image color;          // R8G8B8A8_SRGB, single-sample: the result
+  Image color;          // options.color_format, single-sample: the result
   Image color_msaa;     // when samples > 1
   Image depth;          // D32, `samples` samples
-  Image shadow;         // D16/D32 sun depth
+  Image shadow;         // D16/D32 sun depth: a copy of shadow_static, then the performer
+  Image shadow_static;  // the poles' sun depth, redrawn only when the poles or the sun's
+                        // frustum change (they cast most of the shadow map's texels)
+  bool shadow_static_pending = true;  // recordSceneFrame redraws shadow_static
+  glm::vec3 light_lo{0.0f}, light_hi{0.0f};  // what the sun's frustum covers (world box)
   VkSampler shadow_sampler = VK_NULL_HANDLE;
   Buffer uniforms;      // gpu::SceneUniforms, host visible
   Buffer readback;      // width*height*4 bytes, host visible
@@ -104,8 +111,9 @@ void resizeSceneRenderer(SceneRenderer& renderer, const Device& device, uint32_t
 void updateSceneFrame(SceneRenderer& renderer, const Device& device, const SceneFrame& frame);
 
 // Skinning dispatch, shadow pass, main pass (+ MSAA resolve). Result: renderer.color in
-// VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, visible to transfer reads.
-void recordSceneFrame(const SceneRenderer& renderer, VkCommandBuffer cmd);
+// VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, visible to transfer reads. Submit what it records
+// (it may redraw the cached pole shadows and marks them done).
+void recordSceneFrame(SceneRenderer& renderer, VkCommandBuffer cmd);
 
 // After recordSceneFrame: copies the colour target into renderer.readback (RGBA8 sRGB,
 // rows top-down, tightly packed) and makes it visible to the host.

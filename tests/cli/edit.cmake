@@ -14,7 +14,10 @@ set_tests_properties(cli.edit.bad_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV
 find_program(MEIHUA_XVFB_RUN xvfb-run)
 if(MEIHUA_XVFB_RUN)
   set(edit_shot_dir ${CMAKE_BINARY_DIR}/test-scratch/edit)
-  add_test(NAME cli.edit.screenshot COMMAND ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
+  # GLIBC_TUNABLES for Xvfb: see MEIHUA_XVFB_TUNABLES in ./run.
+  add_test(NAME cli.edit.screenshot COMMAND ${CMAKE_COMMAND} -E env
+    "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+    ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
     sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --screenshot ${edit_shot_dir}/shot.png --after-frames 3 && test -s ${edit_shot_dir}/shot.png")
   set_tests_properties(cli.edit.screenshot PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
 endif()
