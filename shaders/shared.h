@@ -43,10 +43,17 @@ struct SkinnedVertexExact {
 // position_joints: xyz = float bits of the bind position, w = 4 joint indices, 8 bits
 //                  each (joint 0 in the low byte).
 // normal_weights:  xyz = float bits of the bind normal, w = 4 weights as unorm8 (low
-//                  byte first) that sum to exactly 255.
+//                  byte first) that sum to exactly 255. Slots after the last non-zero
+//                  weight are skipped (their joints are not read).
+// The shader reads the vertices through an RGBA32UI uniform texel view of the same buffer
+// (2 texels per vertex), or as a storage buffer when the mesh has more than
+// maxTexelBufferElements / 2 vertices.
 // The palette is a uniform texel buffer of RGBA32F: LBS reads texels 3j..3j+2 (rows of
 // the 3x4 affine skinning matrix of joint j); DQS reads texels 3J+2j (real part, xyzw)
 // and 3J+2j+1 (dual part) where J = SkinPush.joint_count.
+// Output normal (DrawVertex.normal): LBS writes the blended 3x3 times the bind normal,
+// not normalised (length <= 1 for rigid joints, clamped to [-1, 1] per component); DQS
+// writes the bind normal turned by the normalised real part (unit). The draw normalises.
 struct SkinVertexPacked {
   uvec4 position_joints;
   uvec4 normal_weights;

@@ -1,23 +1,35 @@
 #version 450
 // Packed GPU skinning: what the renderer uses. The layout is the fast one on lavapipe
-// (PLATFORM.md): two vec4-sized loads per vertex with the joints and weights packed in
-// their .w, the palette as 3x4 rows in a texel buffer, a 16-byte output with a 10-bit
-// normal, workgroups of 256. Weights are unorm8, so positions differ from the float path
-// by the weight quantisation only (the CPU reference with the same weights agrees to 1e-5).
+// (PLATFORM.md): two 16-byte loads per vertex with the joints and weights packed in their
+// .w, the palette as 3x4 rows in a texel buffer, a 16-byte output with a 10-bit normal,
+// workgroups of 256. Weights are unorm8, so positions differ from the float path by the
+// weight quantisation only (the CPU reference with the same weights agrees to 1e-5).
+//
+// What made it faster on lavapipe (A/B measured, see gpu_skinning.h): reading the vertices
+// through a uniform texel buffer (a vector gather; a storage-buffer load is a per-lane
+// loop), a loop over the weights after the first that ends when the remaining ones are
+// zero (an `if` runs both sides under a mask, a loop stops once no lane needs another
+// turn; most vertices have one or two weights), the LBS normal not normalised (the draw
+// normalises: mesh.vert, mesh.frag), and the output written as one uvec4.
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
 #include "dq.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = 256) in;  // kSkinGroupSize
 // The method is a specialisation constant (one pipeline each), so each pipeline holds
 // only its own path: measurably faster on lavapipe than a branch on a push constant.
 layout(constant_id = 0) const uint kMethod = kSkinLbs;
+// true: the vertices are read through binding 3 (a texel view of the same buffer), false:
+// through binding 0 (for meshes beyond the device's maxTexelBufferElements / 2).
+layout(constant_id = 1) const bool kTexelInput = true;
 
 layout(std430, binding = 0) readonly buffer Input { SkinVertexPacked vertices_in[]; };
-layout(std430, binding = 1) writeonly buffer Output { DrawVertex vertices_out[]; };
+layout(std430, binding = 1) writeonly buffer Output { uvec4 vertices_out[]; };  // DrawVertex bits
 layout(binding = 2) uniform samplerBuffer palette;
+layout(binding = 3) uniform usamplerBuffer vertex_texels;  // RGBA32UI, 2 per vertex
 layout(push_constant) uniform Push { SkinPush push; };
 
+// |n| <= 1 (clamped otherwise), signed 10:10:10 with round to nearest.
 uint pack_snorm10(vec3 n) {
   ivec3 q = ivec3(round(clamp(n, -1.0, 1.0) * 511.0));
   uvec3 u = uvec3(q) & 1023u;
@@ -27,37 +39,54 @@ uint pack_snorm10(vec3 n) {
 void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= push.vertex_count) return;
-  uvec4 a = vertices_in[i].position_joints;
-  uvec4 b = vertices_in[i].normal_weights;
+  uvec4 a, b;
+  if (kTexelInput) {
+    a = texelFetch(vertex_texels, int(2u * i));
+    b = texelFetch(vertex_texels, int(2u * i + 1u));
+  } else {
+    a = vertices_in[i].position_joints;
+    b = vertices_in[i].normal_weights;
+  }
   vec3 p = uintBitsToFloat(a.xyz);
   vec3 n = uintBitsToFloat(b.xyz);
-  uvec4 j = (uvec4(a.w) >> uvec4(0, 8, 16, 24)) & 255u;
-  vec4 w = vec4((uvec4(b.w) >> uvec4(0, 8, 16, 24)) & 255u) * (1.0 / 255.0);
+  // The first joint always, then joint k while any weight from k on is non-zero.
+  float w0 = float(b.w & 255u) * (1.0 / 255.0);
+  uint joints = a.w >> 8, weights = b.w >> 8;
   vec3 po, no;
   if (kMethod == kSkinLbs) {
-    int base0 = int(j.x) * 3, base1 = int(j.y) * 3, base2 = int(j.z) * 3, base3 = int(j.w) * 3;
-    vec4 r0 = texelFetch(palette, base0) * w.x + texelFetch(palette, base1) * w.y +
-              texelFetch(palette, base2) * w.z + texelFetch(palette, base3) * w.w;
-    vec4 r1 = texelFetch(palette, base0 + 1) * w.x + texelFetch(palette, base1 + 1) * w.y +
-              texelFetch(palette, base2 + 1) * w.z + texelFetch(palette, base3 + 1) * w.w;
-    vec4 r2 = texelFetch(palette, base0 + 2) * w.x + texelFetch(palette, base1 + 2) * w.y +
-              texelFetch(palette, base2 + 2) * w.z + texelFetch(palette, base3 + 2) * w.w;
+    int base = int(a.w & 255u) * 3;
+    vec4 r0 = texelFetch(palette, base) * w0;
+    vec4 r1 = texelFetch(palette, base + 1) * w0;
+    vec4 r2 = texelFetch(palette, base + 2) * w0;
+    while (weights != 0u) {
+      base = int(joints & 255u) * 3;
+      float wk = float(weights & 255u) * (1.0 / 255.0);
+      r0 += texelFetch(palette, base) * wk;
+      r1 += texelFetch(palette, base + 1) * wk;
+      r2 += texelFetch(palette, base + 2) * wk;
+      joints >>= 8;
+      weights >>= 8;
+    }
     vec4 ph = vec4(p, 1.0);
     po = vec3(dot(r0, ph), dot(r1, ph), dot(r2, ph));
-    no = normalize(vec3(dot(r0.xyz, n), dot(r1.xyz, n), dot(r2.xyz, n)));
+    // Not normalised: the blended 3x3 times n (length <= 1 for rigid joints).
+    no = vec3(dot(r0.xyz, n), dot(r1.xyz, n), dot(r2.xyz, n));
   } else {
     int dq_base = int(push.joint_count) * 3;
-    vec4 q0 = texelFetch(palette, dq_base + 2 * int(j.x));
-    vec4 real = vec4(0.0), dual = vec4(0.0);
-    for (int k = 0; k < 4; ++k) {
-      int t = dq_base + 2 * int(j[k]);
+    int t = dq_base + 2 * int(a.w & 255u);
+    vec4 q0 = texelFetch(palette, t);
+    vec4 real = q0 * w0, dual = texelFetch(palette, t + 1) * w0;
+    while (weights != 0u) {
+      t = dq_base + 2 * int(joints & 255u);
       vec4 r = texelFetch(palette, t);
-      float wk = w[k] * (dot(r, q0) < 0.0 ? -1.0 : 1.0);
+      float wk = float(weights & 255u) * (1.0 / 255.0);
+      wk = dot(r, q0) < 0.0 ? -wk : wk;  // the hemisphere of the first joint
       real += wk * r;
       dual += wk * texelFetch(palette, t + 1);
+      joints >>= 8;
+      weights >>= 8;
     }
-    dq_apply(real, dual, p, n, po, no);
+    dq_apply_unit_normal(real, dual, p, n, po, no);
   }
-  vertices_out[i].position = po;
-  vertices_out[i].normal = pack_snorm10(no);
+  vertices_out[i] = uvec4(floatBitsToUint(po), pack_snorm10(no));
 }

@@ -50,7 +50,7 @@ VkDescriptorSetLayoutBinding binding(uint32_t index, VkDescriptorType type) {
 }  // namespace
 
 void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPool pool, GpuSkinLayout path,
-                        const SkinnedMesh& mesh, uint32_t joint_count) {
+                        const SkinnedMesh& mesh, uint32_t joint_count, bool allow_texel_input) {
   result = {};
   result.path = path;
   result.vertex_count = static_cast<uint32_t>(mesh.vertex_count());
@@ -88,8 +88,8 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
       in[i].normal_weights = {std::bit_cast<uint32_t>(nn.x), std::bit_cast<uint32_t>(nn.y), std::bit_cast<uint32_t>(nn.z),
                               uint32_t(w.x) | uint32_t(w.y) << 8 | uint32_t(w.z) << 16 | uint32_t(w.w) << 24};
     }
-    createBuffer(result.input, device, std::max<size_t>(1, n) * sizeof(gpu::SkinVertexPacked), storage,
-                 VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    createBuffer(result.input, device, std::max<size_t>(1, n) * sizeof(gpu::SkinVertexPacked),
+                 storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     uploadBuffer(device, pool, result.input, in.data(), in.size() * sizeof(in[0]));
     createBuffer(result.output, device, std::max<size_t>(1, n) * sizeof(gpu::DrawVertex), output_usage,
                  VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -99,6 +99,16 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
     view.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     view.range = VK_WHOLE_SIZE;
     VK_CHECK(vkCreateBufferView(device.device, &view, nullptr, &result.palette_view));
+    // The texel view of the vertices (2 texels each). The shader reads through it when it
+    // covers the mesh; else the view (clipped to the device limit, so it stays valid) is
+    // bound but unused and the shader reads the storage buffer.
+    const VkDeviceSize max_texels = device.properties.limits.maxTexelBufferElements;
+    const VkDeviceSize texels = 2 * static_cast<VkDeviceSize>(std::max<size_t>(1, n));
+    result.texel_input = allow_texel_input && texels <= max_texels;
+    view.buffer = result.input.buffer;
+    view.format = VK_FORMAT_R32G32B32A32_UINT;
+    view.range = std::min(texels, max_texels) * sizeof(glm::uvec4);
+    VK_CHECK(vkCreateBufferView(device.device, &view, nullptr, &result.input_view));
   }
   // Start from the identity pose, so a draw before the first palette is the bind pose.
   std::vector<glm::mat4> identity(joint_count, glm::mat4(1.0f));
@@ -112,6 +122,7 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
     bindings.push_back(binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
   } else {
     bindings.push_back(binding(2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
+    bindings.push_back(binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
   }
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = static_cast<uint32_t>(bindings.size());
@@ -131,8 +142,10 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
                                              : std::span<const uint32_t>(spv_skin_packed_comp);
   VkShaderModule module = createShaderModule(device, code);
   for (uint32_t method = 0; method < 2; ++method) {
-    const VkSpecializationMapEntry entry{0, 0, sizeof(uint32_t)};
-    const VkSpecializationInfo spec{1, &entry, sizeof(uint32_t), &method};
+    // constant 0: the method; 1 (packed only): read the vertices through the texel view.
+    const uint32_t constants[2] = {method, result.texel_input ? VK_TRUE : VK_FALSE};
+    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(uint32_t)}, {1, sizeof(uint32_t), sizeof(VkBool32)}};
+    const VkSpecializationInfo spec{path == GpuSkinLayout::exact ? 1u : 2u, entries, sizeof(constants), constants};
     VkComputePipelineCreateInfo pipe{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     pipe.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     pipe.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -144,7 +157,7 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
   }
   vkDestroyShaderModule(device.device, module, nullptr);
 
-  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
+  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = 1;
   pool_info.poolSizeCount = 2;
@@ -169,7 +182,7 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
     w.descriptorCount = 1;
     w.descriptorType = bindings[b].descriptorType;
     if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
-      w.pTexelBufferView = &result.palette_view;
+      w.pTexelBufferView = b == 2 ? &result.palette_view : &result.input_view;
     } else {
       w.pBufferInfo = &infos[b];
     }
@@ -186,6 +199,7 @@ void destroySkinningPass(SkinningPass& pass, const Device& device) {
   if (pass.pipeline_layout) vkDestroyPipelineLayout(device.device, pass.pipeline_layout, nullptr);
   if (pass.set_layout) vkDestroyDescriptorSetLayout(device.device, pass.set_layout, nullptr);
   if (pass.palette_view) vkDestroyBufferView(device.device, pass.palette_view, nullptr);
+  if (pass.input_view) vkDestroyBufferView(device.device, pass.input_view, nullptr);
   destroyBuffer(pass.dual_quats, device);
   destroyBuffer(pass.palette, device);
   destroyBuffer(pass.output, device);

@@ -5,11 +5,14 @@
 //           buffers, float output (SkinnedVertexExact). Agrees with the CPU reference
 //           (core/skinning.h) to 1e-5; used by the tests.
 // - packed: SkinVertexPacked inputs (joints 4x8 bit, weights unorm8 in the .w of two
-//           vec4 loads), a 3x4 palette in a texel buffer, DrawVertex output (position +
-//           10-bit normal) that the scene draw reads directly as its vertex buffer. About
-//           4x faster on lavapipe (PLATFORM.md); the renderer uses this path. Its weights
-//           are quantised (quantize_weights): the CPU reference run with those weights
-//           agrees to 1e-5 in position.
+//           16-byte loads, through a texel view), a 3x4 palette in a texel buffer,
+//           DrawVertex output (position + 10-bit normal) that the scene draw reads
+//           directly as its vertex buffer. 5-10x faster than the exact path on lavapipe;
+//           the renderer uses this path. Its weights are quantised (quantize_weights): the
+//           CPU reference run with those weights agrees to 1e-5 in position. Its normal is
+//           the CPU reference's direction to 10-bit precision; for LBS it is not
+//           normalised (the blended 3x3 times the normal, as the draw normalises anyway),
+//           for DQS it is unit. See shared.h, "packed skinning path".
 //
 // Usage: createSkinningPass once per mesh; per frame setSkinningPalette (host write, so
 // the previous submission that read the palette must have finished), then
@@ -44,6 +47,8 @@ struct SkinningPass {
   Buffer palette;     // exact: mat4[J]; packed: RGBA32F texels, 3J rows + 2J dual-quat halves
   Buffer dual_quats;  // exact only: vec4[2J] (real, dual) per joint
   VkBufferView palette_view = VK_NULL_HANDLE;  // packed only
+  VkBufferView input_view = VK_NULL_HANDLE;    // packed only: RGBA32UI view of `input`
+  bool texel_input = false;  // packed only: the shader reads `input` through input_view
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
   VkPipeline pipelines[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // indexed by SkinningMethod (lbs, dqs)
@@ -51,9 +56,11 @@ struct SkinningPass {
   VkDescriptorSet set = VK_NULL_HANDLE;
 };
 
-// The mesh's joint indices must be < joint_count (<= 256 for the packed path).
+// The mesh's joint indices must be < joint_count (<= 256 for the packed path). The packed
+// path reads the vertices through a texel view when the device's maxTexelBufferElements
+// allows (2 per vertex) and allow_texel_input, else as a storage buffer (same results).
 void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPool pool, GpuSkinLayout path,
-                        const SkinnedMesh& mesh, uint32_t joint_count = kJointCount);
+                        const SkinnedMesh& mesh, uint32_t joint_count = kJointCount, bool allow_texel_input = true);
 void destroySkinningPass(SkinningPass& pass, const Device& device);
 
 // skin[j] = joint model (world) matrix * inverse bind matrix, size joint_count. Rigid

@@ -1,18 +1,25 @@
 // render/gpu_skinning: the compute skinning pass against the CPU reference
 // (core/skinning.h), LBS and DQS, exact and packed layouts, on the active device
-// (lavapipe here) with the validation layers on.
+// (lavapipe here) with the validation layers on: random poses, and the demo performance
+// sampled at several times on the meshes the renderer draws.
 #include "render/gpu_layout.h"
 #include "render/gpu_skinning.h"
 #include "render/vk_test_env.h"
 
+#include "core/demo_performance.h"
 #include "core/mesh.h"
+#include "core/sampler.h"
 #include "core/skinning.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
+#include <utility>
 
 namespace meihua::render {
 namespace {
@@ -81,6 +88,104 @@ CpuResult cpu_skin(const SkinnedMesh& mesh, const std::vector<glm::mat4>& palett
   job.out_normals = r.normals;
   EXPECT_TRUE(job.run());
   return r;
+}
+
+// The packed path's normal against the CPU: LBS writes the blended 3x3 times the bind
+// normal, NOT normalised (the draw normalises), DQS the unit normal. So the expected
+// vector is the CPU reference's unit normal times the length of the blended 3x3 times n
+// (1 for DQS), and each unpacked component is within 0.5/511 (10-bit rounding) plus
+// float rounding of it. The direction then agrees with the CPU reference's normal to
+// within 2 * |error| / length, checked too (the comparison the draw sees).
+constexpr float kPackedNormalComponent = 0.5f / 511.0f + 1e-5f;
+struct NormalErrors {
+  float component = 0.0f;         // max |unpacked - expected| over components
+  float direction_excess = 0.0f;  // max (|dir(gpu) - cpu normal| - per-vertex bound); <= 0 passes
+};
+NormalErrors packed_normal_errors(const SkinnedMesh& mesh, const std::vector<glm::mat4>& palette, SkinningMethod method,
+                                  std::span<const glm::vec4> weights, const CpuResult& cpu, const gpu::DrawVertex* out) {
+  NormalErrors e{0.0f, -1.0f};
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    float length = 1.0f;
+    if (method == SkinningMethod::lbs) {
+      glm::mat3 m(0.0f);
+      for (int k = 0; k < 4; ++k) m += weights[i][k] * glm::mat3(palette[mesh.joints[i][k]]);
+      length = glm::length(m * mesh.normals[i]);
+    }
+    const glm::vec3 expected = glm::clamp(cpu.normals[i] * length, glm::vec3(-1.0f), glm::vec3(1.0f));
+    const glm::vec3 got = gpu::unpack_snorm10(out[i].normal);
+    const glm::vec3 d = glm::abs(got - expected);
+    e.component = std::max({e.component, d.x, d.y, d.z});
+    const float bound = 2.0f * std::sqrt(3.0f) * kPackedNormalComponent / std::max(length, 1e-3f);
+    const float got_length = glm::length(got);
+    const float dir = got_length > 0.0f ? glm::length(got / got_length - cpu.normals[i]) : 2.0f;
+    e.direction_excess = std::max(e.direction_excess, dir - bound);
+  }
+  return e;
+}
+
+const char* name(SkinningMethod m) { return m == SkinningMethod::lbs ? "lbs" : "dqs"; }
+
+// The demo performance at several times: the start, mid-way through the first foot move
+// (a step), the middle of the first jump's flight, the middle of the last jump's flight
+// and 90% of the way through (late).
+struct DemoPose {
+  std::string label;
+  double time = 0.0;
+  std::vector<glm::mat4> palette;
+};
+std::vector<DemoPose> demo_poses(const Skeleton& skeleton) {
+  const Performance performance = make_demo_performance();
+  const double duration = performance.timeline.duration();
+  EXPECT_GT(duration, 10.0);
+  std::vector<DemoPose> poses;
+  poses.push_back({"start", 0.0, {}});
+  const auto& foot = performance.timeline.track(TrackId::left_foot).keys;
+  for (size_t k = 0; k + 1 < foot.size(); ++k) {
+    if (glm::length(foot[k + 1].position - foot[k].position) > 0.05f) {
+      poses.push_back({"step", 0.5 * (foot[k].time + foot[k + 1].time), {}});
+      break;
+    }
+  }
+  EXPECT_EQ(poses.size(), 2u) << "the demo's left foot never moves";
+  const auto& jumps = performance.timeline.jumps;
+  EXPECT_GE(jumps.size(), 2u);
+  if (!jumps.empty()) {
+    poses.push_back({"first jump, mid-flight", 0.5 * (jumps.front().takeoff + jumps.front().landing), {}});
+    poses.push_back({"last jump, mid-flight", 0.5 * (jumps.back().takeoff + jumps.back().landing), {}});
+  }
+  poses.push_back({"late", 0.9 * duration, {}});
+  for (DemoPose& p : poses) {
+    PoseSample sample;
+    SamplePoseJob job;
+    job.performance = &performance;
+    job.skeleton = &skeleton;
+    job.time = p.time;
+    job.output = &sample;
+    EXPECT_TRUE(job.run()) << p.label;
+    p.palette = palette_of(skeleton, std::vector<glm::mat4>(sample.model.begin(), sample.model.end()));
+    p.label += " (t = " + std::to_string(p.time) + " s)";
+  }
+  // The poses differ (else a broken sampler would make this test trivially pass).
+  for (size_t a = 1; a < poses.size(); ++a) {
+    EXPECT_GT(glm::length(glm::vec3(poses[a].palette[0][3]) - glm::vec3(poses[a - 1].palette[0][3])) +
+                  glm::length(glm::vec3(poses[a].palette[kJointCount - 1][3]) -
+                              glm::vec3(poses[a - 1].palette[kJointCount - 1][3])),
+              1e-3f)
+        << poses[a].label;
+  }
+  return poses;
+}
+
+// The performer meshes the renderer draws: its CPU-device level of detail (segments 16,
+// 24 rings a metre: createSceneRenderer on lavapipe) and the default MeshDetail.
+std::vector<std::pair<std::string, SkinnedMesh>> demo_meshes(const Skeleton& skeleton) {
+  MeshDetail cpu_lod;
+  cpu_lod.segments = 16;
+  cpu_lod.rings_per_metre = 24;
+  std::vector<std::pair<std::string, SkinnedMesh>> meshes;
+  meshes.emplace_back("renderer CPU detail (16, 24)", build_performer_mesh(skeleton, cpu_lod));
+  meshes.emplace_back("default detail", build_performer_mesh(skeleton));
+  return meshes;
 }
 
 struct GpuSkinning : VulkanFixture {
@@ -167,16 +272,93 @@ TEST_F(GpuSkinning, PackedPathMatchesCpuReferenceWithItsQuantizedWeights) {
       const auto bytes = run_pass(device, pool, pass, method);
       const auto* gpu_out = reinterpret_cast<const gpu::DrawVertex*>(bytes.data());
       const CpuResult cpu = cpu_skin(mesh, palette, method, weights);
-      float max_p = 0.0f, max_n = 0.0f;
+      float max_p = 0.0f;
       for (size_t i = 0; i < mesh.vertex_count(); ++i) {
         max_p = std::max(max_p, glm::length(gpu_out[i].position - cpu.positions[i]));
-        max_n = std::max(max_n, glm::length(gpu::unpack_snorm10(gpu_out[i].normal) - cpu.normals[i]));
       }
-      EXPECT_LT(max_p, 1e-5f) << "pose " << seed;
-      EXPECT_LT(max_n, 2.0f / 511.0f) << "pose " << seed;  // 10-bit normal quantisation
+      const NormalErrors ne = packed_normal_errors(mesh, palette, method, weights, cpu, gpu_out);
+      EXPECT_LT(max_p, 1e-5f) << name(method) << " pose " << seed;
+      EXPECT_LT(ne.component, kPackedNormalComponent) << name(method) << " pose " << seed;
+      EXPECT_LE(ne.direction_excess, 0.0f) << name(method) << " pose " << seed;
     }
   }
   destroySkinningPass(pass, device);
+}
+
+TEST_F(GpuSkinning, DemoPerformanceExactPathMatchesCpuReferenceTo1e5) {
+  const auto poses = demo_poses(skeleton);
+  for (const auto& [mesh_label, demo_mesh] : demo_meshes(skeleton)) {
+    SkinningPass pass;
+    createSkinningPass(pass, device, pool, GpuSkinLayout::exact, demo_mesh);
+    for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+      for (const DemoPose& pose : poses) {
+        SCOPED_TRACE(mesh_label + ", " + name(method) + ", " + pose.label);
+        setSkinningPalette(pass, pose.palette);
+        const auto bytes = run_pass(device, pool, pass, method);
+        const auto* gpu_out = reinterpret_cast<const gpu::SkinnedVertexExact*>(bytes.data());
+        const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, demo_mesh.weights);
+        float max_p = 0.0f, max_n = 0.0f;
+        for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
+          max_p = std::max(max_p, glm::length(glm::vec3(gpu_out[i].position) - cpu.positions[i]));
+          max_n = std::max(max_n, glm::length(glm::vec3(gpu_out[i].normal) - cpu.normals[i]));
+        }
+        EXPECT_LT(max_p, 1e-5f);
+        EXPECT_LT(max_n, 1e-5f);
+      }
+    }
+    destroySkinningPass(pass, device);
+  }
+}
+
+TEST_F(GpuSkinning, DemoPerformancePackedPathMatchesCpuReferenceWithItsQuantizedWeights) {
+  const auto poses = demo_poses(skeleton);
+  for (const auto& [mesh_label, demo_mesh] : demo_meshes(skeleton)) {
+    std::vector<glm::vec4> weights(demo_mesh.vertex_count());
+    for (size_t i = 0; i < weights.size(); ++i) weights[i] = quantized_weights(demo_mesh.weights[i]);
+    SkinningPass pass;
+    createSkinningPass(pass, device, pool, GpuSkinLayout::packed, demo_mesh);
+    for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+      for (const DemoPose& pose : poses) {
+        SCOPED_TRACE(mesh_label + ", " + name(method) + ", " + pose.label);
+        setSkinningPalette(pass, pose.palette);
+        const auto bytes = run_pass(device, pool, pass, method);
+        const auto* gpu_out = reinterpret_cast<const gpu::DrawVertex*>(bytes.data());
+        const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, weights);
+        float max_p = 0.0f;
+        for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
+          max_p = std::max(max_p, glm::length(gpu_out[i].position - cpu.positions[i]));
+        }
+        const NormalErrors ne = packed_normal_errors(demo_mesh, pose.palette, method, weights, cpu, gpu_out);
+        EXPECT_LT(max_p, 1e-5f);
+        EXPECT_LT(ne.component, kPackedNormalComponent);
+        EXPECT_LE(ne.direction_excess, 0.0f);
+      }
+    }
+    destroySkinningPass(pass, device);
+  }
+}
+
+// The storage-buffer read of the vertices (for meshes past maxTexelBufferElements / 2)
+// gives the same bits as the texel read.
+TEST_F(GpuSkinning, PackedStorageBufferInputGivesTheSameOutputAsTexelInput) {
+  const auto poses = demo_poses(skeleton);
+  SkinningPass texel, storage;
+  createSkinningPass(texel, device, pool, GpuSkinLayout::packed, mesh);
+  createSkinningPass(storage, device, pool, GpuSkinLayout::packed, mesh, kJointCount, false);
+  EXPECT_EQ(texel.texel_input, 2 * mesh.vertex_count() <= device.properties.limits.maxTexelBufferElements);
+  EXPECT_FALSE(storage.texel_input);
+  for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+    for (const DemoPose& pose : {poses[1], poses[2]}) {
+      setSkinningPalette(texel, pose.palette);
+      setSkinningPalette(storage, pose.palette);
+      const auto a = run_pass(device, pool, texel, method);
+      const auto b = run_pass(device, pool, storage, method);
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size()), 0) << name(method) << ", " << pose.label;
+    }
+  }
+  destroySkinningPass(storage, device);
+  destroySkinningPass(texel, device);
 }
 
 TEST_F(GpuSkinning, BindPaletteGivesTheBindPose) {
