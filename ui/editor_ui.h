@@ -76,6 +76,7 @@ struct EditorUi {
     glm::vec2 units{1.0f};  // unit-square size of one pixel (x, y)
   };
   std::vector<HandleSpot> handle_spots;  // drawn this frame
+  std::vector<ImVec2> curve_points;      // the curve editor's polyline (kept to reuse its memory)
 
   // jump panel
   uint64_t jump_merge = 0;

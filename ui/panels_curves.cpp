@@ -242,23 +242,26 @@ void draw_curves(EditorUi& ui) {
                           : channel == 1         ? IM_COL32(120, 220, 110, 255)
                           : channel == 2         ? IM_COL32(100, 150, 255, 255)
                                                  : IM_COL32(230, 210, 90, 255);
+  // One polyline (shared joints: about half the triangles of separate segments, which
+  // matters on lavapipe, where the UI's triangles cost as much as its pixels).
   const int samples = std::max(2, static_cast<int>(right - left) / 2);
-  ImVec2 prev{};
+  std::vector<ImVec2>& curve = ui.curve_points;
+  curve.clear();
   for (int i = 0; i <= samples; ++i) {
     const double t = t0 + (t1 - t0) * i / samples;
     const TrackValue v = evaluate_track(keys, t, m.doc.g);
-    const ImVec2 p(X(t), Y(channel_value(v.position, v.yaw, channel)));
-    if (i > 0) dl->AddLine(prev, p, curve_col, 2.0f);
-    prev = p;
+    curve.emplace_back(X(t), Y(channel_value(v.position, v.yaw, channel)));
   }
+  dl->AddPolyline(curve.data(), static_cast<int>(curve.size()), curve_col, ImDrawFlags_None, 2.0f);
   // Keys.
   auto value_of = [&](const Key& k) { return channel_value(k.position, k.yaw, channel); };
   for (size_t i = 0; i < keys.size(); ++i) {
     if (keys[i].time < t0 - 1.0 || keys[i].time > t1 + 1.0) continue;
     const KeyRef ref{track, static_cast<int>(i)};
     const bool sel = m.selection.contains(ref);
+    // 8 segments: round at this size (anti-aliased), a third of ImGui's automatic count.
     dl->AddCircleFilled(ImVec2(X(keys[i].time), Y(value_of(keys[i]))), sel ? 5.0f : 4.0f,
-                        sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser));
+                        sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser), 8);
   }
   // Handles of the segments either side of the active key.
   using HandleSpot = EditorUi::HandleSpot;

@@ -136,8 +136,9 @@ void draw_timeline(EditorUi& ui) {
   const double t_left = m.view.time_at(0.0), t_right = m.view.time_at(g.width);
   const ImVec2 mouse = ImGui::GetIO().MousePos;
 
-  // Backgrounds: header column, ruler, alternating rows, the part past the end.
-  dl->AddRectFilled(ImVec2(origin.x, g.ruler_y), ImVec2(area_right, rows_bottom), IM_COL32(30, 32, 36, 255));
+  // Backgrounds: the ruler's header cell, the ruler, alternating rows, the part past the
+  // end. Each pixel is covered once (lavapipe blends every UI pixel: overdraw costs).
+  dl->AddRectFilled(ImVec2(origin.x, g.ruler_y), ImVec2(g.keys_x, g.rows_y), IM_COL32(30, 32, 36, 255));
   dl->AddRectFilled(ImVec2(g.keys_x, g.ruler_y), ImVec2(area_right, g.rows_y), IM_COL32(44, 47, 54, 255));
   for (int row = 0; row <= kTrackCount; ++row) {
     const float y = g.row_y(row);
