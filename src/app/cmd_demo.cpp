@@ -1,9 +1,13 @@
-// `meihua demo [--write FILE] [--out DIR [--video OUT.mp4]] [--tour]`: the built-in demo
-// performance. --write saves it as a performance file; --out renders it headless. With
-// neither, prints a short tour of the rig, IK and easing. (`meihua edit` with no file
-// opens the editor on it.)
+// `meihua demo [--write FILE [--min-keys N]] [--out DIR [--video OUT.mp4]] [--tour]`: the
+// built-in demo performance. --write saves it as a performance file; --out renders it
+// headless. With neither, prints a short tour of the rig, IK and easing. (`meihua edit`
+// with no file opens the editor on it.) --min-keys N lengthens the routine before writing:
+// after the demo's last item the performer keeps going on its last poles - stance changes
+// and lion-head gestures, in turn - until the generated timeline has at least N keys (a
+// long routine for load tests: `meihua edit --bench-frames` on a thousand keys).
 #include "app/command.h"
 #include "app/render_command.h"
+#include "core/choreography.h"
 #include "core/demo_performance.h"
 #include "core/easing.h"
 #include "core/ik.h"
@@ -63,10 +67,42 @@ void print_tour() {
 
 struct DemoArgs {
   std::string write;
+  int min_keys = 0;
   std::string out;
   std::string video;
   bool tour = false;
 };
+
+// Appends in-place items (no pole changes) to the routine and regenerates until the
+// timeline has at least `min_keys` keys.
+void lengthen(Performance& demo, size_t min_keys) {
+  constexpr size_t kLimit = 200000;  // keys: a sanity bound on --min-keys
+  if (min_keys > kLimit) {
+    throw CommandError(kExitUsage, "demo: --min-keys " + std::to_string(min_keys) + " is over the limit of " +
+                                       std::to_string(kLimit));
+  }
+  const auto item = [](RoutineItem::Kind kind, const char* name, std::map<std::string, float> params = {}) {
+    RoutineItem r;
+    r.kind = kind;
+    r.name = name;
+    r.params = std::move(params);
+    return r;
+  };
+  using K = RoutineItem::Kind;
+  const RoutineItem cycle[] = {item(K::gesture, "HA2"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::gesture, "HA3"),
+                               item(K::action, "AS1"), item(K::gesture, "HA4"), item(K::gesture, "HA5")};
+  while (demo.timeline.key_count() < min_keys) {
+    // Add a batch sized from the keys each item has added so far, then regenerate.
+    const size_t have = demo.timeline.key_count();
+    const size_t per_item = std::max<size_t>(1, have / std::max<size_t>(1, demo.routine.size()));
+    const size_t batch = std::max<size_t>(6, (min_keys - have) / per_item + 1);
+    for (size_t i = 0; i < batch; ++i) demo.routine.push_back(cycle[(demo.routine.size() + i) % std::size(cycle)]);
+    if (auto error = generate_timeline(demo)) {
+      throw CommandError(kExitFailure, "demo: the lengthened routine does not generate: " + error->message);
+    }
+    if (demo.timeline.key_count() <= have) throw CommandError(kExitFailure, "demo: the lengthened routine adds no keys");
+  }
+}
 
 int run_demo(const DemoArgs& args) {
   if (args.write.empty() && args.out.empty()) {
@@ -74,7 +110,8 @@ int run_demo(const DemoArgs& args) {
     return kExitOk;
   }
   if (!args.write.empty()) {
-    const Performance demo = make_demo_performance();
+    Performance demo = make_demo_performance();
+    if (args.min_keys > 0) lengthen(demo, static_cast<size_t>(args.min_keys));
     if (auto error = save_performance(demo, args.write)) throw CommandError(kExitFailure, *error);
     std::printf("wrote the demo performance (%zu poles, %zu routine items, %zu keys, %.1f s) to %s\n",
                 demo.poles.size(), demo.routine.size(), demo.timeline.key_count(), demo.timeline.duration(),
@@ -98,6 +135,9 @@ const bool registered = register_command({"demo", "The built-in demo performance
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
       sub.add_option("--write", args->write, "Write the demo performance to this file");
+      sub.add_option("--min-keys", args->min_keys,
+                     "With --write: lengthen the routine (in place: stances and gestures) to at least N keys")
+          ->check(CLI::Range(1, 200000));
       sub.add_option("--out", args->out, "Render the demo headless into this folder (frame_00000.png ...)");
       sub.add_option("--video", args->video, "With --out: also encode this .mp4 (needs ffmpeg)");
       sub.add_flag("--tour", args->tour, "Also print the rig, IK and easing tour");
