@@ -622,19 +622,23 @@ void recordSceneFrame(SceneRenderer& r, VkCommandBuffer cmd) {
   shadow_info.layerCount = 1;
   shadow_info.pDepthAttachment = &shadow_depth;
   const VkPipelineStageFlags depth_stages = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  // One depth-only pass from the sun into `target`, cleared first or loaded.
+  auto sun_pass = [&](const Image& target, VkAttachmentLoadOp load, void (*draw)(const SceneRenderer&, VkCommandBuffer)) {
+    shadow_depth.imageView = target.view;
+    shadow_depth.loadOp = load;
+    vk->begin_rendering(cmd, &shadow_info);
+    setViewport(cmd, r.shadow_size, r.shadow_size);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
+    draw(r, cmd);
+    vk->end_rendering(cmd);
+  };
   if (r.shadow_static_pending) {
     VkImageMemoryBarrier to_depth = imageBarrier(r.shadow_static.image, VK_ACCESS_TRANSFER_READ_BIT,
                                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                                                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, depth_stages, 0, 0, nullptr, 0, nullptr, 1, &to_depth);
-    shadow_depth.imageView = r.shadow_static.view;
-    shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    vk->begin_rendering(cmd, &shadow_info);
-    setViewport(cmd, r.shadow_size, r.shadow_size);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
-    drawStage(r, cmd);
-    vk->end_rendering(cmd);
+    sun_pass(r.shadow_static, VK_ATTACHMENT_LOAD_OP_CLEAR, drawStage);
     VkImageMemoryBarrier to_src = imageBarrier(r.shadow_static.image, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                                                VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT);
@@ -656,14 +660,7 @@ void recordSceneFrame(SceneRenderer& r, VkCommandBuffer cmd) {
                                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                                VK_IMAGE_ASPECT_DEPTH_BIT);
   vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, depth_stages, 0, 0, nullptr, 0, nullptr, 1, &to_depth);
-  shadow_depth.imageView = r.shadow.view;
-  shadow_depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-  vk->begin_rendering(cmd, &shadow_info);
-  setViewport(cmd, r.shadow_size, r.shadow_size);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);
-  drawPerformer(r, cmd);
-  vk->end_rendering(cmd);
+  sun_pass(r.shadow, VK_ATTACHMENT_LOAD_OP_LOAD, drawPerformer);
 
   VkImageMemoryBarrier barriers[4];
   uint32_t n = 0;
