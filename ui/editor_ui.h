@@ -91,6 +91,12 @@ struct EditorUi {
   std::string recover_path;
 };
 
+// A fixed panel window over `rect`: no move, resize, collapse or background of its own
+// (the swapchain is cleared to WindowBg, so lavapipe blends no window-sized layer),
+// plus `extra` flags. Returns false (after ImGui::End) when there is nothing to draw;
+// otherwise the caller draws and calls ImGui::End.
+bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0);
+
 // Every panel draws into its rect of the layout.
 void draw_menu_bar(EditorUi& ui);
 void draw_viewport(EditorUi& ui);   // overlays + camera input; the 3D image is copied in underneath

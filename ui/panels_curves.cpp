@@ -9,10 +9,6 @@
 namespace meihua::ui {
 namespace {
 
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoScrollbar |
-                                         ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                                         ImGuiWindowFlags_NoBackground;  // the swapchain is cleared to WindowBg
 constexpr float kRadToDeg = 57.29577951308232f;
 
 const char* kChannelNames[] = {"x", "y", "z", "yaw"};
@@ -142,13 +138,7 @@ void key_fields(EditorUi& ui, const KeyRef& ref) {
 
 void draw_curves(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  const Rect& r = ui.layout.curves;
-  ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
-  ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
-  if (!ImGui::Begin("Curves", nullptr, kPanelFlags)) {
-    ImGui::End();
-    return;
-  }
+  if (!begin_panel("Curves", ui.layout.curves, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) return;
   const TrackId track = m.selection.track;
   const auto& keys = m.doc.timeline.track(track).keys;
 

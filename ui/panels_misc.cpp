@@ -14,15 +14,15 @@
 namespace meihua::ui {
 namespace {
 
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                                         ImGuiWindowFlags_NoBackground;  // the swapchain is cleared to WindowBg
 constexpr float kRadToDeg = 57.29577951308232f;
 
 void place(const Rect& r) {
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
   ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
 }
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                         ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
 
 bool key_pressed(int glfw_key, bool repeat = false) { return ImGui::IsKeyPressed(glfw_key, repeat); }
 
@@ -34,6 +34,13 @@ void cancel_grab(EditorUi& ui) {
 }
 
 }  // namespace
+
+bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra) {
+  place(rect);
+  if (ImGui::Begin(name, nullptr, kPanelFlags | extra)) return true;
+  ImGui::End();
+  return false;
+}
 
 Layout compute_layout(float width, float height) {
   Layout l;
@@ -102,13 +109,10 @@ void draw_menu_bar(EditorUi& ui) {
 
 void draw_viewport(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  place(ui.layout.viewport);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  const bool open = ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar |
-                                                           ImGuiWindowFlags_NoScrollWithMouse);
+  const bool open = begin_panel("Viewport", ui.layout.viewport, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   ImGui::PopStyleVar();
   if (!open) {
-    ImGui::End();
     return;
   }
   const ImVec2 o = ImGui::GetCursorScreenPos();
@@ -187,11 +191,7 @@ void draw_viewport(EditorUi& ui) {
 
 void draw_jump_panel(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  place(ui.layout.jump);
-  if (!ImGui::Begin("Jump", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar)) {
-    ImGui::End();
-    return;
-  }
+  if (!begin_panel("Jump", ui.layout.jump, ImGuiWindowFlags_NoScrollbar)) return;
   const auto& jumps = m.doc.timeline.jumps;
   if (jumps.empty()) {
     ImGui::TextDisabled("This performance has no jumps.");

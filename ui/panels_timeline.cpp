@@ -8,10 +8,6 @@
 namespace meihua::ui {
 namespace {
 
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoScrollbar |
-                                         ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                                         ImGuiWindowFlags_NoBackground;  // the swapchain is cleared to WindowBg
 constexpr float kDiamond = 5.5f;  // half size, pixels
 
 bool modifier_free() { return ImGui::GetIO().KeyCtrl; }  // ctrl: no snapping
@@ -113,13 +109,7 @@ void frame_all(EditorUi& ui) {
 
 void draw_timeline(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  const Rect& r = ui.layout.timeline;
-  ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
-  ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
-  if (!ImGui::Begin("Timeline", nullptr, kPanelFlags)) {
-    ImGui::End();
-    return;
-  }
+  if (!begin_panel("Timeline", ui.layout.timeline, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) return;
   draw_toolbar(ui);
 
   ImDrawList* dl = ImGui::GetWindowDrawList();
