@@ -1,6 +1,7 @@
 // CPU skinning speed: LBS and DQS on 1 M vertices with 4 influences each (positions +
 // normals), one core; items_per_second is vertices per second. Also the performer mesh
 // at ~200 k vertices (segments 104, mostly 1-2 influences).
+#include "app/skinning_bench_data.h"
 #include "core/mesh.h"
 #include "core/rig.h"
 #include "core/skinning.h"
@@ -17,40 +18,11 @@ namespace {
 
 using namespace meihua;
 
-struct Data {
-  std::vector<glm::mat4> palette;
-  std::vector<glm::vec3> positions, normals, out_positions, out_normals;
-  std::vector<glm::u8vec4> joints;
-  std::vector<glm::vec4> weights;
-};
+using Data = meihua::app::SkinBenchData;
 
 // 1 M vertices, 4 random influences each over the 21-joint palette of a posed skeleton.
 const Data& four_influences() {
-  static const Data data = [] {
-    Data d;
-    const Skeleton sk;
-    std::vector<Transform> pose = bind_pose(sk);
-    for (size_t j = 1; j < pose.size(); ++j) pose[j].rotation = glm::angleAxis(0.3f, glm::normalize(glm::vec3(1.0f, 0.5f * static_cast<float>(j), 0.2f)));
-    std::vector<glm::mat4> model(kJointCount);
-    LocalToModelJob{sk.parents(), pose, glm::mat4(1.0f), model}.run();
-    d.palette.resize(kJointCount);
-    SkinningPaletteJob{model, sk.inverse_bind_model(), d.palette}.run();
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    std::uniform_int_distribution<int> pick(0, kJointCount - 1);
-    const size_t n = 1 << 20;
-    for (size_t i = 0; i < n; ++i) {
-      d.positions.push_back(glm::vec3(u(rng), u(rng) + 1.0f, u(rng)));
-      d.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(1e-3f)));
-      glm::vec4 w(0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)));
-      w /= w.x + w.y + w.z + w.w;
-      d.weights.push_back(w);
-      d.joints.push_back(glm::u8vec4(pick(rng), pick(rng), pick(rng), pick(rng)));
-    }
-    d.out_positions.resize(n);
-    d.out_normals.resize(n);
-    return d;
-  }();
+  static const Data data = meihua::app::make_skin_bench_data(size_t{1} << 20);
   return data;
 }
 

@@ -10,6 +10,7 @@
 // items_per_second (bench/bench_core_skinning.cc) is measured the same way.
 #include "app/bench_timing.h"
 #include "app/command.h"
+#include "app/skinning_bench_data.h"
 #include "core/mesh.h"
 #include "core/rig.h"
 #include "core/skinning.h"
@@ -24,43 +25,7 @@
 namespace meihua::app {
 namespace {
 
-struct SkinData {
-  std::vector<glm::mat4> palette;
-  std::vector<glm::vec3> positions, normals, out_positions, out_normals;
-  std::vector<glm::u8vec4> joints;
-  std::vector<glm::vec4> weights;
-};
-
-SkinData make_data(size_t vertices) {
-  SkinData d;
-  const Skeleton sk;
-  std::vector<Transform> pose = bind_pose(sk);
-  for (size_t j = 1; j < pose.size(); ++j) {
-    pose[j].rotation = glm::angleAxis(0.3f, glm::normalize(glm::vec3(1.0f, 0.5f * static_cast<float>(j), 0.2f)));
-  }
-  std::vector<glm::mat4> model(kJointCount);
-  LocalToModelJob{sk.parents(), pose, glm::mat4(1.0f), model}.run();
-  d.palette.resize(kJointCount);
-  SkinningPaletteJob{model, sk.inverse_bind_model(), d.palette}.run();
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  std::uniform_int_distribution<int> pick(0, kJointCount - 1);
-  d.positions.reserve(vertices);
-  d.normals.reserve(vertices);
-  d.joints.reserve(vertices);
-  d.weights.reserve(vertices);
-  for (size_t i = 0; i < vertices; ++i) {
-    d.positions.push_back(glm::vec3(u(rng), u(rng) + 1.0f, u(rng)));
-    d.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(1e-3f)));
-    glm::vec4 w(0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)), 0.1f + std::abs(u(rng)));
-    w /= w.x + w.y + w.z + w.w;
-    d.weights.push_back(w);
-    d.joints.push_back(glm::u8vec4(pick(rng), pick(rng), pick(rng), pick(rng)));
-  }
-  d.out_positions.resize(vertices);
-  d.out_normals.resize(vertices);
-  return d;
-}
+using SkinData = SkinBenchData;
 
 double skin_rate(SkinData& d, SkinningMethod method, int runs) {
   SkinningJob job;
@@ -79,7 +44,7 @@ double skin_rate(SkinData& d, SkinningMethod method, int runs) {
 
 const bool registered = register_bench("skin_cpu", [](nlohmann::json& report, const BenchOptions& options) {
   const int runs = options.quick ? 3 : 9;
-  SkinData data = make_data(size_t{1} << 20);
+  SkinData data = make_skin_bench_data(size_t{1} << 20);
   report["cpu_skin_verts_per_s"] = skin_rate(data, SkinningMethod::lbs, runs);
   report["cpu_skin_dqs_verts_per_s"] = skin_rate(data, SkinningMethod::dqs, runs);
   report["cpu_skin_simd"] = skinning_has_simd() ? 1 : 0;
