@@ -42,6 +42,29 @@ double now_seconds() {
 // window-sized layer a frame. Popups and modals keep theirs (WindowBg is the same colour).
 const ImVec4 kPanelBackground(0.13f, 0.14f, 0.16f, 1.0f);
 
+// The UI is laid out in logical units and drawn `scale` times larger: ImGui sees a
+// display of framebuffer / scale with a framebuffer scale of `scale` (the Vulkan backend
+// then scales every vertex and clip rectangle), and the font is rasterised at 13 * scale
+// pixels and shown at FontGlobalScale 1 / scale, so text stays crisp. The layout, the
+// timeline geometry and the window tests' arithmetic stay in logical units.
+float monitor_scale(GLFWwindow* window) {
+  float x = 1.0f, y = 1.0f;
+  glfwGetWindowContentScale(window, &x, &y);
+  const float s = std::max(x, y);
+  return std::isfinite(s) ? std::clamp(s, 0.5f, 4.0f) : 1.0f;
+}
+
+void style_editor();
+
+void build_fonts(float scale) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
+  ImFontConfig font;
+  font.SizePixels = std::round(13.0f * scale);
+  io.Fonts->AddFontDefault(&font);
+  io.FontGlobalScale = 1.0f / scale;
+}
+
 void style_editor() {
   ImGui::StyleColorsDark();
   ImGuiStyle& s = ImGui::GetStyle();
@@ -131,18 +154,20 @@ void pipeline_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineS
 }
 
 // Window tests read these lines to know where to click (see tests/ui/edit_window_test.sh).
-void print_geometry(const EditorUi& ui, const EditorModel& model) {
+void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale) {
   static std::string last;
   char line[512];
   const TimelineGeometry& g = ui.timeline;
   std::string text;
+  // Window pixels (logical units times the UI scale), as xdotool moves the mouse.
+  const float k = ui_scale;
   std::snprintf(line, sizeof line, "geometry timeline keys_x %.3f rows_y %.3f row_h %.3f ruler_y %.3f ruler_h %.3f start %.9f pps %.9f fps %.9g\n",
-                g.keys_x, g.rows_y, TimelineGeometry::kRowHeight, g.ruler_y, TimelineGeometry::kRulerHeight, model.view.start,
-                model.view.pixels_per_second, model.doc.fps);
+                g.keys_x * k, g.rows_y * k, TimelineGeometry::kRowHeight * k, g.ruler_y * k, TimelineGeometry::kRulerHeight * k,
+                model.view.start, model.view.pixels_per_second * k, model.doc.fps);
   text += line;
   for (const auto& s : ui.handle_spots) {
     std::snprintf(line, sizeof line, "geometry handle track %d key %d handle %d x %.3f y %.3f ux %.9g uy %.9g\n", static_cast<int>(s.key.track),
-                  s.key.index, s.handle, s.at.x, s.at.y, s.units.x, s.units.y);
+                  s.key.index, s.handle, s.at.x * k, s.at.y * k, s.units.x / k, s.units.y / k);
     text += line;
   }
   if (text == last) return;
@@ -240,6 +265,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
   style_editor();
+  float ui_scale = options.ui_scale > 0.0 ? static_cast<float>(options.ui_scale) : monitor_scale(w->window);
+  build_fonts(ui_scale);
   w->imgui_glfw = ImGui_ImplGlfw_InitForVulkan(w->window, true);
   const VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
   VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -262,6 +289,21 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
   render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
   ImGui_ImplVulkan_DestroyFontUploadObjects();
+  // A new content scale (the window moved to a monitor of another DPI): new fonts. The
+  // 1.86 backend cannot replace its font texture, so it is shut down and set up again.
+  auto rescale_ui = [&](float scale) {
+    vkDeviceWaitIdle(device.device);
+    ImGui_ImplVulkan_Shutdown();
+    w->imgui_vulkan = false;
+    VK_CHECK(vkResetDescriptorPool(device.device, w->imgui_pool, 0));
+    build_fonts(scale);
+    init.MinImageCount = w->swapchain.min_image_count;
+    init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
+    w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
+    render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
+    ui_scale = scale;
+  };
 
   EditorUi ui;
   ui.model = &model;
@@ -313,7 +355,17 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     autosave_tick(model, now);
 
     ImGui_ImplVulkan_NewFrame();
+    if (options.ui_scale <= 0.0) {
+      const float now_scale = monitor_scale(w->window);
+      if (std::abs(now_scale - ui_scale) > 1e-3f) rescale_ui(now_scale);
+    }
     ImGui_ImplGlfw_NewFrame();
+    {  // logical units (see monitor_scale): the backend has just set pixels
+      ImGuiIO& io = ImGui::GetIO();
+      io.DisplaySize = ImVec2(io.DisplaySize.x / ui_scale, io.DisplaySize.y / ui_scale);
+      io.DisplayFramebufferScale = ImVec2(io.DisplayFramebufferScale.x * ui_scale, io.DisplayFramebufferScale.y * ui_scale);
+      if (ImGui::IsMousePosValid(&io.MousePos)) io.MousePos = ImVec2(io.MousePos.x / ui_scale, io.MousePos.y / ui_scale);
+    }
     ImGui::NewFrame();
     const ImVec2 display = ImGui::GetIO().DisplaySize;
     ui.layout = compute_layout(display.x, display.y);
@@ -328,7 +380,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_modals(ui);
     ImGui::Render();
     if (ui.quit) break;
-    if (options.print_geometry) print_geometry(ui, model);
+    if (options.print_geometry) print_geometry(ui, model, ui_scale);
     std::array<double, 6> phase{};
     double mark = now_seconds();
     auto lap = [&](int i) {

@@ -19,6 +19,8 @@ struct EditorOptions {
   double autosave_interval = 30.0;  // seconds of edits between autosaves, > 0
   bool offer_recovery = true;       // ask to recover a newer autosave file at start
   double viewport_scale = 1.0;      // the 3D view renders at this fraction of its size, (0, 1]
+  double ui_scale = 0.0;            // the UI's size (fonts, widgets, layout) in [0.5, 4]; 0 follows
+                                    // the monitor's content scale (DPI), also when it changes
   bool print_geometry = false;      // window tests: print where the timeline and the curve handles
                                     // are on screen (stdout, a line each time it changes)
 };

@@ -22,6 +22,7 @@ struct EditArgs {
   double autosave = 30.0;
   bool no_recover = false;
   double viewport_scale = 1.0;
+  double ui_scale = 0.0;
   bool print_geometry = false;
 };
 
@@ -47,6 +48,7 @@ int run_edit(const EditArgs& a) {
   options.offer_recovery = !a.no_recover;
   options.print_geometry = a.print_geometry;
   options.viewport_scale = a.viewport_scale;
+  options.ui_scale = a.ui_scale;
   const ui::EditorResult result = ui::run_editor(model, options);
   if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
   if (a.bench_frames > 0) {
@@ -86,6 +88,8 @@ const bool registered = register_command({"edit", "Open the editor window (timel
       sub.add_option("--autosave", a->autosave, "Seconds of edits between autosaves to FILE.autosave (default 30)");
       sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
       sub.add_option("--viewport-scale", a->viewport_scale, "Render the 3D view at this fraction of its size and scale it up (default 1)");
+      sub.add_option("--ui-scale", a->ui_scale, "Size of the UI: 0.5 to 4 (default: the monitor's content scale, followed when it changes)")
+          ->check(CLI::Range(0.5, 4.0));
       sub.add_flag("--print-geometry", a->print_geometry, "Print where the timeline and curve handles are on screen (window tests)");
       return [a] { return run_edit(*a); };
     }, 60});

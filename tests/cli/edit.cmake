@@ -11,6 +11,8 @@ add_test(NAME cli.edit.no_display COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLA
 set_tests_properties(cli.edit.no_display PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
 add_test(NAME cli.edit.bad_scale COMMAND sh -c "$<TARGET_FILE:meihua> edit --viewport-scale 0; test $? -eq 2")
 set_tests_properties(cli.edit.bad_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+add_test(NAME cli.edit.bad_ui_scale COMMAND sh -c "$<TARGET_FILE:meihua> edit --ui-scale 9 2>&1 | grep -- '--ui-scale' && { $<TARGET_FILE:meihua> edit --ui-scale 9; test $? -eq 2; }")
+set_tests_properties(cli.edit.bad_ui_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
 find_program(MEIHUA_XVFB_RUN xvfb-run)
 if(MEIHUA_XVFB_RUN)
   set(edit_shot_dir ${CMAKE_BINARY_DIR}/test-scratch/edit)
@@ -20,6 +22,13 @@ if(MEIHUA_XVFB_RUN)
     ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
     sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --screenshot ${edit_shot_dir}/shot.png --after-frames 3 && test -s ${edit_shot_dir}/shot.png")
   set_tests_properties(cli.edit.screenshot PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+  # HiDPI: at UI scale 2 (what a 192-dpi monitor gives) the timeline's rows are twice as
+  # tall in window pixels (19 logical units -> 38 px) and the screenshot is written.
+  add_test(NAME cli.edit.ui_scale COMMAND ${CMAKE_COMMAND} -E env
+    "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+    ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
+    sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --ui-scale 2 --print-geometry --screenshot ${edit_shot_dir}/shot2.png --after-frames 3 | grep 'row_h 38.000 ruler_y [0-9.]* ruler_h 48.000' && test -s ${edit_shot_dir}/shot2.png")
+  set_tests_properties(cli.edit.ui_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
 endif()
 add_test(NAME cli.edit.window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/edit_window_test.sh
   $<TARGET_FILE:meihua> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-scratch/edit-window)
