@@ -5,13 +5,13 @@
 // workgroups of 256. Weights are unorm8, so positions differ from the float path by the
 // weight quantisation only (the CPU reference with the same weights agrees to 1e-5).
 //
-// What made it faster on lavapipe (A/B measured, see gpu_skinning.h): reading the vertices
-// through a uniform texel buffer (a vector gather; a storage-buffer load is a per-lane
-// loop), a do-while loop over the weights that ends when the remaining ones are zero (an
-// `if` runs both sides under a mask, a loop stops once no lane needs another turn; in the
-// performer mesh 61% of vertices have one weight, 39% two, and neighbouring lanes agree),
-// the LBS normal not normalised (the draw normalises: mesh.vert, mesh.frag), and the
-// output written as one uvec4.
+// What made it faster on lavapipe (A/B measured, figures in gpu_skinning.h): reading the
+// vertices through a uniform texel buffer (a vector gather; a storage-buffer load is a
+// per-lane loop), a do-while loop over the weights that ends when the remaining ones are
+// zero (an `if` runs both sides under a mask, a loop stops once no lane needs another
+// turn; in the performer mesh 61% of vertices have one weight, 39% two, and neighbouring
+// lanes agree), the LBS normal not normalised (the draw normalises: mesh.vert,
+// mesh.frag), and the output written as one uvec4.
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
 #include "dq.glsl"
