@@ -29,6 +29,17 @@ if(MEIHUA_XVFB_RUN)
     ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
     sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --ui-scale 2 --print-geometry --screenshot ${edit_shot_dir}/shot2.png --after-frames 3 | grep 'row_h 38.000 ruler_y [0-9.]* ruler_h 48.000' && test -s ${edit_shot_dir}/shot2.png")
   set_tests_properties(cli.edit.ui_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+  # The monitor's DPI: with Xft.dpi 192 (content scale 2) the editor opens a window twice
+  # the size and draws its UI twice as large, with no option given. (-noreset keeps the
+  # resource xrdb sets after xrdb disconnects.)
+  find_program(MEIHUA_XRDB xrdb)
+  if(MEIHUA_XRDB)
+    add_test(NAME cli.edit.monitor_dpi COMMAND ${CMAKE_COMMAND} -E env
+      "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+      ${MEIHUA_XVFB_RUN} -a -s "-screen 0 2560x1440x24 -noreset"
+      sh -c "echo 'Xft.dpi: 192' | ${MEIHUA_XRDB} -nocpp -merge && mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --print-geometry --screenshot ${edit_shot_dir}/shot_dpi.png --after-frames 3 | grep 'row_h 38.000 ruler_y [0-9.]* ruler_h 48.000' && test -s ${edit_shot_dir}/shot_dpi.png")
+    set_tests_properties(cli.edit.monitor_dpi PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+  endif()
 endif()
 add_test(NAME cli.edit.window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/edit_window_test.sh
   $<TARGET_FILE:meihua> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-scratch/edit-window)
