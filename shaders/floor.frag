@@ -7,8 +7,9 @@ layout(location = 1) in vec4 in_shadow_haze;
 layout(location = 2) in float in_fade;
 layout(location = 0) out vec4 out_color;
 
-// Whether this pipeline looks up the shadow map (the part of the floor where shadows can
-// fall) or not (the rest): a specialisation constant, as a branch would cost both sides.
+// Whether this pipeline draws the stage part of the floor - the rectangle where shadows
+// can fall, which holds the whole mat - with shadow lookups and the mat, or the plain
+// floor around it: a specialisation constant, as a branch would cost both sides.
 layout(constant_id = 1) const bool kFloorShadows = true;
 
 // Anti-aliased line mask for a grid of `spacing` metres, `width` in pixels.
@@ -20,8 +21,13 @@ float grid_line(vec2 p, float spacing, float width) {
 
 void main() {
   vec2 p = in_world.xz;
+  vec3 floor_c = scene.ground_color.rgb;
+  floor_c *= 1.0 - 0.12 * grid_line(p, 1.0, 1.2);
+  if (!kFloorShadows) {
+    out_color = vec4(mix(shade_floor(floor_c, 1.0, in_shadow_haze.w), scene.sky_horizon.rgb, in_fade), 1.0);
+    return;
+  }
   // The stage mat: draw.model[3].xz is its centre, draw.tint.xy its half size (metres).
-  // (Where it lies outside the shadowed rectangle is floor without shadows, which is right.)
   vec2 centre = draw.model[3].xz;
   vec2 half_size = draw.tint.xy;
   vec2 q = abs(p - centre) - half_size;
@@ -30,15 +36,12 @@ void main() {
   float on_mat = 1.0 - smoothstep(-fw, fw, outside);
   float border = (1.0 - smoothstep(-fw, fw, abs(outside + 0.06) - 0.04)) * on_mat;
 
-  vec3 floor_c = scene.ground_color.rgb;
-  floor_c *= 1.0 - 0.12 * grid_line(p, 1.0, 1.2);
   vec3 mat_c = vec3(0.20, 0.018, 0.015);
   mat_c *= 1.0 - 0.25 * grid_line(p - centre, 0.5, 1.0);
   vec3 albedo = mix(floor_c, mat_c, on_mat);
   albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
 
-  float vis = kFloorShadows ? sun_visibility(in_shadow_haze.xyz) : 1.0;
-  vec3 c = shade_floor(albedo, vis, in_shadow_haze.w);
+  vec3 c = shade_floor(albedo, sun_visibility(in_shadow_haze.xyz), in_shadow_haze.w);
   // Fade the floor's far edge into the horizon.
   c = mix(c, scene.sky_horizon.rgb, in_fade);
   out_color = vec4(c, 1.0);

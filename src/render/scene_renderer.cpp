@@ -546,6 +546,11 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
     const float edge = kFloorHalfSize;
     flo = glm::clamp(flo - glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
     fhi = glm::clamp(fhi + glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
+    // The mat (and its border) lies inside it: the plain floor's pipeline draws no mat.
+    flo = glm::min(flo, glm::vec2(r.mat_centre.x, r.mat_centre.z) - r.mat_half - glm::vec2(kFloorShadowMargin));
+    fhi = glm::max(fhi, glm::vec2(r.mat_centre.x, r.mat_centre.z) + r.mat_half + glm::vec2(kFloorShadowMargin));
+    flo = glm::clamp(flo, glm::vec2(-edge), glm::vec2(edge));
+    fhi = glm::clamp(fhi, glm::vec2(-edge), glm::vec2(edge));
     r.floor_shadow_rect = glm::vec4(flo, glm::max(flo, fhi));
   }
 
