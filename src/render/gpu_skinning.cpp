@@ -157,17 +157,8 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
   }
   vkDestroyShaderModule(device.device, module, nullptr);
 
-  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
-  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 1;
-  pool_info.poolSizeCount = 2;
-  pool_info.pPoolSizes = sizes;
-  VK_CHECK(vkCreateDescriptorPool(device.device, &pool_info, nullptr, &result.descriptor_pool));
-  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  alloc.descriptorPool = result.descriptor_pool;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &result.set_layout;
-  VK_CHECK(vkAllocateDescriptorSets(device.device, &alloc, &result.set));
+  const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
+  createSingleDescriptorSet(device, result.set_layout, sizes, result.descriptor_pool, result.set);
 
   VkDescriptorBufferInfo infos[4] = {{result.input.buffer, 0, VK_WHOLE_SIZE},
                                      {result.output.buffer, 0, VK_WHOLE_SIZE},

@@ -103,6 +103,20 @@ VkShaderModule createShaderModule(const Device& device, std::span<const uint32_t
   return module;
 }
 
+void createSingleDescriptorSet(const Device& device, VkDescriptorSetLayout layout,
+                               std::span<const VkDescriptorPoolSize> sizes, VkDescriptorPool& pool, VkDescriptorSet& set) {
+  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool_info.maxSets = 1;
+  pool_info.poolSizeCount = static_cast<uint32_t>(sizes.size());
+  pool_info.pPoolSizes = sizes.data();
+  VK_CHECK(vkCreateDescriptorPool(device.device, &pool_info, nullptr, &pool));
+  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &layout;
+  VK_CHECK(vkAllocateDescriptorSets(device.device, &alloc, &set));
+}
+
 VkCommandPool createCommandPool(const Device& device, VkCommandPoolCreateFlags flags) {
   VkCommandPoolCreateInfo info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   info.flags = flags;

@@ -47,6 +47,11 @@ void destroyImage(Image& image, const Device& device);
 
 VkShaderModule createShaderModule(const Device& device, std::span<const uint32_t> spirv);
 
+// A descriptor pool sized for exactly one set of `layout` (whose bindings are `sizes`),
+// and that set allocated from it. Destroying the pool frees the set.
+void createSingleDescriptorSet(const Device& device, VkDescriptorSetLayout layout,
+                               std::span<const VkDescriptorPoolSize> sizes, VkDescriptorPool& pool, VkDescriptorSet& set);
+
 VkCommandPool createCommandPool(const Device& device, VkCommandPoolCreateFlags flags = 0);
 
 // Records `record` into a fresh command buffer from `pool`, submits it and waits.
