@@ -2,6 +2,8 @@
 #include "ui/editor_ui.h"
 
 #include <algorithm>
+#include <optional>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 
@@ -133,7 +135,10 @@ void draw_timeline(EditorUi& ui) {
   for (int row = 0; row <= kTrackCount; ++row) {
     const float y = g.row_y(row);
     const bool selected_track = row >= 1 && static_cast<TrackId>(row - 1) == m.selection.track;
-    const ImU32 bg = selected_track ? IM_COL32(52, 58, 74, 255) : (row % 2 ? IM_COL32(36, 38, 43, 255) : IM_COL32(40, 42, 48, 255));
+    // Odd rows show the window's own background (the swapchain's clear colour): half the
+    // row pixels to blend.
+    if (!selected_track && row % 2) continue;
+    const ImU32 bg = selected_track ? IM_COL32(52, 58, 74, 255) : IM_COL32(40, 42, 48, 255);
     dl->AddRectFilled(ImVec2(origin.x, y), ImVec2(area_right, y + TimelineGeometry::kRowHeight), bg);
   }
   const float end_x = g.keys_x + static_cast<float>(m.view.x_of(duration));
@@ -208,20 +213,35 @@ void draw_timeline(EditorUi& ui) {
     const auto& keys = m.doc.timeline.tracks[static_cast<size_t>(ti)].keys;
     const float y = g.track_y(t);
     auto it = std::lower_bound(keys.begin(), keys.end(), t_left - pad, [](const Key& k, double v) { return k.time < v; });
+    const auto first = it;
+    // Segment lines between keys show the interpolation (hold thick grey, flight orange);
+    // consecutive segments of one kind are drawn as one line (far fewer triangles).
+    auto segment_style = [](Interp interp) {
+      return interp == Interp::ballistic ? std::pair{IM_COL32(235, 160, 60, 160), 1.0f}
+             : interp == Interp::hold    ? std::pair{IM_COL32(120, 120, 130, 120), 3.0f}
+                                         : std::pair{IM_COL32(150, 160, 190, 90), 1.0f};
+    };
+    float run_x = 0.0f;
+    std::optional<Interp> run;
+    for (auto s = first; s != keys.end() && s + 1 != keys.end(); ++s) {
+      const float x = g.keys_x + static_cast<float>(m.view.x_of(s->time));
+      if (!run || *run != s->interp) {
+        if (run) dl->AddLine(ImVec2(run_x, y), ImVec2(x, y), segment_style(*run).first, segment_style(*run).second);
+        run = s->interp;
+        run_x = x;
+      }
+      if ((s + 1)->time > t_right + pad || s + 2 == keys.end()) {
+        const float nx = g.keys_x + static_cast<float>(m.view.x_of((s + 1)->time));
+        dl->AddLine(ImVec2(run_x, y), ImVec2(std::min(nx, area_right + 10), y), segment_style(*run).first, segment_style(*run).second);
+        break;
+      }
+    }
     float last_x = -1e9f;
     for (; it != keys.end() && it->time <= t_right + pad; ++it) {
       const int index = static_cast<int>(it - keys.begin());
       const float x = g.keys_x + static_cast<float>(m.view.x_of(it->time));
       const KeyRef ref{t, index};
       const bool sel = m.selection.contains(ref);
-      // Segment line to the next key shows the interpolation (hold dashed, flight orange).
-      if (static_cast<size_t>(index) + 1 < keys.size()) {
-        const float nx = g.keys_x + static_cast<float>(m.view.x_of(keys[static_cast<size_t>(index) + 1].time));
-        const ImU32 col = it->interp == Interp::ballistic ? IM_COL32(235, 160, 60, 160)
-                          : it->interp == Interp::hold    ? IM_COL32(120, 120, 130, 120)
-                                                          : IM_COL32(150, 160, 190, 90);
-        dl->AddLine(ImVec2(x, y), ImVec2(std::min(nx, area_right + 10), y), col, it->interp == Interp::hold ? 3.0f : 1.0f);
-      }
       // Keys closer than a pixel are drawn once (a thousand keys zoomed out stay cheap).
       if (!sel && x - last_x < 1.0f) continue;
       last_x = x;
