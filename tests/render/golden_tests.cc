@@ -149,6 +149,41 @@ TEST_F(Golden, ToleranceCatchesSmallChanges) {
   EXPECT_GT(rmse(base, render(no_head)), kMaxRmse);
 }
 
+// Multisampling (what GPUs get by default) on lavapipe, which has 4x: the MSAA colour
+// and depth targets and the resolve run under the validation layers, the picture matches
+// the single-sampled golden frame but for its edges, and the edges are smoother (fewer
+// pixels differ strongly from their neighbours' average).
+TEST_F(Golden, FourTimesMultisampledMatchesTheGoldenFrameButForEdges) {
+  if (!(device.color_depth_samples & VK_SAMPLE_COUNT_4_BIT)) GTEST_SKIP() << "the device has no 4x MSAA";
+  RendererOptions o = renderer.options;
+  o.msaa = 4;
+  SceneRenderer msaa;
+  ASSERT_TRUE(createSceneRenderer(msaa, device, o));
+  ASSERT_EQ(msaa.samples, VK_SAMPLE_COUNT_4_BIT);
+  const SceneFrame f = scene->frame(9.3, 16.0f / 9.0f);
+  std::vector<uint8_t> smooth;
+  renderFrame(offscreen, device, msaa, f, &smooth);
+  destroySceneRenderer(msaa, device);
+  const std::vector<uint8_t> single = render(f);
+  const double e = rmse(smooth, single);
+  EXPECT_GT(e, 0.0) << "4x MSAA changed no pixel";
+  EXPECT_LT(e, 3.0 * kMaxRmse) << "4x MSAA is not the same picture";
+  // Roughness: the sum over pixels of |pixel - mean of its 4 neighbours| (green channel).
+  auto roughness = [](const std::vector<uint8_t>& img) {
+    double sum = 0.0;
+    for (uint32_t y = 1; y + 1 < kHeight; ++y) {
+      for (uint32_t x = 1; x + 1 < kWidth; ++x) {
+        auto g = [&](uint32_t xx, uint32_t yy) { return double(img[(size_t(yy) * kWidth + xx) * 4 + 1]); };
+        sum += std::abs(g(x, y) - 0.25 * (g(x - 1, y) + g(x + 1, y) + g(x, y - 1) + g(x, y + 1)));
+      }
+    }
+    return sum;
+  };
+  const double r4 = roughness(smooth), r1 = roughness(single);
+  std::printf("4x MSAA: RMSE %.3f against 1 sample, roughness %.0f vs %.0f\n", e, r4, r1);
+  EXPECT_LT(r4, r1);
+}
+
 TEST_F(Golden, PerformerStandsOnThePoleTop) {
   // At t = 0 both feet are planted on pole tops: the lowest skinned vertex of the
   // performer is within 3 cm of the top of the pole under the pelvis.
