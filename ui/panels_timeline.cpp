@@ -14,9 +14,14 @@ constexpr float kDiamond = 5.5f;  // half size, pixels
 
 bool modifier_free() { return ImGui::GetIO().KeyCtrl; }  // ctrl: no snapping
 
+// The fill without anti-aliasing (2 triangles instead of 10): the anti-aliased outline
+// drawn over its edge hides the steps. A thousand keys are that many fewer triangles.
 void diamond(ImDrawList* dl, ImVec2 c, float r, ImU32 fill, ImU32 outline) {
   const ImVec2 pts[4] = {{c.x, c.y - r}, {c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}};
+  const ImDrawListFlags flags = dl->Flags;
+  dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
   dl->AddConvexPolyFilled(pts, 4, fill);
+  dl->Flags = flags;
   dl->AddPolyline(pts, 4, outline, ImDrawFlags_Closed, 1.0f);
 }
 
