@@ -245,13 +245,18 @@ void draw_curves(EditorUi& ui) {
   dl->AddPolyline(curve.data(), static_cast<int>(curve.size()), curve_col, ImDrawFlags_None, 2.0f);
   // Keys.
   auto value_of = [&](const Key& k) { return channel_value(k.position, k.yaw, channel); };
+  ImVec2 last_dot(-1e9f, -1e9f);
   for (size_t i = 0; i < keys.size(); ++i) {
     if (keys[i].time < t0 - 1.0 || keys[i].time > t1 + 1.0) continue;
     const KeyRef ref{track, static_cast<int>(i)};
     const bool sel = m.selection.contains(ref);
+    const ImVec2 at(X(keys[i].time), Y(value_of(keys[i])));
+    // A dot within 2 px of the last one drawn is hidden under it: skip it (zoomed out on a
+    // long routine that is most of them). Selected keys are always drawn.
+    if (!sel && std::abs(at.x - last_dot.x) < 2.0f && std::abs(at.y - last_dot.y) < 2.0f) continue;
+    last_dot = at;
     // 8 segments: round at this size (anti-aliased), a third of ImGui's automatic count.
-    dl->AddCircleFilled(ImVec2(X(keys[i].time), Y(value_of(keys[i]))), sel ? 5.0f : 4.0f,
-                        sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser), 8);
+    dl->AddCircleFilled(at, sel ? 5.0f : 4.0f, sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser), 8);
   }
   // Handles of the segments either side of the active key.
   using HandleSpot = EditorUi::HandleSpot;
