@@ -247,8 +247,9 @@ void draw_timeline(EditorUi& ui) {
       const float x = g.keys_x + static_cast<float>(m.view.x_of(it->time));
       const KeyRef ref{t, index};
       const bool sel = m.selection.contains(ref);
-      // Keys closer than a pixel are drawn once (a thousand keys zoomed out stay cheap).
-      if (!sel && x - last_x < 1.0f) continue;
+      // Keys within 2 px of the last one drawn are hidden under it: drawn once (a thousand
+      // keys zoomed out stay cheap). Selected keys are always drawn.
+      if (!sel && x - last_x < 2.0f) continue;
       last_x = x;
       const ImU32 fill = sel ? IM_COL32(255, 255, 255, 255) : poser_color(it->poser);
       const ImU32 outline = sel ? IM_COL32(255, 160, 40, 255) : IM_COL32(15, 15, 18, 255);
