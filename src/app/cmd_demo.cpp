@@ -89,8 +89,13 @@ void lengthen(Performance& demo, size_t min_keys) {
     return r;
   };
   using K = RoutineItem::Kind;
-  const RoutineItem cycle[] = {item(K::gesture, "HA2"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::gesture, "HA3"),
-                               item(K::action, "AS1"), item(K::gesture, "HA4"), item(K::gesture, "HA5")};
+  // Stances and gestures run on their own clocks (the stance graph moves the feet and the
+  // pelvis, the hand graph the lion head), so the cycle holds two stance changes for each
+  // gesture: both end at about the same time.
+  const RoutineItem cycle[] = {item(K::gesture, "HA2"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::action, "AS1"),
+                               item(K::gesture, "HA3"), item(K::action, "AS1", {{"depth", 0.12f}}), item(K::action, "AS1"),
+                               item(K::gesture, "HA4"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::action, "AS1"),
+                               item(K::gesture, "HA5"), item(K::action, "AS1", {{"depth", 0.12f}}), item(K::action, "AS1")};
   while (demo.timeline.key_count() < min_keys) {
     // Add a batch sized from the keys each item has added so far, then regenerate.
     const size_t have = demo.timeline.key_count();
