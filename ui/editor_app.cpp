@@ -1,4 +1,5 @@
 #include "ui/editor_app.h"
+#include "ui/sprites.h"
 
 #include "render/image_io.h"
 #include "render/resources.h"
@@ -63,6 +64,10 @@ void build_fonts(float scale) {
   font.SizePixels = std::round(13.0f * scale);
   io.Fonts->AddFontDefault(&font);
   io.FontGlobalScale = 1.0f / scale;
+  // Key markers as sprites in the atlas (ui/sprites.h), painted once it is built.
+  add_marker_sprites(scale);
+  io.Fonts->Build();
+  paint_marker_sprites();
 }
 
 void style_editor() {

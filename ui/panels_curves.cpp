@@ -1,6 +1,7 @@
 // The curve editor: value over time of the selected track with the Bezier handles of the
 // active key's segments, presets, and numeric fields for exact values.
 #include "ui/editor_ui.h"
+#include "ui/sprites.h"
 
 #include <algorithm>
 #include <cmath>
@@ -255,8 +256,8 @@ void draw_curves(EditorUi& ui) {
     // long routine that is most of them). Selected keys are always drawn.
     if (!sel && std::abs(at.x - last_dot.x) < 2.0f && std::abs(at.y - last_dot.y) < 2.0f) continue;
     last_dot = at;
-    // 8 segments: round at this size (anti-aliased), a third of ImGui's automatic count.
-    dl->AddCircleFilled(at, sel ? 5.0f : 4.0f, sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser), 8);
+    // A sprite (ui/sprites.h): one quad instead of ~20 anti-aliased triangles.
+    draw_marker(dl, sel ? Marker::dot_selected : Marker::dot, at, sel ? IM_COL32(255, 255, 255, 255) : poser_color(keys[i].poser));
   }
   // Handles of the segments either side of the active key.
   using HandleSpot = EditorUi::HandleSpot;

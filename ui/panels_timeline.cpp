@@ -1,5 +1,6 @@
 // The timeline panel: toolbar, ruler, jump spans and one row of key diamonds per track.
 #include "ui/editor_ui.h"
+#include "ui/sprites.h"
 
 #include <algorithm>
 #include <optional>
@@ -10,20 +11,9 @@
 namespace meihua::ui {
 namespace {
 
-constexpr float kDiamond = 5.5f;  // half size, pixels
+constexpr float kDiamond = kDiamondHalf;  // half size, logical pixels (ui/sprites.h)
 
 bool modifier_free() { return ImGui::GetIO().KeyCtrl; }  // ctrl: no snapping
-
-// The fill without anti-aliasing (2 triangles instead of 10): the anti-aliased outline
-// drawn over its edge hides the steps. A thousand keys are that many fewer triangles.
-void diamond(ImDrawList* dl, ImVec2 c, float r, ImU32 fill, ImU32 outline) {
-  const ImVec2 pts[4] = {{c.x, c.y - r}, {c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}};
-  const ImDrawListFlags flags = dl->Flags;
-  dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
-  dl->AddConvexPolyFilled(pts, 4, fill);
-  dl->Flags = flags;
-  dl->AddPolyline(pts, 4, outline, ImDrawFlags_Closed, 1.0f);
-}
 
 // A tick step (seconds) that puts labels at least `min_px` apart.
 double tick_step(double pixels_per_second, double fps, double min_px) {
@@ -251,9 +241,9 @@ void draw_timeline(EditorUi& ui) {
       // keys zoomed out stay cheap). Selected keys are always drawn.
       if (!sel && x - last_x < 2.0f) continue;
       last_x = x;
-      const ImU32 fill = sel ? IM_COL32(255, 255, 255, 255) : poser_color(it->poser);
-      const ImU32 outline = sel ? IM_COL32(255, 160, 40, 255) : IM_COL32(15, 15, 18, 255);
-      diamond(dl, ImVec2(x, y), sel ? kDiamond + 1.0f : kDiamond, fill, outline);
+      // A sprite (ui/sprites.h): one quad with its outline, instead of 10 triangles.
+      if (sel) draw_marker(dl, Marker::diamond_selected, ImVec2(x, y), IM_COL32(255, 255, 255, 255));
+      else draw_marker(dl, Marker::diamond, ImVec2(x, y), poser_color(it->poser));
     }
   }
 
