@@ -204,6 +204,25 @@ struct GpuSkinning : VulkanFixture {
     if (pool) vkDestroyCommandPool(device.device, pool, nullptr);
     VulkanFixture::TearDown();
   }
+
+  // Every case of the demo checks: the renderer's and the default mesh, LBS and DQS, each
+  // sampled pose; check(mesh, method, pose, output bytes) holds the expectations.
+  template <typename Check>
+  void for_each_demo_case(GpuSkinLayout layout, Check check) {
+    const auto poses = demo_poses(skeleton);
+    for (const auto& [mesh_label, demo_mesh] : demo_meshes(skeleton)) {
+      SkinningPass pass;
+      createSkinningPass(pass, device, pool, layout, demo_mesh);
+      for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
+        for (const DemoPose& pose : poses) {
+          SCOPED_TRACE(mesh_label + ", " + name(method) + ", " + pose.label);
+          setSkinningPalette(pass, pose.palette);
+          check(demo_mesh, method, pose, run_pass(device, pool, pass, method));
+        }
+      }
+      destroySkinningPass(pass, device);
+    }
+  }
 };
 
 TEST(GpuSkinningLayout, QuantizedWeightsSumTo255AndKeepOrder) {
@@ -286,56 +305,36 @@ TEST_F(GpuSkinning, PackedPathMatchesCpuReferenceWithItsQuantizedWeights) {
 }
 
 TEST_F(GpuSkinning, DemoPerformanceExactPathMatchesCpuReferenceTo1e5) {
-  const auto poses = demo_poses(skeleton);
-  for (const auto& [mesh_label, demo_mesh] : demo_meshes(skeleton)) {
-    SkinningPass pass;
-    createSkinningPass(pass, device, pool, GpuSkinLayout::exact, demo_mesh);
-    for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
-      for (const DemoPose& pose : poses) {
-        SCOPED_TRACE(mesh_label + ", " + name(method) + ", " + pose.label);
-        setSkinningPalette(pass, pose.palette);
-        const auto bytes = run_pass(device, pool, pass, method);
-        const auto* gpu_out = reinterpret_cast<const gpu::SkinnedVertexExact*>(bytes.data());
-        const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, demo_mesh.weights);
-        float max_p = 0.0f, max_n = 0.0f;
-        for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
-          max_p = std::max(max_p, glm::length(glm::vec3(gpu_out[i].position) - cpu.positions[i]));
-          max_n = std::max(max_n, glm::length(glm::vec3(gpu_out[i].normal) - cpu.normals[i]));
-        }
-        EXPECT_LT(max_p, 1e-5f);
-        EXPECT_LT(max_n, 1e-5f);
-      }
+  for_each_demo_case(GpuSkinLayout::exact, [](const SkinnedMesh& demo_mesh, SkinningMethod method, const DemoPose& pose,
+                                               const std::vector<uint8_t>& bytes) {
+    const auto* gpu_out = reinterpret_cast<const gpu::SkinnedVertexExact*>(bytes.data());
+    const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, demo_mesh.weights);
+    float max_p = 0.0f, max_n = 0.0f;
+    for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
+      max_p = std::max(max_p, glm::length(glm::vec3(gpu_out[i].position) - cpu.positions[i]));
+      max_n = std::max(max_n, glm::length(glm::vec3(gpu_out[i].normal) - cpu.normals[i]));
     }
-    destroySkinningPass(pass, device);
-  }
+    EXPECT_LT(max_p, 1e-5f);
+    EXPECT_LT(max_n, 1e-5f);
+  });
 }
 
 TEST_F(GpuSkinning, DemoPerformancePackedPathMatchesCpuReferenceWithItsQuantizedWeights) {
-  const auto poses = demo_poses(skeleton);
-  for (const auto& [mesh_label, demo_mesh] : demo_meshes(skeleton)) {
+  for_each_demo_case(GpuSkinLayout::packed, [](const SkinnedMesh& demo_mesh, SkinningMethod method, const DemoPose& pose,
+                                                const std::vector<uint8_t>& bytes) {
     std::vector<glm::vec4> weights(demo_mesh.vertex_count());
     for (size_t i = 0; i < weights.size(); ++i) weights[i] = quantized_weights(demo_mesh.weights[i]);
-    SkinningPass pass;
-    createSkinningPass(pass, device, pool, GpuSkinLayout::packed, demo_mesh);
-    for (SkinningMethod method : {SkinningMethod::lbs, SkinningMethod::dqs}) {
-      for (const DemoPose& pose : poses) {
-        SCOPED_TRACE(mesh_label + ", " + name(method) + ", " + pose.label);
-        setSkinningPalette(pass, pose.palette);
-        const auto bytes = run_pass(device, pool, pass, method);
-        const auto* gpu_out = reinterpret_cast<const gpu::DrawVertex*>(bytes.data());
-        const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, weights);
-        float max_p = 0.0f;
-        for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
-          max_p = std::max(max_p, glm::length(gpu_out[i].position - cpu.positions[i]));
-        }
-        const NormalErrors ne = packed_normal_errors(demo_mesh, pose.palette, method, weights, cpu, gpu_out);
-        EXPECT_LT(max_p, 1e-5f);
-        EXPECT_LT(ne.component, kPackedNormalComponent);
-        EXPECT_LE(ne.direction_excess, 0.0f);
-      }
+    const auto* gpu_out = reinterpret_cast<const gpu::DrawVertex*>(bytes.data());
+    const CpuResult cpu = cpu_skin(demo_mesh, pose.palette, method, weights);
+    float max_p = 0.0f;
+    for (size_t i = 0; i < demo_mesh.vertex_count(); ++i) {
+      max_p = std::max(max_p, glm::length(gpu_out[i].position - cpu.positions[i]));
     }
-    destroySkinningPass(pass, device);
-  }
+    const NormalErrors ne = packed_normal_errors(demo_mesh, pose.palette, method, weights, cpu, gpu_out);
+    EXPECT_LT(max_p, 1e-5f);
+    EXPECT_LT(ne.component, kPackedNormalComponent);
+    EXPECT_LE(ne.direction_excess, 0.0f);
+  });
 }
 
 // The storage-buffer read of the vertices (for meshes past maxTexelBufferElements / 2)
