@@ -189,6 +189,7 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
       if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
       if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
       if (o.camera_distance) scene.camera.distance = *o.camera_distance;
+      if (o.camera_target) scene.camera.target = *o.camera_target;
       render::renderFrame(offscreen, device, renderer, scene, &rgba);
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
@@ -246,7 +247,8 @@ const bool registered = register_command({"render", "Render the performance head
       sub.add_option("--fps", p->options.fps, "Frames per second (default: the performance's)");
       sub.add_option("--size", p->size, "Image size WxH (default 1280x720)");
       sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
-      sub.add_option("--camera", p->camera, "yaw,pitch,distance in degrees, degrees, metres");
+      sub.add_option("--camera", p->camera,
+                     "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres");
       sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg");
       sub.add_flag("--validate", p->options.validate, "Enable the Vulkan validation layers");
       sub.add_option("--device", p->options.device, "Vulkan device index or name substring (see meihua devices)");
@@ -272,16 +274,19 @@ const bool registered = register_command({"render", "Render the performance head
           o.height = h;
         }
         if (!p->camera.empty()) {
-          float y = 0, pt = 0, d = 0;
+          float y = 0, pt = 0, d = 0, tx = 0, ty = 0, tz = 0;
           char extra = 0;
-          if (std::sscanf(p->camera.c_str(), "%f,%f,%f%c", &y, &pt, &d, &extra) != 3 || !std::isfinite(y) ||
-              !std::isfinite(pt) || !(d > 0.0f) || !std::isfinite(d) || std::abs(pt) >= 89.0f) {
+          const int n = std::sscanf(p->camera.c_str(), "%f,%f,%f,%f,%f,%f%c", &y, &pt, &d, &tx, &ty, &tz, &extra);
+          if ((n != 3 && n != 6) || !std::isfinite(y) || !std::isfinite(pt) || !(d > 0.0f) || !std::isfinite(d) ||
+              std::abs(pt) >= 89.0f || (n == 6 && !(std::isfinite(tx) && std::isfinite(ty) && std::isfinite(tz)))) {
             throw CommandError(kExitUsage, "render: --camera '" + p->camera +
-                                               "' is not yaw,pitch,distance (degrees, degrees in (-89, 89), metres > 0)");
+                                               "' is not yaw,pitch,distance[,x,y,z] (degrees, degrees in (-89, 89), metres > 0, "
+                                               "the orbited point in metres)");
           }
           o.camera_yaw_deg = y;
           o.camera_pitch_deg = pt;
           o.camera_distance = d;
+          if (n == 6) o.camera_target = glm::vec3(tx, ty, tz);
         }
         o.progress = true;
         return render_to_directory(o);

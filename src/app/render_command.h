@@ -3,6 +3,8 @@
 #pragma once
 
 #include <optional>
+
+#include <glm/glm.hpp>
 #include <string>
 
 namespace meihua::app {
@@ -15,8 +17,10 @@ struct RenderOptions {
   double fps = 0.0;                 // frames per second; 0 = the performance's fps
   unsigned width = 1280, height = 720;  // pixels
   std::string skinning = "lbs";     // "lbs" or "dqs"
-  // Camera override: yaw and pitch in degrees, distance in metres (unset = frame the stage).
+  // Camera override: yaw and pitch in degrees, distance in metres, and the point it orbits
+  // (pan), world metres (unset = frame the stage).
   std::optional<float> camera_yaw_deg, camera_pitch_deg, camera_distance;
+  std::optional<glm::vec3> camera_target;
   std::string video;                // if set: also encode out.mp4 with ffmpeg (when installed)
   bool validate = false;            // Vulkan validation layers (also env MEIHUA_VALIDATE=1)
   std::string device;               // --device N|NAME ("" = best)

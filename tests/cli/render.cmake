@@ -3,6 +3,25 @@
 
 # Run as `cmake -DEXE=... -DARGS=a;b -DEXPECT_CODE=n [-DEXPECT_STDERR=regex] -P render.cmake`,
 # this file checks one command's exit code and its one-line error message.
+if(CMAKE_SCRIPT_MODE_FILE AND DEFINED EXE AND MODE STREQUAL "camera_pan")
+  set(hashes "")
+  foreach(cam "30,20,8" "30,20,8,1.5,1.0,-1.0")
+    string(MAKE_C_IDENTIFIER "cam_${cam}" sub)
+    execute_process(COMMAND ${EXE} render --out ${DIR}/${sub} --frames 0:0 --size 160x90 --camera ${cam}
+                    RESULT_VARIABLE rc ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0 OR NOT EXISTS ${DIR}/${sub}/frame_00000.png)
+      message(FATAL_ERROR "render --camera ${cam} failed (${rc}): ${err}")
+    endif()
+    file(SHA256 ${DIR}/${sub}/frame_00000.png hash)
+    list(APPEND hashes "${hash}")
+  endforeach()
+  list(GET hashes 0 plain)
+  list(GET hashes 1 panned)
+  if("${plain}" STREQUAL "${panned}")
+    message(FATAL_ERROR "--camera with an orbited point rendered the same frame as without (${plain})")
+  endif()
+  return()
+endif()
 if(CMAKE_SCRIPT_MODE_FILE AND DEFINED EXE)
   execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL EXPECT_CODE)
@@ -52,7 +71,13 @@ if(TARGET meihua_render)
   add_test(NAME cli.render_wrote_png COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/cli-render/frame_00002.png)
   set_tests_properties(cli.render_wrote_png PROPERTIES DEPENDS cli.render_frames PASS_REGULAR_EXPRESSION "PNG")
 
-  foreach(bad "size;0x90" "size;12by4" "frames;5:2" "frames;0:9999999" "camera;10,95,3" "skinning;xyz")
+  # --camera with a pan: the orbited point moves the picture (the frame differs from the
+  # same orbit around the framed stage).
+  add_test(NAME cli.render_camera_pan COMMAND ${CMAKE_COMMAND}
+    -DEXE=$<TARGET_FILE:meihua> -DMODE=camera_pan -DDIR=${CMAKE_BINARY_DIR}/cli-render-pan -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(cli.render_camera_pan PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+
+  foreach(bad "size;0x90" "size;12by4" "frames;5:2" "frames;0:9999999" "camera;10,95,3" "camera;30,20,8,0,1" "camera;30,20,8,0,1,0,5" "skinning;xyz")
     list(GET bad 0 opt)
     list(GET bad 1 val)
     string(MAKE_C_IDENTIFIER "${opt}_${val}" id)
