@@ -403,22 +403,22 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   writes[1].pImageInfo = &shadow_info;
   vkUpdateDescriptorSets(device.device, 2, writes, 0, nullptr);
 
-  PipelineDesc sky{spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE, true, false};
-  sky.samples = r.samples;
-  sky.color_format = options.color_format;
-  sky.soft_shadows = r.soft_shadows;
+  // The main pass's pipelines share its targets and the shading options.
+  auto main_pass = [&](std::span<const uint32_t> vert, std::span<const uint32_t> frag, VertexInput input, VkCullModeFlags cull) {
+    PipelineDesc d{vert, frag, input, cull};
+    d.samples = r.samples;
+    d.color_format = options.color_format;
+    d.soft_shadows = r.soft_shadows;
+    return d;
+  };
+  PipelineDesc sky = main_pass(spv_sky_vert, spv_sky_frag, VertexInput::none, VK_CULL_MODE_NONE);
+  sky.depth_write = false;
   r.sky_pipeline = createPipeline(device, r.pipeline_layout, sky);
-  PipelineDesc floor{spv_floor_vert, spv_floor_frag, VertexInput::none, VK_CULL_MODE_NONE};
-  floor.samples = r.samples;
-  floor.color_format = options.color_format;
-  floor.soft_shadows = r.soft_shadows;
+  PipelineDesc floor = main_pass(spv_floor_vert, spv_floor_frag, VertexInput::none, VK_CULL_MODE_NONE);
   r.floor_pipeline = createPipeline(device, r.pipeline_layout, floor);
   floor.floor_shadows = VK_FALSE;
   r.floor_unshadowed_pipeline = createPipeline(device, r.pipeline_layout, floor);
-  PipelineDesc mesh{spv_mesh_vert, spv_mesh_frag, VertexInput::mesh, VK_CULL_MODE_BACK_BIT};
-  mesh.samples = r.samples;
-  mesh.color_format = options.color_format;
-  mesh.soft_shadows = r.soft_shadows;
+  PipelineDesc mesh = main_pass(spv_mesh_vert, spv_mesh_frag, VertexInput::mesh, VK_CULL_MODE_BACK_BIT);
   r.mesh_pipeline = createPipeline(device, r.pipeline_layout, mesh);
   PipelineDesc overlay = mesh;
   overlay.cull = VK_CULL_MODE_NONE;
@@ -489,14 +489,21 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
     r.stage_poles = frame.poles;
   }
 
-  // Bounds of the stage (the poles and the performer): the mat, the sun's frustum.
-  glm::vec3 pole_box_lo(1e9f), pole_box_hi(-1e9f);
+  // Bounds of the stage (the poles and the performer): the mat, the sun's frustum. The
+  // poles' box (radius and height included) and the box of their axes, in one pass.
+  glm::vec3 pole_box_lo(1e9f), pole_box_hi(-1e9f), pole_lo(1e9f), pole_hi(-1e9f);
   for (const ScenePole& p : frame.poles) {
     pole_box_lo = glm::min(pole_box_lo, glm::vec3(p.x - p.radius, 0.0f, p.z - p.radius));
     pole_box_hi = glm::max(pole_box_hi, glm::vec3(p.x + p.radius, p.height, p.z + p.radius));
+    pole_lo = glm::min(pole_lo, glm::vec3(p.x, 0.0f, p.z));
+    pole_hi = glm::max(pole_hi, glm::vec3(p.x, 0.0f, p.z));
   }
   const glm::vec3 root = frame.joint_model.empty() ? glm::vec3(0.0f) : glm::vec3(frame.joint_model[0][3]);
   const glm::vec3 performer_lo = root - glm::vec3(1.2f, root.y, 1.2f), performer_hi = root + glm::vec3(1.2f, 1.3f, 1.2f);
+  if (frame.poles.empty()) {
+    pole_lo = performer_lo;
+    pole_hi = performer_hi;
+  }
   // The sun's frustum covers the poles with room for the performer above and around them,
   // and follows the performer only when it leaves that box: then the cached pole shadows
   // are redrawn (rarely; never in the demo).
@@ -512,15 +519,6 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
     r.shadow_static_pending = true;
   }
   const glm::vec3 lo = r.light_lo, hi = r.light_hi;
-  glm::vec3 pole_lo = performer_lo, pole_hi = performer_hi;
-  if (!frame.poles.empty()) {
-    pole_lo = glm::vec3(1e9f);
-    pole_hi = glm::vec3(-1e9f);
-    for (const ScenePole& p : frame.poles) {
-      pole_lo = glm::min(pole_lo, glm::vec3(p.x, 0.0f, p.z));
-      pole_hi = glm::max(pole_hi, glm::vec3(p.x, 0.0f, p.z));
-    }
-  }
   r.mat_centre = glm::vec3((pole_lo.x + pole_hi.x) * 0.5f, 0.0f, (pole_lo.z + pole_hi.z) * 0.5f);
   r.mat_half = glm::vec2(pole_hi.x - pole_lo.x, pole_hi.z - pole_lo.z) * 0.5f + glm::vec2(0.9f);
 
@@ -534,14 +532,13 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
       flo = glm::min(flo, q);
       fhi = glm::max(fhi, q);
     }
-    const float edge = kFloorHalfSize;
-    flo = glm::clamp(flo - glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
-    fhi = glm::clamp(fhi + glm::vec2(kFloorShadowMargin), glm::vec2(-edge), glm::vec2(edge));
-    // The mat (and its border) lies inside it: the plain floor's pipeline draws no mat.
-    flo = glm::min(flo, glm::vec2(r.mat_centre.x, r.mat_centre.z) - r.mat_half - glm::vec2(kFloorShadowMargin));
-    fhi = glm::max(fhi, glm::vec2(r.mat_centre.x, r.mat_centre.z) + r.mat_half + glm::vec2(kFloorShadowMargin));
-    flo = glm::clamp(flo, glm::vec2(-edge), glm::vec2(edge));
-    fhi = glm::clamp(fhi, glm::vec2(-edge), glm::vec2(edge));
+    // The mat (and its border) lies inside it too: the plain floor's pipeline draws no mat.
+    const glm::vec2 mat_centre(r.mat_centre.x, r.mat_centre.z);
+    flo = glm::min(flo, mat_centre - r.mat_half) - glm::vec2(kFloorShadowMargin);
+    fhi = glm::max(fhi, mat_centre + r.mat_half) + glm::vec2(kFloorShadowMargin);
+    const glm::vec2 edge(kFloorHalfSize);
+    flo = glm::clamp(flo, -edge, edge);
+    fhi = glm::clamp(fhi, -edge, edge);
     r.floor_shadow_rect = glm::vec4(flo, glm::max(flo, fhi));
   }
 
