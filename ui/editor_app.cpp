@@ -55,8 +55,6 @@ float monitor_scale(GLFWwindow* window) {
   return std::isfinite(s) ? std::clamp(s, 0.5f, 4.0f) : 1.0f;
 }
 
-void style_editor();
-
 void build_fonts(float scale) {
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
@@ -287,13 +285,17 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   init.QueueFamily = device.queue_family;
   init.Queue = device.queue;
   init.DescriptorPool = w->imgui_pool;
-  init.MinImageCount = w->swapchain.min_image_count;
-  init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
   init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
   init.CheckVkResultFn = check_vk;
-  w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
-  render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
-  ImGui_ImplVulkan_DestroyFontUploadObjects();
+  // The Vulkan backend with the current fonts uploaded.
+  auto init_imgui_vulkan = [&] {
+    init.MinImageCount = w->swapchain.min_image_count;
+    init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
+    w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
+    render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
+  };
+  init_imgui_vulkan();
   // A new content scale (the window moved to a monitor of another DPI): new fonts. The
   // 1.86 backend cannot replace its font texture, so it is shut down and set up again.
   auto rescale_ui = [&](float scale) {
@@ -302,11 +304,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     w->imgui_vulkan = false;
     VK_CHECK(vkResetDescriptorPool(device.device, w->imgui_pool, 0));
     build_fonts(scale);
-    init.MinImageCount = w->swapchain.min_image_count;
-    init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
-    w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
-    render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
-    ImGui_ImplVulkan_DestroyFontUploadObjects();
+    init_imgui_vulkan();
     ui_scale = scale;
   };
 
@@ -422,8 +420,10 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       vkDeviceWaitIdle(device.device);
       render::resizeSceneRenderer(w->renderer, device, rw, rh);
     }
-    if ((rw != vw || rh != vh || w->renderer.options.color_format != w->swapchain.srgb_twin) &&
-        (w->viewport_image.width != vw || w->viewport_image.height != vh)) {
+    // In the swapchain's channel order and at scale 1 the result is copied straight in;
+    // otherwise it is blitted (scaled, swizzled) into the viewport image first.
+    const bool direct = rw == vw && rh == vh && w->renderer.options.color_format == w->swapchain.srgb_twin;
+    if (!direct && (w->viewport_image.width != vw || w->viewport_image.height != vh)) {
       if (w->viewport_image.image) render::destroyImage(w->viewport_image, device);
       render::createImage(w->viewport_image, device, vw, vh, w->swapchain.srgb_twin,
                           VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
@@ -470,7 +470,6 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     // plain copy; otherwise a blit into the viewport image (swapchain order, sRGB: the
     // blit swizzles and scales, sRGB on both sides keeps the bytes), then a copy.
     const VkImage simg = w->swapchain.images[image_index];
-    const bool direct = rw == vw && rh == vh && w->renderer.options.color_format == w->swapchain.srgb_twin;
     const VkImage copy_source = direct ? w->renderer.color.image : w->viewport_image.image;
     if (!direct) {
       const VkImage vimg = w->viewport_image.image;
