@@ -7,6 +7,7 @@
 #include "ui/commands.h"
 #include "ui/editor_app.h"
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 
@@ -25,6 +26,17 @@ struct EditArgs {
   double ui_scale = 0.0;
   bool print_geometry = false;
 };
+
+// "  LABEL: name1 median1, name2 median2, ..." over the columns of per-frame rows.
+template <size_t N>
+void print_medians(const char* label, const std::array<const char*, N>& names, const std::vector<std::array<double, N>>& rows) {
+  std::printf("  %s:", label);
+  for (size_t c = 0; c < N; ++c) {
+    std::vector<double> column;
+    for (const auto& row : rows) column.push_back(row[c]);
+    std::printf(" %s %.2f%s", names[c], ui::frame_stats(column).median, c + 1 < N ? "," : "\n");
+  }
+}
 
 int run_edit(const EditArgs& a) {
   if (a.after_frames < 1) throw CommandError(kExitUsage, "edit: --after-frames must be >= 1");
@@ -55,22 +67,9 @@ int run_edit(const EditArgs& a) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
     std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
                 a.height, a.viewport_scale, s.median, s.p95, s.mean);
-    static constexpr const char* kPhases[6] = {"events+ui", "gpu wait", "pose+scene", "acquire", "record+submit", "present"};
-    std::printf("  median ms by phase:");
-    for (size_t p = 0; p < 6; ++p) {
-      std::vector<double> v;
-      for (const auto& f : result.phase_ms) v.push_back(f[p]);
-      std::printf(" %s %.2f%s", kPhases[p], ui::frame_stats(v).median, p < 5 ? "," : "\n");
-    }
-    if (!result.gpu_ms.empty()) {
-      static constexpr const char* kPasses[3] = {"scene", "clear+copy", "imgui"};
-      std::printf("  median GPU ms by pass:");
-      for (size_t p = 0; p < 3; ++p) {
-        std::vector<double> v;
-        for (const auto& f : result.gpu_ms) v.push_back(f[p]);
-        std::printf(" %s %.2f%s", kPasses[p], ui::frame_stats(v).median, p < 2 ? "," : "\n");
-      }
-    }
+    print_medians("median ms by phase", {"events+ui", "gpu wait", "pose+scene", "acquire", "record+submit", "present"},
+                  result.phase_ms);
+    if (!result.gpu_ms.empty()) print_medians("median GPU ms by pass", {"scene", "clear+copy", "imgui"}, result.gpu_ms);
   }
   if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());
   return kExitOk;
