@@ -3,7 +3,6 @@
 #include "ui/sprites.h"
 
 #include <algorithm>
-#include <optional>
 #include <utility>
 #include <cmath>
 #include <cstdio>
@@ -208,33 +207,26 @@ void draw_timeline(EditorUi& ui) {
     const auto& keys = m.doc.timeline.tracks[static_cast<size_t>(ti)].keys;
     const float y = g.track_y(t);
     auto it = std::lower_bound(keys.begin(), keys.end(), t_left - pad, [](const Key& k, double v) { return k.time < v; });
-    const auto first = it;
+    auto key_x = [&](const Key& k) { return g.keys_x + static_cast<float>(m.view.x_of(k.time)); };
     // Segment lines between keys show the interpolation (hold thick grey, flight orange);
-    // consecutive segments of one kind are drawn as one line (far fewer triangles).
+    // a run of segments of one kind is one line (far fewer triangles), up to the key after
+    // the last visible one.
     auto segment_style = [](Interp interp) {
       return interp == Interp::ballistic ? std::pair{IM_COL32(235, 160, 60, 160), 1.0f}
              : interp == Interp::hold    ? std::pair{IM_COL32(120, 120, 130, 120), 3.0f}
                                          : std::pair{IM_COL32(150, 160, 190, 90), 1.0f};
     };
-    float run_x = 0.0f;
-    std::optional<Interp> run;
-    for (auto s = first; s != keys.end() && s + 1 != keys.end(); ++s) {
-      const float x = g.keys_x + static_cast<float>(m.view.x_of(s->time));
-      if (!run || *run != s->interp) {
-        if (run) dl->AddLine(ImVec2(run_x, y), ImVec2(x, y), segment_style(*run).first, segment_style(*run).second);
-        run = s->interp;
-        run_x = x;
-      }
-      if ((s + 1)->time > t_right + pad || s + 2 == keys.end()) {
-        const float nx = g.keys_x + static_cast<float>(m.view.x_of((s + 1)->time));
-        dl->AddLine(ImVec2(run_x, y), ImVec2(std::min(nx, area_right + 10), y), segment_style(*run).first, segment_style(*run).second);
-        break;
-      }
+    for (auto s = it; s != keys.end() && s + 1 != keys.end() && s->time <= t_right + pad;) {
+      auto e = s + 1;
+      while (e + 1 != keys.end() && e->interp == s->interp && e->time <= t_right + pad) ++e;
+      const auto [color, thickness] = segment_style(s->interp);
+      dl->AddLine(ImVec2(key_x(*s), y), ImVec2(std::min(key_x(*e), area_right + 10), y), color, thickness);
+      s = e;
     }
     float last_x = -1e9f;
     for (; it != keys.end() && it->time <= t_right + pad; ++it) {
       const int index = static_cast<int>(it - keys.begin());
-      const float x = g.keys_x + static_cast<float>(m.view.x_of(it->time));
+      const float x = key_x(*it);
       const KeyRef ref{t, index};
       const bool sel = m.selection.contains(ref);
       // Keys within 2 px of the last one drawn are hidden under it: drawn once (a thousand
