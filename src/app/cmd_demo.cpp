@@ -74,13 +74,9 @@ struct DemoArgs {
 };
 
 // Appends in-place items (no pole changes) to the routine and regenerates until the
-// timeline has at least `min_keys` keys.
+// timeline has at least `min_keys` keys (at most kMaxMinKeys: the option's range).
+constexpr int kMaxMinKeys = 200000;
 void lengthen(Performance& demo, size_t min_keys) {
-  constexpr size_t kLimit = 200000;  // keys: a sanity bound on --min-keys
-  if (min_keys > kLimit) {
-    throw CommandError(kExitUsage, "demo: --min-keys " + std::to_string(min_keys) + " is over the limit of " +
-                                       std::to_string(kLimit));
-  }
   const auto item = [](RoutineItem::Kind kind, const char* name, std::map<std::string, float> params = {}) {
     RoutineItem r;
     r.kind = kind;
@@ -142,7 +138,7 @@ const bool registered = register_command({"demo", "The built-in demo performance
       sub.add_option("--write", args->write, "Write the demo performance to this file");
       sub.add_option("--min-keys", args->min_keys,
                      "With --write: lengthen the routine (in place: stances and gestures) to at least N keys")
-          ->check(CLI::Range(1, 200000));
+          ->check(CLI::Range(1, kMaxMinKeys));
       sub.add_option("--out", args->out, "Render the demo headless into this folder (frame_00000.png ...)");
       sub.add_option("--video", args->video, "With --out: also encode this .mp4 (needs ffmpeg)");
       sub.add_flag("--tour", args->tour, "Also print the rig, IK and easing tour");
