@@ -14,18 +14,20 @@ set_tests_properties(cli.edit.bad_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV
 add_test(NAME cli.edit.bad_ui_scale COMMAND sh -c "$<TARGET_FILE:meihua> edit --ui-scale 9 2>&1 | grep -- '--ui-scale' && { $<TARGET_FILE:meihua> edit --ui-scale 9; test $? -eq 2; }")
 set_tests_properties(cli.edit.bad_ui_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
 find_program(MEIHUA_XVFB_RUN xvfb-run)
+# Xvfb's malloc settings (the same value as MEIHUA_XVFB_TUNABLES in ./run, which explains
+# them): every test that starts Xvfb uses this one.
+set(MEIHUA_XVFB_TUNABLES "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647")
 if(MEIHUA_XVFB_RUN)
   set(edit_shot_dir ${CMAKE_BINARY_DIR}/test-scratch/edit)
-  # GLIBC_TUNABLES for Xvfb: see MEIHUA_XVFB_TUNABLES in ./run.
   add_test(NAME cli.edit.screenshot COMMAND ${CMAKE_COMMAND} -E env
-    "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+    "GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
     ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
     sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --screenshot ${edit_shot_dir}/shot.png --after-frames 3 && test -s ${edit_shot_dir}/shot.png")
   set_tests_properties(cli.edit.screenshot PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
   # HiDPI: at UI scale 2 (what a 192-dpi monitor gives) the timeline's rows are twice as
   # tall in window pixels (19 logical units -> 38 px) and the screenshot is written.
   add_test(NAME cli.edit.ui_scale COMMAND ${CMAKE_COMMAND} -E env
-    "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+    "GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
     ${MEIHUA_XVFB_RUN} -a -s "-screen 0 1280x720x24"
     sh -c "mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --ui-scale 2 --print-geometry --screenshot ${edit_shot_dir}/shot2.png --after-frames 3 | grep 'row_h 38.000 ruler_y [0-9.]* ruler_h 48.000' && test -s ${edit_shot_dir}/shot2.png")
   set_tests_properties(cli.edit.ui_scale PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
@@ -35,7 +37,7 @@ if(MEIHUA_XVFB_RUN)
   find_program(MEIHUA_XRDB xrdb)
   if(MEIHUA_XRDB)
     add_test(NAME cli.edit.monitor_dpi COMMAND ${CMAKE_COMMAND} -E env
-      "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647"
+      "GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
       ${MEIHUA_XVFB_RUN} -a -s "-screen 0 2560x1440x24 -noreset"
       sh -c "echo 'Xft.dpi: 192' | ${MEIHUA_XRDB} -nocpp -merge && mkdir -p ${edit_shot_dir} && $<TARGET_FILE:meihua> edit --print-geometry --screenshot ${edit_shot_dir}/shot_dpi.png --after-frames 3 | grep 'row_h 38.000 ruler_y [0-9.]* ruler_h 48.000' && test -s ${edit_shot_dir}/shot_dpi.png")
     set_tests_properties(cli.edit.monitor_dpi PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
@@ -43,5 +45,6 @@ if(MEIHUA_XVFB_RUN)
 endif()
 add_test(NAME cli.edit.window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/edit_window_test.sh
   $<TARGET_FILE:meihua> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-scratch/edit-window)
-set_tests_properties(cli.edit.window PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};CMAKE_COMMAND=${CMAKE_COMMAND}"
+set_tests_properties(cli.edit.window PROPERTIES ENVIRONMENT
+  "${MEIHUA_CLI_ENV};CMAKE_COMMAND=${CMAKE_COMMAND};MEIHUA_XVFB_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
   SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

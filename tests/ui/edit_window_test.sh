@@ -22,9 +22,10 @@ if [ "${MEIHUA_XVFB_INNER:-}" != 1 ]; then
   rm -rf "$WORK" && mkdir -p "$WORK"
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$WORK/xdg-runtime}
   mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
-  # GLIBC_TUNABLES: Xvfb's malloc keeps its frame-sized buffers (see MEIHUA_XVFB_TUNABLES
-  # in ./run); without it Xvfb spends ~25 ms of CPU faulting in each 1280x720 frame.
-  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=2147483647" \
+  # GLIBC_TUNABLES: Xvfb's malloc keeps its frame-sized buffers (MEIHUA_XVFB_TUNABLES, set
+  # by tests/cli/edit.cmake and ./run); without it Xvfb spends ~25 ms of CPU faulting in
+  # each 1280x720 frame.
+  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
     xvfb-run -a -s "-screen 0 1280x720x24" bash "$0" "$@"
 fi
 
