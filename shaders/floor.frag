@@ -21,28 +21,22 @@ float grid_line(vec2 p, float spacing, float width) {
 
 void main() {
   vec2 p = in_world.xz;
-  vec3 floor_c = scene.ground_color.rgb;
-  floor_c *= 1.0 - 0.12 * grid_line(p, 1.0, 1.2);
-  if (!kFloorShadows) {
-    out_color = vec4(mix(shade_floor(floor_c, 1.0, in_shadow_haze.w), scene.sky_horizon.rgb, in_fade), 1.0);
-    return;
+  vec3 albedo = scene.ground_color.rgb * (1.0 - 0.12 * grid_line(p, 1.0, 1.2));
+  float vis = 1.0;
+  if (kFloorShadows) {  // a specialisation constant: uniform, so fwidth() is defined here
+    // The stage mat: draw.model[3].xz is its centre, draw.tint.xy its half size (metres).
+    vec2 centre = draw.model[3].xz;
+    vec2 half_size = draw.tint.xy;
+    vec2 q = abs(p - centre) - half_size;
+    float outside = length(max(q, 0.0)) + min(max(q.x, q.y), 0.0);
+    float fw = max(fwidth(outside), 1e-4);
+    float on_mat = 1.0 - smoothstep(-fw, fw, outside);
+    float border = (1.0 - smoothstep(-fw, fw, abs(outside + 0.06) - 0.04)) * on_mat;
+    vec3 mat_c = vec3(0.20, 0.018, 0.015) * (1.0 - 0.25 * grid_line(p - centre, 0.5, 1.0));
+    albedo = mix(mix(albedo, mat_c, on_mat), vec3(0.65, 0.45, 0.08), border);
+    vis = sun_visibility(in_shadow_haze.xyz);
   }
-  // The stage mat: draw.model[3].xz is its centre, draw.tint.xy its half size (metres).
-  vec2 centre = draw.model[3].xz;
-  vec2 half_size = draw.tint.xy;
-  vec2 q = abs(p - centre) - half_size;
-  float outside = length(max(q, 0.0)) + min(max(q.x, q.y), 0.0);
-  float fw = max(fwidth(outside), 1e-4);
-  float on_mat = 1.0 - smoothstep(-fw, fw, outside);
-  float border = (1.0 - smoothstep(-fw, fw, abs(outside + 0.06) - 0.04)) * on_mat;
-
-  vec3 mat_c = vec3(0.20, 0.018, 0.015);
-  mat_c *= 1.0 - 0.25 * grid_line(p - centre, 0.5, 1.0);
-  vec3 albedo = mix(floor_c, mat_c, on_mat);
-  albedo = mix(albedo, vec3(0.65, 0.45, 0.08), border);
-
-  vec3 c = shade_floor(albedo, sun_visibility(in_shadow_haze.xyz), in_shadow_haze.w);
+  vec3 c = shade_floor(albedo, vis, in_shadow_haze.w);
   // Fade the floor's far edge into the horizon.
-  c = mix(c, scene.sky_horizon.rgb, in_fade);
-  out_color = vec4(c, 1.0);
+  out_color = vec4(mix(c, scene.sky_horizon.rgb, in_fade), 1.0);
 }

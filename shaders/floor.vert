@@ -14,10 +14,7 @@ layout(location = 1) out vec4 out_shadow_haze;  // xyz shadow_coord(), w haze_fa
 layout(location = 2) out float out_fade;        // weight of the horizon colour at the edge
 
 void main() {
-  const ivec2 corner[6] = ivec2[](ivec2(0, 0), ivec2(0, 1), ivec2(1, 1), ivec2(0, 0), ivec2(1, 1), ivec2(1, 0));
-  ivec2 cells = max(ivec2(draw.model[1].xy), ivec2(1));
-  int cell = gl_VertexIndex / 6;
-  vec2 f = vec2(ivec2(cell % cells.x, cell / cells.x) + corner[gl_VertexIndex % 6]) / vec2(cells);
+  vec2 f = grid_vertex(gl_VertexIndex, max(ivec2(draw.model[1].xy), ivec2(1)));
   vec4 rect = draw.model[0];
   vec2 c = mix(rect.xy, rect.zw, f);
   out_world = vec3(c.x, 0.0, c.y);

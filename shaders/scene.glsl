@@ -57,14 +57,14 @@ vec3 sky_color(vec3 dir) {
   return c;
 }
 
-// Vertex g of a grid of `cells` x `cells` quads (6 vertices each, two triangles) over
+// Vertex g of a grid of cells.x x cells.y quads (6 vertices each, two triangles) over
 // [0,1]^2, from gl_VertexIndex: the floor and the sky are drawn as such grids so their
-// smooth terms are evaluated per vertex.
-vec2 grid_vertex(int g, int cells) {
+// smooth terms are evaluated per vertex. Vertex 6k is the (0, 0) corner of cell k.
+vec2 grid_vertex(int g, ivec2 cells) {
   const ivec2 corner[6] = ivec2[](ivec2(0, 0), ivec2(0, 1), ivec2(1, 1), ivec2(0, 0), ivec2(1, 1), ivec2(1, 0));
   int cell = g / 6;
-  ivec2 c = ivec2(cell % cells, cell / cells) + corner[g % 6];
-  return vec2(c) / float(cells);
+  ivec2 c = ivec2(cell % cells.x, cell / cells.x) + corner[g % 6];
+  return vec2(c) / vec2(cells);
 }
 
 // Distance haze toward the horizon colour, so the stage sits in its surroundings: the

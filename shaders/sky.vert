@@ -19,15 +19,15 @@ bool on_floor(vec2 ndc) {
 }
 
 void main() {
-  vec2 ndc = grid_vertex(gl_VertexIndex, int(kSkyCells)) * 2.0 - 1.0;
+  const ivec2 cells = ivec2(int(kSkyCells));
+  vec2 ndc = grid_vertex(gl_VertexIndex, cells) * 2.0 - 1.0;
   vec4 far = scene.inv_view_proj * vec4(ndc, 1.0, 1.0);
   out_color = sky_color(normalize(far.xyz / far.w - scene.camera_position.xyz));
   gl_Position = vec4(ndc, 1.0, 1.0);
   // A cell whose four corner rays all meet the floor is hidden by it (the rays through the
   // cell meet the plane inside the convex hull of the corners' hits, inside the square):
   // collapse it, so the rasteriser does not depth-test its pixels for nothing.
-  int cell = gl_VertexIndex / 6;
-  vec2 c0 = vec2(ivec2(cell % int(kSkyCells), cell / int(kSkyCells))) / float(kSkyCells) * 2.0 - 1.0;
+  vec2 c0 = grid_vertex(gl_VertexIndex / 6 * 6, cells) * 2.0 - 1.0;
   float step = 2.0 / float(kSkyCells);
   if (on_floor(c0) && on_floor(c0 + vec2(step, 0.0)) && on_floor(c0 + vec2(0.0, step)) && on_floor(c0 + vec2(step))) {
     gl_Position = vec4(0.0, 0.0, 2.0, 1.0);  // every vertex of the cell: zero area, beyond the far plane
