@@ -21,22 +21,16 @@ using namespace meihua;
 using Data = meihua::app::SkinBenchData;
 
 // 1 M vertices, 4 random influences each over the 21-joint palette of a posed skeleton.
-const Data& four_influences() {
-  static const Data data = meihua::app::make_skin_bench_data(size_t{1} << 20);
+// (Mutable: the jobs write the outputs it holds.)
+Data& four_influences() {
+  static Data data = meihua::app::make_skin_bench_data(size_t{1} << 20);
   return data;
 }
 
-void skin(benchmark::State& state, const Data& d, SkinningMethod method, SkinningPath path) {
-  SkinningJob job;
+void skin(benchmark::State& state, Data& d, SkinningMethod method, SkinningPath path) {
+  SkinningJob job = meihua::app::skinning_job(d);
   job.method = method;
   job.path = path;
-  job.palette = d.palette;
-  job.positions = d.positions;
-  job.normals = d.normals;
-  job.joints = d.joints;
-  job.weights = d.weights;
-  job.out_positions = const_cast<std::vector<glm::vec3>&>(d.out_positions);
-  job.out_normals = const_cast<std::vector<glm::vec3>&>(d.out_normals);
   for (auto _ : state) {
     if (!job.run()) state.SkipWithError("skinning job refused its input");
     benchmark::DoNotOptimize(job.out_positions.data());
@@ -54,22 +48,15 @@ BENCHMARK(BM_Dqs1M)->Unit(benchmark::kMillisecond);
 
 // validate() scans every joint index; its share of a skinning pass.
 void BM_Validate1M(benchmark::State& state) {
-  const Data& d = four_influences();
-  SkinningJob job;
-  job.palette = d.palette;
-  job.positions = d.positions;
-  job.normals = d.normals;
-  job.joints = d.joints;
-  job.weights = d.weights;
-  job.out_positions = const_cast<std::vector<glm::vec3>&>(d.out_positions);
-  job.out_normals = const_cast<std::vector<glm::vec3>&>(d.out_normals);
+  Data& d = four_influences();
+  const SkinningJob job = meihua::app::skinning_job(d);
   for (auto _ : state) benchmark::DoNotOptimize(job.validate());
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(d.positions.size()));
 }
 BENCHMARK(BM_Validate1M)->Unit(benchmark::kMillisecond);
 
-const Data& performer() {
-  static const Data data = [] {
+Data& performer() {
+  static Data data = [] {
     Data d;
     const Skeleton sk;
     MeshDetail detail;

@@ -28,15 +28,8 @@ namespace {
 using SkinData = SkinBenchData;
 
 double skin_rate(SkinData& d, SkinningMethod method, int runs) {
-  SkinningJob job;
+  SkinningJob job = skinning_job(d);
   job.method = method;
-  job.palette = d.palette;
-  job.positions = d.positions;
-  job.normals = d.normals;
-  job.joints = d.joints;
-  job.weights = d.weights;
-  job.out_positions = d.out_positions;
-  job.out_normals = d.out_normals;
   if (!job.validate()) throw CommandError(kExitFailure, "bench skin_cpu: the skinning job refused its own test data");
   const double s = median_seconds(runs, [&] { job.run(); });
   return static_cast<double>(d.positions.size()) / s;

@@ -54,4 +54,18 @@ inline SkinBenchData make_skin_bench_data(size_t vertices) {
   return d;
 }
 
+// A skinning job over `d`: its palette and inputs, writing its outputs (method and path
+// left at their defaults for the caller to set).
+inline SkinningJob skinning_job(SkinBenchData& d) {
+  SkinningJob job;
+  job.palette = d.palette;
+  job.positions = d.positions;
+  job.normals = d.normals;
+  job.joints = d.joints;
+  job.weights = d.weights;
+  job.out_positions = d.out_positions;
+  job.out_normals = d.out_normals;
+  return job;
+}
+
 }  // namespace meihua::app
