@@ -38,7 +38,7 @@ add_library(meihua_core STATIC ${MEIHUA_CORE_SOURCES})
 target_include_directories(meihua_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(meihua_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE meihua_warnings)
 target_compile_definitions(meihua_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
-  GLM_FORCE_DEPTH_ZERO_TO_ONE MEIHUA_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  GLM_FORCE_DEPTH_ZERO_TO_ONE
   MEIHUA_VERSION="${PROJECT_VERSION}")
 # The core's hot loops (easing, IK, FK, skinning) are written to vectorise.
 target_compile_options(meihua_core PRIVATE -O3)
