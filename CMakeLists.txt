@@ -53,6 +53,12 @@ add_custom_command(OUTPUT ${MEIHUA_EMBED_CPP}
   COMMENT "Embedding data/*.json" VERBATIM)
 target_sources(meihua_core PRIVATE ${MEIHUA_EMBED_CPP})
 
+# ---- export: glTF 2.0 (the container through tinygltf) and BVH, on the core ------
+find_package(TinyGLTF CONFIG REQUIRED)
+file(GLOB MEIHUA_EXPORT_SOURCES CONFIGURE_DEPENDS src/export/*.cpp)
+add_library(meihua_export STATIC ${MEIHUA_EXPORT_SOURCES})
+target_link_libraries(meihua_export PUBLIC meihua_core PRIVATE TinyGLTF::TinyGLTF meihua_warnings)
+
 # ---- render: Vulkan backend + GLSL compiled to SPIR-V at build time ----------
 if(MEIHUA_WITH_RENDER)
   find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
@@ -103,7 +109,7 @@ endif()
 # directly into the executable, never through a library that could drop them.
 file(GLOB MEIHUA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(meihua ${MEIHUA_APP_SOURCES})
-target_link_libraries(meihua PRIVATE meihua_core CLI11::CLI11 meihua_warnings)
+target_link_libraries(meihua PRIVATE meihua_core meihua_export CLI11::CLI11 meihua_warnings)
 if(TARGET meihua_render)
   target_link_libraries(meihua PRIVATE meihua_render)
   target_compile_definitions(meihua PRIVATE MEIHUA_HAS_RENDER=1)

@@ -31,6 +31,12 @@ function(meihua_add_tests dir libs)
 endfunction()
 
 meihua_add_tests(core meihua_core)
+# The export tests read their files back with tinygltf.
+foreach(t export_gltf_tests export_bvh_tests)
+  if(TARGET test_core_${t})
+    target_link_libraries(test_core_${t} PRIVATE meihua_export TinyGLTF::TinyGLTF)
+  endif()
+endforeach()
 if(TARGET meihua_render)
   meihua_add_tests(render meihua_render)
 endif()

@@ -2,6 +2,7 @@
 // located error, one per line as `file:line:col: /json/pointer: what` (exit 2).
 #include "app/command.h"
 #include "core/performance_io.h"
+#include "core/routine_check.h"
 
 #include <cstdio>
 
@@ -10,6 +11,11 @@ namespace {
 
 int run_validate(const std::string& path) {
   const PerformanceLoadResult r = load_performance(path);
+  // A routine jump its v0 cannot make (found by planning the routine) is an error too.
+  const std::vector<PerformanceError> jumps = r.ok() ? check_routine_jumps_of_file(*r.performance, path)
+                                                     : std::vector<PerformanceError>{};
+  for (const PerformanceError& e : jumps) std::fprintf(stderr, "%s\n", e.to_string().c_str());
+  if (!jumps.empty()) return kExitUsage;
   if (r.ok()) {
     std::printf("ok\n");
     return kExitOk;
