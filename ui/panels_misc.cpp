@@ -2,6 +2,7 @@
 // modals and keyboard shortcuts.
 #include "ui/editor_ui.h"
 
+#include "ui/export_menu.h"
 #include "ui/scene_frame.h"
 
 #include <GLFW/glfw3.h>
@@ -73,6 +74,11 @@ void draw_menu_bar(EditorUi& ui) {
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("Save", "Ctrl+S")) request_save(ui);
     if (ImGui::MenuItem("Save as...")) ui.ask_save_as = true;
+    if (ImGui::BeginMenu("Export")) {
+      if (ImGui::MenuItem("glTF (.glb)")) export_document(m, ExportKind::gltf);
+      if (ImGui::MenuItem("BVH (.bvh)")) export_document(m, ExportKind::bvh);
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
       if (m.dirty()) ui.ask_close = true;

@@ -24,11 +24,13 @@ struct Euler {
 // R = Rz(z) Rx(x) Ry(y) of a rotation matrix (rows r, columns c as m[r][c]).
 // Row 2 is (-cos x sin y, sin x, cos x cos y); column 1 is (-sin z cos x, cos z cos x, sin x).
 Euler zxy_from_quat(const glm::dquat& q, const Euler& previous) {
-  const glm::dmat3 g = glm::mat3_cast(q);  // g[col][row]
+  const glm::dmat3 g = glm::mat3_cast(glm::normalize(q));  // g[col][row]
   auto m = [&](int r, int c) { return g[c][r]; };
   Euler e;
-  e.x = std::asin(std::clamp(m(2, 1), -1.0, 1.0));
-  if (std::cos(e.x) > 1e-7) {
+  // atan2 rather than asin: well conditioned near x = +-90 degrees too.
+  const double cos_x = std::hypot(m(0, 1), m(1, 1));
+  e.x = std::atan2(m(2, 1), cos_x);
+  if (cos_x > 1e-9) {
     e.z = std::atan2(-m(0, 1), m(1, 1));
     e.y = std::atan2(-m(2, 0), m(2, 2));
   } else {

@@ -35,9 +35,11 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
            -P ${_self})
   set_tests_properties(cli.export_unreachable_jump PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
 
-  meihua_export_cli(bad_folder 1 "^export: cannot write /nonexistent-folder/x\\.glb: the folder /nonexistent-folder does not exist\n$"
+  meihua_export_cli(bad_folder 1 "^meihua: export: cannot write /nonexistent-folder/x\\.glb: the folder /nonexistent-folder does not exist\n$"
     export --gltf /nonexistent-folder/x.glb)
-  meihua_export_cli(folder_target 1 "cannot write [^\n]*: it is a folder" export --bvh ${CMAKE_BINARY_DIR}/test-scratch)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-scratch/export_folder.bvh)
+  meihua_export_cli(folder_target 1 "cannot write [^\n]*export_folder\\.bvh: it is a folder"
+    export --bvh ${CMAKE_BINARY_DIR}/test-scratch/export_folder.bvh)
   meihua_export_cli(nothing 2 "give --gltf OUT.glb\\|OUT.gltf and/or --bvh OUT.bvh" export)
   meihua_export_cli(bad_extension 2 "must end in .glb \\(binary\\) or .gltf" export --gltf ${_out}/x.obj)
   meihua_export_cli(bad_interpolation 2 "--interpolation must be auto, linear or cubicspline, not 'step'"
@@ -101,8 +103,8 @@ if(MODE STREQUAL "demo")
       message(FATAL_ERROR "${f} was not written")
     endif()
   endforeach()
-  file(READ ${OUT}/demo.glb head LIMIT 4)
-  if(NOT head STREQUAL "glTF")
+  file(READ ${OUT}/demo.glb head LIMIT 4 HEX)
+  if(NOT head STREQUAL "676c5446")
     message(FATAL_ERROR "demo.glb does not start with the glTF magic")
   endif()
   file(GLOB left ${OUT}/*tmp*)
