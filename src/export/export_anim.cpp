@@ -325,10 +325,10 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
   // Hermite piece per frame misses it: such an interval is split at its midpoint until
   // each piece matches its midpoint (down to kMinCutGap). Linear keys stay at the frames.
   // The shortest piece refinement makes: what float key times can still tell apart.
-  const double min_piece = std::max(5e-4, 64.0 * static_cast<double>(std::nextafter(static_cast<float>(end - start), 1e30f) -
+  const double min_piece = std::max(2e-5, 16.0 * static_cast<double>(std::nextafter(static_cast<float>(end - start), 1e30f) -
                                                                       static_cast<float>(end - start)));
   if (o.interpolation != KeyInterpolation::linear) {
-    for (int round = 0; round < 10; ++round) {
+    for (int round = 0; round < 12; ++round) {
       std::vector<Point> refined;
       refined.reserve(pts.size());
       bool split = false;
@@ -412,7 +412,8 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
     AnimCurve curve;
     curve.path = is_rotation(c) ? AnimCurve::Path::rotation : AnimCurve::Path::translation;
     curve.target = c == kPelvisTranslation ? joint::pelvis : (c == kLionTranslation || c == kLionRotation) ? kLionHeadTarget : c - 1;
-    curve.cubic = o.interpolation != KeyInterpolation::linear;
+    // A single key (a range of one instant) cannot be a cubic spline, which needs two.
+    curve.cubic = o.interpolation != KeyInterpolation::linear && n > 1;
     CurveReport report;
     std::vector<bool> keep(n, o.interpolation != KeyInterpolation::automatic);
     if (o.interpolation == KeyInterpolation::automatic && n > 0) {

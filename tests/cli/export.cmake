@@ -15,14 +15,15 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
   endfunction()
 
   # The demo in all three forms at once; the report names the baked spans and the error.
-  add_test(NAME cli.export_demo COMMAND ${CMAKE_COMMAND} -DEXE=${_mh} -DMODE=demo -DOUT=${_out} -P ${_self})
+  add_test(NAME cli.export_demo COMMAND ${CMAKE_COMMAND} -DEXE=${_mh} -DMODE=demo -DOUT=${_out}
+           -DDATA=${CMAKE_CURRENT_LIST_DIR}/../data -P ${_self})
   set_tests_properties(cli.export_demo PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" FIXTURES_SETUP export_files)
 
   find_program(MEIHUA_NODE node)
   set(_validator ${CMAKE_CURRENT_LIST_DIR}/../gltf-validator/validate.cjs)
   if(MEIHUA_NODE)
     add_test(NAME cli.export_gltf_validator COMMAND ${MEIHUA_NODE} ${_validator} ${_out}/demo.glb ${_out}/demo.gltf
-             ${_out}/part_linear.glb)
+             ${_out}/part_linear.glb ${_out}/one_frame.glb ${_out}/small.gltf)
     # 77: the validator's npm package is not installed (./run test installs it).
     set_tests_properties(cli.export_gltf_validator PROPERTIES FIXTURES_REQUIRED export_files SKIP_RETURN_CODE 77)
   else()
@@ -98,7 +99,16 @@ if(MODE STREQUAL "demo")
   if(NOT rc EQUAL 0 OR NOT out MATCHES "keys: every curve baked at 24 fps \\(linear\\)")
     message(FATAL_ERROR "export --interpolation linear exited ${rc}\n${out}\n${err}")
   endif()
-  foreach(f demo.glb demo.gltf demo.bvh part_linear.glb)
+  # One instant (a single key per curve) and a small file with a ballistic jump and holds.
+  run_meihua(export --gltf ${OUT}/one_frame.glb --frames 40:40)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "export --frames 40:40 exited ${rc}\n${err}")
+  endif()
+  run_meihua(export ${DATA}/perf_small.json --gltf ${OUT}/small.gltf)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "export perf_small.json exited ${rc}\n${err}")
+  endif()
+  foreach(f demo.glb demo.gltf demo.bvh part_linear.glb one_frame.glb small.gltf)
     if(NOT EXISTS ${OUT}/${f})
       message(FATAL_ERROR "${f} was not written")
     endif()

@@ -2,6 +2,7 @@
 // the file alone (samplers read from the accessors, nodes composed from the scene down),
 // puts every joint where SamplePoseJob does.
 #include "core/demo_performance.h"
+#include "core/easing.h"
 #include "core/mesh.h"
 #include "core/sampler.h"
 #include "export/export_gltf.h"
@@ -325,6 +326,31 @@ TEST(ExportGltf, EaseIsExactOnlyWithHandlesAtThirds) {
   EXPECT_GT(css.curves[0].times.size(), 20u);
   EXPECT_LE(thirds.max_error, 1e-3);
   EXPECT_LE(css.max_error, 1e-3);
+}
+
+// A hold key steps at the next key: the file holds the value until a millisecond before,
+// ramps over that millisecond and has the new value from the step on.
+TEST(ExportGltf, HoldKeysStepWithinAMillisecond) {
+  Performance p;
+  p.poles = {Pole{0, {0.0f, 0.0f}, 1.0f, 0.2f}};
+  Key a, b, c;
+  a.time = 0.0;
+  a.position = {0.0f, 0.9f, 0.0f};
+  a.interp = Interp::hold;
+  b.time = 0.5;
+  b.position = {0.2f, 0.85f, 0.0f};
+  c.time = 1.0;
+  c.position = {0.2f, 0.85f, 0.3f};
+  p.timeline.track(TrackId::pelvis).keys = {a, b, c};
+  const Skeleton skeleton;
+  BakeOptions o;
+  AnimationBake bake;
+  ASSERT_FALSE(bake_animation(p, skeleton, o, bake));
+  const AnimCurve& pelvis = bake.curves[0];
+  EXPECT_NEAR(evaluate_curve(pelvis, 0.4985f).x, 0.0f, 1e-6f);
+  EXPECT_NEAR(evaluate_curve(pelvis, 0.5f).x, 0.2f, 1e-6f);
+  EXPECT_NEAR(evaluate_curve(pelvis, 0.75f).z, glm::mix(0.0f, 0.3f, ease(Ease::ease_in_out(), 0.5f)), 1e-4f);
+  EXPECT_LE(bake.max_error, 1e-3);
 }
 
 TEST(ExportGltf, FrameRangeStartsAtTimeZero) {
