@@ -51,6 +51,9 @@ class Progress {
     shown_ = true;
     const int width = 30, filled = static_cast<int>(f * width);
     if (isatty(STDERR_FILENO)) {
+      const int percent = static_cast<int>(f * 100.0);
+      if (percent == last_percent_) return;
+      last_percent_ = percent;
       std::fprintf(stderr, "\r%s [%.*s%.*s] %3d %%", label_.c_str(), filled, "##############################", width - filled,
                    "..............................", static_cast<int>(f * 100.0));
       if (f >= 1.0) std::fputc('\n', stderr);
@@ -67,6 +70,7 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   bool shown_ = false;
   int last_quarter_ = 0;
+  int last_percent_ = -1;
 };
 
 // A writable folder for `path`, checked before the work starts (the save itself still
