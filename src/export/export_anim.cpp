@@ -339,6 +339,9 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
         const Point& b = pts[i + 1];
         const float td = static_cast<float>(b.t - a.t);
         bool bad = false;
+        bool in_step = false;  // a hold key's ramp stays a ramp
+        for (const TimeSpan& st : steps) in_step = in_step || (a.t - start >= st.start - 1e-9 && b.t - start <= st.end + 1e-9);
+        if (in_step) continue;
         for (int c = 0; c < kCurveCount && !bad && b.t - a.t > 2.0 * min_piece; ++c) {
           const size_t cc = static_cast<size_t>(c);
           glm::vec4 v = hermite(a.value[cc], a.right[cc], b.value[cc], b.left[cc], td, 0.5f);

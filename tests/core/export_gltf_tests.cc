@@ -349,6 +349,8 @@ TEST(ExportGltf, HoldKeysStepWithinAMillisecond) {
   const AnimCurve& pelvis = bake.curves[0];
   EXPECT_NEAR(evaluate_curve(pelvis, 0.4985f).x, 0.0f, 1e-6f);
   EXPECT_NEAR(evaluate_curve(pelvis, 0.5f).x, 0.2f, 1e-6f);
+  // Halfway up the ramp, not refined into a sharper step.
+  EXPECT_NEAR(evaluate_curve(pelvis, 0.4995f).x, 0.1f, 0.02f);
   EXPECT_NEAR(evaluate_curve(pelvis, 0.75f).z, glm::mix(0.0f, 0.3f, ease(Ease::ease_in_out(), 0.5f)), 1e-4f);
   EXPECT_LE(bake.max_error, 1e-3);
 }
