@@ -53,6 +53,17 @@ add_custom_command(OUTPUT ${MEIHUA_EMBED_CPP}
   COMMENT "Embedding data/*.json" VERBATIM)
 target_sources(meihua_core PRIVATE ${MEIHUA_EMBED_CPP})
 
+# ---- audio: decoding (libsndfile), beat tracking (aubio), playback (SDL2) ------
+# Linked by the app and the audio tests; the core never depends on it.
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
+file(GLOB MEIHUA_AUDIO_SOURCES CONFIGURE_DEPENDS src/audio/*.cpp)
+add_library(meihua_audio STATIC ${MEIHUA_AUDIO_SOURCES})
+target_include_directories(meihua_audio PUBLIC src)
+target_link_libraries(meihua_audio PUBLIC meihua_core
+  PRIVATE PkgConfig::SNDFILE PkgConfig::AUBIO PkgConfig::SDL2 Threads::Threads meihua_warnings)
+
 # ---- render: Vulkan backend + GLSL compiled to SPIR-V at build time ----------
 if(MEIHUA_WITH_RENDER)
   find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
@@ -103,7 +114,7 @@ endif()
 # directly into the executable, never through a library that could drop them.
 file(GLOB MEIHUA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(meihua ${MEIHUA_APP_SOURCES})
-target_link_libraries(meihua PRIVATE meihua_core CLI11::CLI11 meihua_warnings)
+target_link_libraries(meihua PRIVATE meihua_core meihua_audio CLI11::CLI11 meihua_warnings)
 if(TARGET meihua_render)
   target_link_libraries(meihua PRIVATE meihua_render)
   target_compile_definitions(meihua PRIVATE MEIHUA_HAS_RENDER=1)

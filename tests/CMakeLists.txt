@@ -31,6 +31,7 @@ function(meihua_add_tests dir libs)
 endfunction()
 
 meihua_add_tests(core meihua_core)
+meihua_add_tests(audio meihua_audio)
 if(TARGET meihua_render)
   meihua_add_tests(render meihua_render)
 endif()
