@@ -25,7 +25,7 @@ struct FvecDeleter {
 bool refine_onset(const std::vector<float>& s, int rate, int64_t guess, Onset& out) {
   const int64_t n = static_cast<int64_t>(s.size());
   const int64_t before = rate * 30 / 1000, after = rate * 30 / 1000;
-  const int64_t peak_lo = std::max<int64_t>(0, guess - rate * 15 / 1000);
+  const int64_t peak_lo = std::max<int64_t>(0, guess - rate * 20 / 1000);
   const int64_t peak_hi = std::min<int64_t>(n, guess + after);
   if (peak_hi <= peak_lo) return false;
   int64_t peak = peak_lo;
