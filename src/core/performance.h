@@ -3,9 +3,11 @@
 // editor's edits change keys only; a performance file stores all three.
 #pragma once
 
+#include "core/tempo.h"
 #include "core/timeline.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,9 @@ struct Performance {
   float start_yaw = 0.0f;                           // initial heading, radians about +Y
   std::vector<RoutineItem> routine;
   Timeline timeline;          // the keys
+  std::optional<TempoMap> tempo;  // the beat (bars, beats, tempo changes); none: seconds only
+  std::string audio;              // the drum recording's path as written in the file ("" = none);
+                                  // relative to the file's folder (resolve_audio_path)
 
   // The pole with this id, or nullptr.
   const Pole* find_pole(int id) const;

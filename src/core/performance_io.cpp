@@ -1,4 +1,5 @@
 #include "core/performance_io.h"
+#include "core/tempo_io.h"
 
 #include <nlohmann/json.hpp>
 
@@ -554,7 +555,8 @@ void Reader::read(const json& root, Performance& perf) {
                           std::to_string(kPerformanceVersion) + ")");
     return;
   }
-  unknown_fields(root, "", {"format", "version", "name", "fps", "g", "poles", "start", "routine", "tracks", "jumps"});
+  unknown_fields(root, "", {"format", "version", "name", "fps", "g", "tempo", "audio", "poles", "start", "routine",
+                            "tracks", "jumps"});
 
   if (const json* name = member(root, "", "name", false)) {
     if (auto s = text(*name, "/name")) perf.name = *s;
@@ -585,6 +587,7 @@ void Reader::read(const json& root, Performance& perf) {
   if (const json* routine = member(root, "", "routine", false)) read_routine(*routine, "/routine", perf);
   if (const json* tracks = member(root, "", "tracks", false)) read_tracks(*tracks, "/tracks", perf);
   if (const json* jumps = member(root, "", "jumps", false)) read_jumps(*jumps, "/jumps", perf);
+  read_tempo_fields(root, index_, file_, perf, errors);  // "tempo", "audio" (tempo_io.cpp)
 }
 
 void Reader::read_poles(const json& v, const std::string& p, Performance& perf) {
@@ -1173,6 +1176,7 @@ std::string performance_to_json(const Performance& perf) {
   write_string(out, perf.name);
   out += ",\n  \"fps\": " + format_number(perf.fps) + ",\n";
   out += "  \"g\": " + format_number(perf.g) + ",\n";
+  write_tempo_fields(out, perf);  // "tempo", "audio" (tempo_io.cpp)
 
   out += "  \"poles\": [";
   for (size_t i = 0; i < perf.poles.size(); ++i) {
