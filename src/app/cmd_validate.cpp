@@ -1,6 +1,8 @@
 // `meihua validate FILE`: check a performance file. Prints `ok` (exit 0) or every
-// located error, one per line as `file:line:col: /json/pointer: what` (exit 2).
+// located error, one per line as `file:line:col: /json/pointer: what` (exit 2); a named
+// audio file that is missing or does not decode is such an error too.
 #include "app/command.h"
+#include "audio/performance_audio.h"
 #include "core/performance_io.h"
 
 #include <cstdio>
@@ -11,6 +13,11 @@ namespace {
 int run_validate(const std::string& path) {
   const PerformanceLoadResult r = load_performance(path);
   if (r.ok()) {
+    // The drum the file names must decode too; the rest of the file is fine either way.
+    if (const auto a = audio::load_performance_audio(*r.performance, path); a.named() && !a.ok()) {
+      std::fprintf(stderr, "%s\n", a.error.c_str());
+      return kExitUsage;
+    }
     std::printf("ok\n");
     return kExitOk;
   }

@@ -1,0 +1,48 @@
+#include "audio/performance_audio.h"
+
+#include "core/performance_io.h"
+#include "core/tempo_io.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace meihua::audio {
+namespace {
+
+// Where "audio" sits in the performance file, read again (bounded like the loader).
+TextPosition audio_position(const std::string& performance_path) {
+  std::ifstream in(performance_path, std::ios::binary);
+  if (!in) return {};
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxPerformanceFileBytes) return {};
+  }
+  JsonPositionIndex index;
+  if (build_json_position_index(text, index)) return {};
+  const auto it = index.positions.find("/audio");
+  return it == index.positions.end() ? TextPosition{} : it->second;
+}
+
+}  // namespace
+
+PerformanceAudio load_performance_audio(const Performance& performance, const std::string& performance_path) {
+  PerformanceAudio out;
+  out.path = resolve_audio_path(performance_path, performance.audio);
+  if (out.path.empty()) return out;
+  AudioResult r = decode_audio_file(out.path);
+  if (r.ok()) {
+    out.audio = std::make_shared<const DecodedAudio>(std::move(*r.audio));
+    return out;
+  }
+  PerformanceError e;
+  e.file = performance_path;
+  e.position = audio_position(performance_path);
+  e.pointer = "/audio";
+  e.message = r.error;
+  out.error = e.to_string();
+  return out;
+}
+
+}  // namespace meihua::audio
