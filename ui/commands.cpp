@@ -75,6 +75,24 @@ int key_near(const std::vector<Key>& keys, double t, double tolerance) {
   return -1;
 }
 
+bool same_key(const Key& a, const Key& b) {
+  return std::abs(a.time - b.time) <= kTimeEpsilon && a.poser == b.poser && a.position == b.position && a.yaw == b.yaw &&
+         a.interp == b.interp && a.ease.x1 == b.ease.x1 && a.ease.y1 == b.ease.y1 && a.ease.x2 == b.ease.x2 &&
+         a.ease.y2 == b.ease.y2 && a.pole == b.pole && a.group == b.group && a.params == b.params;
+}
+
+// Handle coordinates as the file keeps them: rounded to 1e-4, so a preset or a dragged
+// handle saves 0.58 rather than the float noise of 1 - 0.42 (0.58000004).
+float tidy(float v) { return static_cast<float>(std::round(static_cast<double>(v) * 1e4) / 1e4); }
+Ease tidy(const Ease& e) {
+  const Ease t{tidy(e.x1), tidy(e.y1), tidy(e.x2), tidy(e.y2)};
+  // The default ease (what a file without an "ease" field means) stays bit for bit the
+  // default, so the file keeps leaving it out.
+  const Ease d = Key{}.ease;
+  if (t.x1 == tidy(d.x1) && t.y1 == tidy(d.y1) && t.x2 == tidy(d.x2) && t.y2 == tidy(d.y2)) return d;
+  return t;
+}
+
 size_t insert_sorted(std::vector<Key>& keys, Key key) {
   auto it = std::upper_bound(keys.begin(), keys.end(), key.time, [](double t, const Key& k) { return t < k.time; });
   const size_t at = static_cast<size_t>(it - keys.begin());
@@ -338,23 +356,33 @@ Result paste(EditorModel& model, double t, bool free) {
   PartMask parts = 0;
   for (const auto& [track, key] : model.clipboard.keys) parts |= track_part(track);
   const double half_frame = 0.5 * model.view.frame_duration();
-  perform(model, "paste " + std::to_string(model.clipboard.keys.size()) + " keys", parts, [&](Performance& doc) {
+  const size_t n = model.clipboard.keys.size();
+  perform(model, "paste " + std::to_string(n) + (n == 1 ? " key" : " keys"), parts, [&](Performance& doc) {
+    bool changed = false;
     for (const auto& [track, clip] : model.clipboard.keys) {
       Key key = clip;
       key.time += t;
       auto& ks = keys_of(doc, track);
       const int existing = key_near(ks, key.time, half_frame);
-      if (existing >= 0) ks.erase(ks.begin() + existing);
+      if (existing >= 0) {
+        // A key pasted onto an identical one changes nothing (no undo entry, not modified).
+        if (same_key(ks[static_cast<size_t>(existing)], key)) continue;
+        ks.erase(ks.begin() + existing);
+      }
       insert_sorted(ks, std::move(key));
+      changed = true;
     }
-    return true;
+    return changed;
   });
   model.selection.clear();
   for (const auto& [track, clip] : model.clipboard.keys) {
     const int i = key_near(keys_of(model.doc, track), clip.time + t, kTimeEpsilon);
     if (i >= 0) model.selection.keys.insert({track, i});
   }
-  if (!model.selection.keys.empty()) model.selection.active = *model.selection.keys.begin();
+  if (!model.selection.keys.empty()) {
+    model.selection.active = *model.selection.keys.begin();
+    model.selection.track = model.selection.active->track;  // the curve editor follows the pasted keys
+  }
   return ok(model);
 }
 
@@ -375,12 +403,15 @@ Result apply_preset(EditorModel& model, EasePreset preset) {
       Interp interp = Interp::bezier;
       Ease e = key.ease;
       switch (preset) {
-        case EasePreset::hold: interp = Interp::hold; break;
+        // A held segment has no timing: the handles go back to the default, which the
+        // file leaves out (no stale ease array).
+        case EasePreset::hold: interp = Interp::hold, e = Key{}.ease; break;
         case EasePreset::linear: e = Ease::linear(); break;
         case EasePreset::ease_in: e = Ease::ease_in(); break;
         case EasePreset::ease_out: e = Ease::ease_out(); break;
         case EasePreset::ease_in_out: e = Ease::ease_in_out(); break;
       }
+      e = tidy(e);
       changed |= interp != key.interp || e.x1 != key.ease.x1 || e.y1 != key.ease.y1 || e.x2 != key.ease.x2 || e.y2 != key.ease.y2;
       key.interp = interp;
       key.ease = e;
@@ -396,8 +427,9 @@ Result apply_preset(EditorModel& model, EasePreset preset) {
   return ok(model);
 }
 
-Result set_ease(EditorModel& model, const KeyRef& key, const Ease& ease, uint64_t merge) {
+Result set_ease(EditorModel& model, const KeyRef& key, const Ease& given, uint64_t merge) {
   if (!names_key(model.doc, key)) return fail(model, "ease: no such key (" + key_label(key) + ")");
+  const Ease ease = tidy(given);
   if (!ease.valid() || !std::isfinite(ease.y1) || !std::isfinite(ease.y2)) {
     return fail(model, "ease: handle x must be within [0, 1] and every value finite");
   }
@@ -588,6 +620,13 @@ Result recover_autosave(EditorModel& model) {
   model.selection.clear();
   model.status = "recovered " + autosave;
   return {};
+}
+
+void close_without_saving(EditorModel& model) {
+  discard_autosave(model);
+  // No later autosave either: the edits were thrown away on purpose.
+  model.autosaved_revision = model.history.revision();
+  model.autosave_pending_since = -1.0;
 }
 
 void discard_autosave(EditorModel& model) {

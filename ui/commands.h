@@ -129,5 +129,8 @@ std::string pending_autosave(const EditorModel& model);
 Result recover_autosave(EditorModel& model);
 // Removes the autosave file (the user declined to recover it).
 void discard_autosave(EditorModel& model);
+// The user closes and throws the unsaved edits away: the autosave file goes too (else the
+// next launch would offer to recover exactly what was discarded), and no new one is written.
+void close_without_saving(EditorModel& model);
 
 }  // namespace meihua::ui

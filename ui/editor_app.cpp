@@ -1,4 +1,5 @@
 #include "ui/editor_app.h"
+#include "ui/key_taps.h"
 #include "ui/sprites.h"
 
 #include "render/image_io.h"
@@ -28,6 +29,11 @@ std::string g_glfw_error;
 void glfw_error(int code, const char* text) {
   g_glfw_error = text ? text : ("GLFW error " + std::to_string(code));
 }
+
+// Key presses from GLFW's callback (ImGui's backend chains to it), so taps shorter than a
+// frame still count (ui/key_taps.h).
+KeyTaps g_taps;
+void key_callback(GLFWwindow*, int key, int, int action, int mods) { g_taps.push(key, action, mods); }
 
 void check_vk(VkResult r) {
   if (r != VK_SUCCESS) render::vk_check_failed(r, "ImGui Vulkan backend", __FILE__, __LINE__);
@@ -168,6 +174,29 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
                 g.keys_x * k, g.rows_y * k, TimelineGeometry::kRowHeight * k, g.ruler_y * k, TimelineGeometry::kRulerHeight * k,
                 model.view.start, model.view.pixels_per_second * k, model.doc.fps);
   text += line;
+  std::snprintf(line, sizeof line, "geometry playhead frame %d time %.9f\n", model.view.frame(), model.view.playhead);
+  text += line;
+  // Panels and items as laid out this frame (window tests check that nothing is cut off
+  // or covered): x0 y0 x1 y1 in window pixels.
+  auto rect = [&](const char* name, const Rect& r) {
+    std::snprintf(line, sizeof line, "geometry rect %s %.1f %.1f %.1f %.1f\n", name, r.x * k, r.y * k, (r.x + r.w) * k, (r.y + r.h) * k);
+    text += line;
+  };
+  rect("viewport", ui.layout.viewport);
+  rect("curves", ui.layout.curves);
+  rect("jump", ui.layout.jump);
+  rect("timeline", ui.layout.timeline);
+  rect("status", ui.layout.status);
+  rect("curve_plot", ui.curve_plot);
+  rect("insert_button", ui.insert_button);
+  rect("readout", ui.readout_rect);
+  rect("jump_text", ui.jump_text);
+  rect("status_message", ui.status_message);
+  rect("status_frame_time", ui.status_frame_time);
+  rect("rows_visible", ui.rows_visible);
+  std::snprintf(line, sizeof line, "geometry rows_scroll_max %.1f\ngeometry menu %s\ngeometry marker_line %d follow %d\n", ui.rows_scroll_max * k,
+                ui.open_menu.empty() ? "-" : ui.open_menu.c_str(), ui.marker_line ? 1 : 0, ui.follow ? 1 : 0);
+  text += line;
   for (const auto& s : ui.handle_spots) {
     std::snprintf(line, sizeof line, "geometry handle track %d key %d handle %d x %.3f y %.3f ux %.9g uy %.9g\n", static_cast<int>(s.key.track),
                   s.key.index, s.handle, s.at.x * k, s.at.y * k, s.units.x / k, s.units.y / k);
@@ -270,6 +299,9 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   style_editor();
   float ui_scale = options.ui_scale > 0.0 ? static_cast<float>(options.ui_scale) : monitor_scale(w->window);
   build_fonts(ui_scale);
+  glfwSetKeyCallback(w->window, key_callback);  // before the backend, which chains to it
+  glfwSetWindowSizeLimits(w->window, static_cast<int>(kMinWindowWidth * ui_scale), static_cast<int>(kMinWindowHeight * ui_scale),
+                          GLFW_DONT_CARE, GLFW_DONT_CARE);
   w->imgui_glfw = ImGui_ImplGlfw_InitForVulkan(w->window, true);
   const VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
   VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -373,6 +405,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     const ImVec2 display = ImGui::GetIO().DisplaySize;
     ui.layout = compute_layout(display.x, display.y);
     if (frame == 0) frame_all(ui);
+    ui.taps = g_taps.take();
     handle_shortcuts(ui);
     draw_menu_bar(ui);
     draw_viewport(ui);
@@ -381,6 +414,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_jump_panel(ui);
     draw_status_bar(ui);
     draw_modals(ui);
+    draw_keys_overlay(ui);
     ImGui::Render();
     if (ui.quit) break;
     if (options.print_geometry) print_geometry(ui, model, ui_scale);
@@ -436,6 +470,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     job.output = &scene;
     job.pose = &ui.pose;
     job.run();
+    ui.pose_valid = !scene.joint_model.empty();
     render::updateSceneFrame(w->renderer, device, scene);
     lap(2);
 

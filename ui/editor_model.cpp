@@ -35,6 +35,7 @@ void Selection::box(const Performance& doc, double t0, double t1, TrackId first,
     }
   }
   active = keys.empty() ? std::nullopt : std::optional<KeyRef>(*keys.begin());
+  if (active) track = active->track;  // the curve editor and the highlighted row follow the box
 }
 
 void Selection::select_all(const Performance& doc) {

@@ -8,6 +8,9 @@
 #include "core/sampler.h"
 #include "render/scene.h"
 #include "ui/commands.h"
+#include "ui/curve_view.h"
+#include "ui/key_taps.h"
+#include "ui/onion.h"
 
 #include <imgui.h>
 
@@ -24,6 +27,11 @@ struct Rect {
 struct Layout {
   Rect menu, viewport, curves, jump, timeline, status;
 };
+// The smallest window (logical units) at which every panel has room for its content; the
+// window cannot be made smaller. Below it (a window manager that ignores the limit) the
+// panels still tile the window without overlapping, only tighter.
+constexpr float kMinWindowWidth = 800.0f;
+constexpr float kMinWindowHeight = 500.0f;
 Layout compute_layout(float width, float height);
 
 // Geometry of the timeline panel, shared by drawing and the window tests' arithmetic.
@@ -59,11 +67,19 @@ struct EditorUi {
 
   // curve editor
   int channel = -1;                // -1 auto, 0..2 x y z, 3 yaw
-  double curve_t0 = 0.0, curve_t1 = 1.0;
-  float curve_v0 = 0.0f, curve_v1 = 1.0f;
-  bool curve_needs_frame = true;   // reframe: around the active key, or ...
+  CurveView curve;                 // the plot's range; follows the track, channels and active key
+  bool curve_needs_frame = true;   // reframe now: around the active key, or ...
   bool curve_frame_all = true;     // ... the whole track
-  TrackId curve_framed_track = TrackId::kCount;
+  Rect curve_plot;                 // the plot's rectangle this frame (logical pixels)
+  // dragging a key point in the plot: time (like the timeline) and the channel's value
+  bool point_dragging = false, point_moved = false;
+  KeyDrag point_drag;
+  KeyRef point_key{};
+  int point_channel = 0;
+  ImVec2 point_press{};
+  glm::vec3 point_position{0.0f};
+  float point_yaw = 0.0f;
+  std::vector<TrackValue> curve_values;  // the curve's samples (kept to reuse their memory)
   HandleDrag handle_drag;
   bool handle_dragging = false;
   ImVec2 handle_press{};
@@ -77,6 +93,29 @@ struct EditorUi {
   };
   std::vector<HandleSpot> handle_spots;  // drawn this frame
   std::vector<ImVec2> curve_points;      // the curve editor's polyline (kept to reuse its memory)
+
+  Rect insert_button, readout_rect;  // where the toolbar put them this frame (window tests)
+  Rect rows_visible;                 // the timeline rows' visible region (they scroll under the ruler)
+  float rows_scroll_max = 0.0f;      // > 0: the rows do not fit and the scrollbar shows
+
+  // viewport: camera follow, onion skin, trails
+  bool pose_valid = false;          // `pose` holds a sampled pose (after the first frame)
+  bool follow = false;              // the camera follows the performer (C)
+  bool frame_performer_request = false;  // shift+F
+  render::CameraFollow follower;
+  bool onion_skin = false, motion_trails = false;
+  std::vector<GhostPose> ghosts;
+  uint64_t onion_revision = ~uint64_t{0};
+  double onion_time = -1.0;
+  MotionTrails trails;
+  std::vector<ImVec2> overlay_points;
+  bool marker_line = false;         // the selected key's marker is tied to the body by a line
+  bool curve_plot_hovered = false;
+  bool show_keys = false;           // Help > Keys overlay
+  std::vector<KeyTap> taps;         // key presses since the last frame (GLFW callback)
+  Rect jump_text, status_message, status_frame_time;  // window tests: where the lines ended up
+  float jump_content_bottom = 0.0f;
+  std::string open_menu;            // the menu open this frame ("" none), window tests
 
   // jump panel
   uint64_t jump_merge = 0;
@@ -97,6 +136,13 @@ struct EditorUi {
 // otherwise the caller draws and calls ImGui::End.
 bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0);
 
+// SameLine() when an item `width` wide still fits on the current line, else a new line
+// (a narrow panel wraps its widgets instead of cutting them off).
+void same_line_if_fits(float width);
+// Text that fits `width` (ellipsised with "..." when not; the whole text as a tooltip on
+// hover). Returns true when it had to shorten it.
+bool text_fitted(const char* text, float width, ImU32 color = 0);
+
 // Every panel draws into its rect of the layout.
 void draw_menu_bar(EditorUi& ui);
 void draw_viewport(EditorUi& ui);   // overlays + camera input; the 3D image is copied in underneath
@@ -105,6 +151,7 @@ void draw_curves(EditorUi& ui);
 void draw_jump_panel(EditorUi& ui);
 void draw_status_bar(EditorUi& ui);
 void draw_modals(EditorUi& ui);
+void draw_keys_overlay(EditorUi& ui);  // Help > Keys (F1): every shortcut
 // Blender-style shortcuts (space, I, X/Delete, G, Home, arrows, ctrl+Z/ctrl+shift+Z, ctrl+S,
 // ctrl+C/ctrl+V, A) when no text field has the keyboard.
 void handle_shortcuts(EditorUi& ui);

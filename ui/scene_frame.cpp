@@ -45,6 +45,37 @@ std::optional<glm::vec3> key_effector(const EditorModel& model, const KeyRef& ke
   }
 }
 
+std::optional<EffectorMarker> effector_marker(const EditorModel& model, const KeyRef& key, const PoseSample* pose) {
+  const std::optional<glm::vec3> at = key_effector(model, key, pose);
+  if (!at) return std::nullopt;
+  EffectorMarker marker;
+  marker.at_key = *at;
+  const double t = model.view.playhead;
+  const auto& keys = model.doc.timeline.track(key.track).keys;
+  std::optional<glm::vec3> now;
+  switch (key.track) {
+    case TrackId::pelvis:
+    case TrackId::left_foot:
+    case TrackId::right_foot:
+      now = evaluate_track(keys, t, model.doc.g).position;
+      break;
+    case TrackId::left_hand:
+    case TrackId::right_hand: {
+      const TrackValue hand = evaluate_track(keys, t, model.doc.g);
+      const TrackValue pelvis = evaluate_track(model.doc.timeline.track(TrackId::pelvis).keys, t, model.doc.g);
+      const glm::mat4 heading = glm::rotate(glm::translate(glm::mat4(1.0f), pelvis.position), pelvis.yaw, glm::vec3(0, 1, 0));
+      now = glm::vec3(heading * glm::vec4(hand.position, 1.0f));
+      break;
+    }
+    default:
+      break;  // swivel keys mark the limb in the pose at the playhead already
+  }
+  if (now && glm::length(*now - marker.at_key) > 0.01f) marker.now = now;
+  return marker;
+}
+
+glm::vec3 pole_label_anchor(const Pole& pole) { return {pole.ground.x, 0.0f, pole.ground.y}; }
+
 bool SceneFrameJob::run() const {
   if (!validate()) return false;
   const EditorModel& m = *model;

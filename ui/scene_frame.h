@@ -22,6 +22,19 @@ std::vector<glm::vec3> jump_arc(const EditorModel& model, size_t jump, int segme
 // middle joint in `pose` (nullopt without a pose).
 std::optional<glm::vec3> key_effector(const EditorModel& model, const KeyRef& key, const PoseSample* pose);
 
+// The selected key's marker in the viewport: the effector where the key puts it, and
+// (when the playhead is elsewhere and the effector is not there now) where it is at the
+// playhead, so the overlay can draw a line between them and say which is which.
+struct EffectorMarker {
+  glm::vec3 at_key{0.0f};
+  std::optional<glm::vec3> now;  // set when it is more than 1 cm from at_key
+};
+std::optional<EffectorMarker> effector_marker(const EditorModel& model, const KeyRef& key, const PoseSample* pose);
+
+// Where a pole's id label goes: at the pole's foot on the floor, not at its top, where
+// the performer's legs stand.
+glm::vec3 pole_label_anchor(const Pole& pole);
+
 struct SceneFrameJob {
   const EditorModel* model = nullptr;      // required
   const Skeleton* skeleton = nullptr;      // required

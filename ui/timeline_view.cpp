@@ -44,7 +44,9 @@ void TimelineView::step_frames(int n, double duration) {
 }
 
 void TimelineView::toggle_play(double duration) {
-  if (!playing && playhead >= duration) playhead = 0.0;  // play again from the start
+  const double lo = play_start(), hi = play_end(duration);
+  // Play again from the start (of the preview range, also from outside it).
+  if (!playing && (playhead >= hi - 1e-9 || (has_range() && playhead < lo))) playhead = lo;
   playing = !playing;
 }
 
@@ -55,15 +57,39 @@ void TimelineView::advance(double dt, double duration) {
     playing = false;
     return;
   }
-  playhead += dt;
-  if (playhead >= duration) {
+  const double lo = play_start(), hi = play_end(duration);
+  if (!(hi > lo)) {
+    playhead = lo;
+    playing = false;
+    return;
+  }
+  if (playhead < lo || playhead > hi) playhead = lo;
+  playhead += dt * speed;
+  if (playhead >= hi) {
     if (loop) {
-      playhead = std::fmod(playhead, duration);
+      playhead = lo + std::fmod(playhead - lo, hi - lo);
     } else {
-      playhead = duration;
+      playhead = hi;
       playing = false;
     }
   }
+}
+
+void TimelineView::set_in(double t, double duration) {
+  if (!std::isfinite(t)) return;
+  range_in = std::clamp(snap(t), 0.0, std::max(duration, 0.0));
+  if (!(range_out > range_in)) range_out = std::max(duration, range_in);
+}
+
+void TimelineView::set_out(double t, double duration) {
+  if (!std::isfinite(t)) return;
+  const double out = std::clamp(snap(t), 0.0, std::max(duration, 0.0));
+  if (!(out > range_in)) range_in = 0.0;
+  range_out = out;
+}
+
+void TimelineView::set_speed(double s) {
+  if (std::isfinite(s)) speed = std::clamp(s, kMinSpeed, kMaxSpeed);
 }
 
 }  // namespace meihua::ui

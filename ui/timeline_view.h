@@ -4,6 +4,8 @@
 // Units: seconds and pixels; x is measured from the left edge of the key area.
 #pragma once
 
+#include <algorithm>
+
 namespace meihua::ui {
 
 struct TimelineView {
@@ -16,6 +18,11 @@ struct TimelineView {
   double playhead = 0.0;             // seconds, in [0, duration]
   bool playing = false;
   bool loop = true;                  // playback wraps at the end instead of stopping
+  // Preview range: playback runs (and loops) between the in and out points when set.
+  double range_in = 0.0, range_out = -1.0;  // seconds; set when range_out > range_in
+  double speed = 1.0;                       // playback speed, [kMinSpeed, kMaxSpeed]
+  static constexpr double kMinSpeed = 0.25;
+  static constexpr double kMaxSpeed = 2.0;
 
   double x_of(double t) const { return (t - start) * pixels_per_second; }
   double time_at(double x) const { return start + x / pixels_per_second; }
@@ -37,9 +44,22 @@ struct TimelineView {
   // Steps n whole frames from the playhead's frame, clamped to [0, duration].
   void step_frames(int n, double duration);
   void toggle_play(double duration);
-  // Playback: advances the playhead by dt seconds of wall time; at the end it wraps to
-  // 0 when looping, else stops there.
+  // Playback: advances the playhead by dt seconds of wall time times `speed`; at the end
+  // (of the preview range when set) it wraps to its start when looping, else stops there.
   void advance(double dt, double duration);
+
+  bool has_range() const { return range_out > range_in; }
+  // The in / out point at t (snapped, clamped to [0, duration]); an in point after the
+  // out point (or an out point before the in point) moves the other end to the whole
+  // range from / to it. clear_range() plays everything again.
+  void set_in(double t, double duration);
+  void set_out(double t, double duration);
+  void clear_range() { range_in = 0.0, range_out = -1.0; }
+  // Playback speed, clamped to [kMinSpeed, kMaxSpeed] (non-finite values are ignored).
+  void set_speed(double s);
+  // Where playback starts and ends: the preview range, else [0, duration].
+  double play_start() const { return has_range() ? range_in : 0.0; }
+  double play_end(double duration) const { return has_range() ? std::min(range_out, duration) : duration; }
 };
 
 }  // namespace meihua::ui

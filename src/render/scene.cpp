@@ -23,6 +23,7 @@ glm::mat4 OrbitCamera::projection(float aspect) const {
 void OrbitCamera::orbit(float delta_yaw, float delta_pitch) {
   yaw += delta_yaw;
   pitch = std::clamp(pitch + delta_pitch, -1.55f, 1.55f);
+  keep_above_floor(*this);
 }
 
 void OrbitCamera::pan(float right, float up) {
@@ -31,9 +32,58 @@ void OrbitCamera::pan(float right, float up) {
   const glm::vec3 u(v[0][1], v[1][1], v[2][1]);
   const float scale = 2.0f * distance * std::tan(fov_y * 0.5f);
   target += (r * right + u * up) * scale;
+  keep_above_floor(*this);
 }
 
-void OrbitCamera::zoom(float factor) { distance = std::clamp(distance * factor, 0.2f, 500.0f); }
+void keep_above_floor(OrbitCamera& cam) {
+  const float need = kCameraFloorClearance - cam.target.y;  // the eye's least height above the target
+  if (cam.distance * std::sin(cam.pitch) >= need) return;
+  if (std::abs(need) < cam.distance) {
+    cam.pitch = std::clamp(std::max(cam.pitch, std::asin(need / cam.distance)), -1.55f, 1.55f);
+  }
+  const float eye_y = cam.target.y + cam.distance * std::sin(cam.pitch);
+  if (eye_y < kCameraFloorClearance) cam.target.y += kCameraFloorClearance - eye_y;
+}
+
+OrbitCamera frame_performer(std::span<const glm::mat4> joint_model, const glm::mat4& lion_head, const OrbitCamera& from,
+                            float aspect, float fill) {
+  if (joint_model.empty()) return from;
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const glm::mat4& m : joint_model) {
+    lo = glm::min(lo, glm::vec3(m[3]));
+    hi = glm::max(hi, glm::vec3(m[3]));
+  }
+  lo = glm::min(lo, glm::vec3(lion_head[3]));
+  hi = glm::max(hi, glm::vec3(lion_head[3]));
+  // Joints are bone ends: the body (and the lion head's mass) reaches a little past them.
+  lo -= glm::vec3(0.25f);
+  hi += glm::vec3(0.25f);
+  OrbitCamera cam = from;
+  cam.target = 0.5f * (lo + hi);
+  const float radius = 0.5f * glm::length(hi - lo);
+  const float half_y = std::tan(cam.fov_y * 0.5f);
+  const float half_x = half_y * std::max(aspect, 1e-3f);
+  const float f = std::clamp(fill, 0.05f, 1.0f);
+  cam.distance = std::clamp(radius / (f * std::min(half_x, half_y)), 0.5f, 500.0f);
+  return cam;
+}
+
+void CameraFollow::step(OrbitCamera& cam, const OrbitCamera& framed, float dt, bool follow_distance) {
+  if (!primed || !(dt >= 0.0f) || !(tau > 0.0f)) {
+    cam.target = framed.target;
+    if (follow_distance) cam.distance = framed.distance;
+    primed = true;
+    return;
+  }
+  const float a = 1.0f - std::exp(-dt / tau);
+  cam.target += (framed.target - cam.target) * a;
+  if (follow_distance) cam.distance += (framed.distance - cam.distance) * a;
+}
+
+void OrbitCamera::zoom(float factor) {
+  distance = std::clamp(distance * factor, 0.2f, 500.0f);
+  keep_above_floor(*this);
+}
 
 OrbitCamera frame_stage(std::span<const ScenePole> poles, float aspect) {
   OrbitCamera cam;

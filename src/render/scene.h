@@ -70,4 +70,26 @@ struct SceneFrame {
 // the given aspect ratio, seen from the front-right and a little above.
 OrbitCamera frame_stage(std::span<const ScenePole> poles, float aspect);
 
+// The least height of the camera above the floor (y = 0), metres: orbiting and panning
+// never take it under the stage.
+constexpr float kCameraFloorClearance = 0.1f;
+// Raises `cam` (pitch first, then the orbited point) so its eye is at least
+// kCameraFloorClearance above the floor.
+void keep_above_floor(OrbitCamera& cam);
+
+// `from` turned to frame the performer: the same yaw and pitch, orbiting the middle of
+// the joints' box (lion head included), at the distance that makes the box `fill` of the
+// view's height (or width, whichever is tighter). `from` unchanged when there are no joints.
+OrbitCamera frame_performer(std::span<const glm::mat4> joint_model, const glm::mat4& lion_head, const OrbitCamera& from,
+                            float aspect, float fill = 0.55f);
+
+// A camera that follows the performer smoothly: each step moves the orbited point (and
+// the distance, when `follow_distance`) toward the framed one by 1 - exp(-dt / tau).
+struct CameraFollow {
+  float tau = 0.35f;  // seconds: the time constant of the smoothing
+  bool primed = false;
+  // The first step jumps to `framed`; later ones ease toward it.
+  void step(OrbitCamera& cam, const OrbitCamera& framed, float dt, bool follow_distance);
+};
+
 }  // namespace meihua::render

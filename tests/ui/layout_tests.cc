@@ -11,9 +11,15 @@ TEST(Layout, TilesTheWindowWithoutGapsOrOverlaps) {
   for (auto [w, h] : {std::pair{1280.0f, 720.0f}, {1920.0f, 1080.0f}, {800.0f, 600.0f}}) {
     const Layout l = compute_layout(w, h);
     EXPECT_FLOAT_EQ(l.viewport.x + l.viewport.w, l.curves.x);
-    EXPECT_FLOAT_EQ(l.curves.y + l.curves.h, l.jump.y);
-    EXPECT_FLOAT_EQ(l.jump.y + l.jump.h, l.timeline.y);
-    EXPECT_FLOAT_EQ(l.viewport.y + l.viewport.h, l.timeline.y);
+    if (h >= 720.0f) {  // the jump panel under the curves
+      EXPECT_FLOAT_EQ(l.curves.y + l.curves.h, l.jump.y);
+      EXPECT_FLOAT_EQ(l.jump.y + l.jump.h, l.timeline.y);
+      EXPECT_FLOAT_EQ(l.viewport.y + l.viewport.h, l.timeline.y);
+    } else {  // a short window: under the viewport, the curves get the whole column
+      EXPECT_FLOAT_EQ(l.viewport.y + l.viewport.h, l.jump.y);
+      EXPECT_FLOAT_EQ(l.jump.y + l.jump.h, l.timeline.y);
+      EXPECT_FLOAT_EQ(l.curves.y + l.curves.h, l.timeline.y);
+    }
     EXPECT_FLOAT_EQ(l.timeline.y + l.timeline.h, l.status.y);
     EXPECT_FLOAT_EQ(l.status.y + l.status.h, h);
     EXPECT_FLOAT_EQ(l.curves.x + l.curves.w, w);
