@@ -194,6 +194,9 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
   rect("status_message", ui.status_message);
   rect("status_frame_time", ui.status_frame_time);
   rect("rows_visible", ui.rows_visible);
+  rect("all_button", ui.all_button);
+  rect("v0_slider", ui.v0_slider);
+  for (const auto& [name, r] : ui.menu_labels) rect(("menu_" + name).c_str(), r);
   std::snprintf(line, sizeof line, "geometry rows_scroll_max %.1f\ngeometry menu %s\ngeometry marker_line %d follow %d\n", ui.rows_scroll_max * k,
                 ui.open_menu.empty() ? "-" : ui.open_menu.c_str(), ui.marker_line ? 1 : 0, ui.follow ? 1 : 0);
   text += line;

@@ -116,6 +116,9 @@ struct EditorUi {
   Rect jump_text, status_message, status_frame_time;  // window tests: where the lines ended up
   float jump_content_bottom = 0.0f;
   std::string open_menu;            // the menu open this frame ("" none), window tests
+  std::vector<std::pair<std::string, Rect>> menu_labels;  // the menu bar's titles this frame
+  std::string menu_hover_opened;    // the open menu was opened by hovering its title
+  Rect all_button, v0_slider;
 
   // jump panel
   uint64_t jump_merge = 0;
@@ -142,6 +145,8 @@ void same_line_if_fits(float width);
 // Text that fits `width` (ellipsised with "..." when not; the whole text as a tooltip on
 // hover). Returns true when it had to shorten it.
 bool text_fitted(const char* text, float width, ImU32 color = 0);
+// The last item's rectangle (ImGui::GetItemRectMin / Max).
+Rect item_rect();
 
 // Every panel draws into its rect of the layout.
 void draw_menu_bar(EditorUi& ui);

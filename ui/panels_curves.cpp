@@ -135,6 +135,7 @@ void draw_curves(EditorUi& ui) {
   preset_buttons(m);
   same_line_if_fits(ImGui::CalcTextSize("All").x + 2.0f * ImGui::GetStyle().FramePadding.x);
   if (ImGui::SmallButton("All")) ui.curve_needs_frame = ui.curve_frame_all = true;
+  ui.all_button = item_rect();
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Frame the whole track in the plot (Home over the plot)");
 
   const std::optional<KeyRef> active =

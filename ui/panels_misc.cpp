@@ -38,6 +38,11 @@ void cancel_grab(EditorUi& ui) {
 
 }  // namespace
 
+Rect item_rect() {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  return {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
 bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra) {
   place(rect);
   if (ImGui::Begin(name, nullptr, kPanelFlags | extra)) return true;
@@ -121,11 +126,30 @@ void request_save(EditorUi& ui) {
   save(*ui.model);
 }
 
+// ImGui::BeginMenu, except for one thing: with a menu open, moving to another title
+// opens that one (hover), and ImGui 1.86 then takes the click that follows as "click an
+// open menu again to close it", so a click on another menu closed everything. A menu that
+// hover opened stays open on that first click.
+bool menu(EditorUi& ui, const char* name, const std::string& previous) {
+  const bool open = ImGui::BeginMenu(name);
+  ui.menu_labels.push_back({name, item_rect()});
+  const bool clicked = ImGui::IsMouseClicked(ImGuiMouseButton_Left) && ImGui::IsMouseHoveringRect(ImGui::GetItemRectMin(), ImGui::GetItemRectMax());
+  if (open && previous != name) ui.menu_hover_opened = clicked ? std::string() : std::string(name);
+  if (!open && clicked && previous == name) {
+    if (ui.menu_hover_opened == name) ImGui::OpenPopup(name);
+    ui.menu_hover_opened.clear();
+  }
+  return open;
+}
+
 void draw_menu_bar(EditorUi& ui) {
   EditorModel& m = *ui.model;
+  const std::string previous = ui.open_menu;
   ui.open_menu.clear();
+  ui.menu_labels.clear();
   if (!ImGui::BeginMainMenuBar()) return;
-  if (ImGui::BeginMenu("File")) {
+  const bool open_File = menu(ui, "File", previous);
+  if (open_File) {
     ui.open_menu = "File";
     if (ImGui::MenuItem("Save", "Ctrl+S")) request_save(ui);
     if (ImGui::MenuItem("Save as...")) ui.ask_save_as = true;
@@ -136,7 +160,8 @@ void draw_menu_bar(EditorUi& ui) {
     }
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit")) {
+  const bool open_Edit = menu(ui, "Edit", previous);
+  if (open_Edit) {
     ui.open_menu = "Edit";
     std::string u = "Undo " + std::string(m.history.undo_label());
     std::string r = "Redo " + std::string(m.history.redo_label());
@@ -153,7 +178,8 @@ void draw_menu_bar(EditorUi& ui) {
     if (ImGui::MenuItem("Regenerate keys from routine")) regenerate(m);
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("View")) {
+  const bool open_View = menu(ui, "View", previous);
+  if (open_View) {
     ui.open_menu = "View";
     if (ImGui::MenuItem("Frame all", "Home")) frame_all(ui);
     if (ImGui::MenuItem("Frame stage", "F")) ui.camera_framed = false, ui.follow = false;
@@ -164,7 +190,8 @@ void draw_menu_bar(EditorUi& ui) {
     ImGui::MenuItem("Motion trails", "T", &ui.motion_trails);
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Playback")) {
+  const bool open_Playback = menu(ui, "Playback", previous);
+  if (open_Playback) {
     ui.open_menu = "Playback";
     if (ImGui::MenuItem(m.view.playing ? "Pause" : "Play", "Space")) m.view.toggle_play(m.duration());
     ImGui::MenuItem("Loop", nullptr, &m.view.loop);
@@ -180,7 +207,8 @@ void draw_menu_bar(EditorUi& ui) {
     }
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Help")) {
+  const bool open_Help = menu(ui, "Help", previous);
+  if (open_Help) {
     ui.open_menu = "Help";
     if (ImGui::MenuItem("Keys", "F1")) ui.show_keys = true;
     ImGui::EndMenu();
@@ -373,30 +401,8 @@ void draw_jump_panel(EditorUi& ui) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Move the playhead to the start of this jump's anticipation");
   const JumpStatus st = static_cast<size_t>(j) < m.jumps.size() ? m.jumps[static_cast<size_t>(j)] : JumpStatus{};
   const int item = span.routine_index;
-  if (item >= 0 && static_cast<size_t>(item) < m.doc.routine.size()) {
-    JumpParams p = m.doc.routine[static_cast<size_t>(item)].jump;
-    ImGui::PushItemWidth(std::min(200.0f, ImGui::GetContentRegionAvail().x - 60.0f));
-    float v0 = p.v0;
-    const bool v_changed = ImGui::SliderFloat("V0 m/s", &v0, 0.5f, 12.0f, "%.2f");
-    if (ImGui::IsItemActivated()) ui.jump_merge = next_merge_id();
-    if (v_changed && v0 > 0.0f) set_jump(m, j, {v0, p.high_arc}, ui.jump_merge);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Launch speed: the flight retimes to it while the landing pole is reachable");
-    int arc = p.high_arc ? 1 : 0;
-    same_line_if_fits(ImGui::CalcTextSize("low arc").x + 30.0f);
-    bool arc_changed = ImGui::RadioButton("low arc", &arc, 0);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The flatter of the two arcs that reach the landing pole (shorter flight)");
-    same_line_if_fits(ImGui::CalcTextSize("high arc").x + 30.0f);
-    arc_changed |= ImGui::RadioButton("high arc", &arc, 1);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The steeper arc (higher apex, longer flight)");
-    if (arc_changed) set_jump(m, j, {p.v0, arc == 1});
-    float g = static_cast<float>(m.doc.g);
-    const bool g_changed = ImGui::DragFloat("g m/s2", &g, 0.02f, 0.5f, 30.0f, "%.2f");
-    if (ImGui::IsItemActivated()) ui.jump_merge = next_merge_id();
-    if (g_changed && g > 0.0f) set_gravity(m, g, ui.jump_merge);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Gravity of the whole performance: every reachable jump retimes");
-    ImGui::PopItemWidth();
-  }
-  // Wrapped at the panel's edge: a long line (the unreachable message) never runs past it.
+  // First what the jump does (or why it cannot), wrapped at the panel's edge so a long
+  // line (the unreachable message) never runs past it; then the sliders that change it.
   ImGui::PushTextWrapPos(0.0f);
   if (st.reachable) {
     ImGui::Text("R %.3f m   dh %+.3f m   theta %.1f deg   H %.3f m   T %.3f s", st.distance, st.rise, st.theta * kRadToDeg,
@@ -415,6 +421,30 @@ void draw_jump_panel(EditorUi& ui) {
     }
   }
   ImGui::PopTextWrapPos();
+  if (item >= 0 && static_cast<size_t>(item) < m.doc.routine.size()) {
+    JumpParams p = m.doc.routine[static_cast<size_t>(item)].jump;
+    ImGui::PushItemWidth(std::min(200.0f, ImGui::GetContentRegionAvail().x - 60.0f));
+    float v0 = p.v0;
+    const bool v_changed = ImGui::SliderFloat("V0 m/s", &v0, 0.5f, 12.0f, "%.2f");
+    if (ImGui::IsItemActivated()) ui.jump_merge = next_merge_id();
+    if (v_changed && v0 > 0.0f) set_jump(m, j, {v0, p.high_arc}, ui.jump_merge);
+    ui.v0_slider = item_rect();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Launch speed: the flight retimes to it while the landing pole is reachable");
+    int arc = p.high_arc ? 1 : 0;
+    same_line_if_fits(ImGui::CalcTextSize("low arc").x + 30.0f);
+    bool arc_changed = ImGui::RadioButton("low arc", &arc, 0);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The flatter of the two arcs that reach the landing pole (shorter flight)");
+    same_line_if_fits(ImGui::CalcTextSize("high arc").x + 30.0f);
+    arc_changed |= ImGui::RadioButton("high arc", &arc, 1);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The steeper arc (higher apex, longer flight)");
+    if (arc_changed) set_jump(m, j, {p.v0, arc == 1});
+    float g = static_cast<float>(m.doc.g);
+    const bool g_changed = ImGui::DragFloat("g m/s2", &g, 0.02f, 0.5f, 30.0f, "%.2f");
+    if (ImGui::IsItemActivated()) ui.jump_merge = next_merge_id();
+    if (g_changed && g > 0.0f) set_gravity(m, g, ui.jump_merge);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Gravity of the whole performance: every reachable jump retimes");
+    ImGui::PopItemWidth();
+  }
   ui.jump_content_bottom = ImGui::GetItemRectMax().y;
   ImGui::End();
 }

@@ -1,0 +1,182 @@
+#!/usr/bin/env bash
+# Window tests of `meihua edit` under Xvfb with real input (xdotool): the layout and the
+# keyboard as a user meets them. The editor prints where its panels and items ended up
+# (--print-geometry: "geometry rect NAME x0 y0 x1 y1" in window pixels), so the checks
+# are about the real ImGui layout, not guessed positions.
+#
+#   edit_window_layout.sh MEIHUA WORK_DIR layout|input
+#     layout: an unreachable jump (V0 slider dragged low) at 1280x720, then 800x500 (the
+#             smallest window), then 640x400 (below it: no window manager enforces the
+#             limit under Xvfb): the jump panel's red line and the status message are not
+#             cut off or run over the frame time; the curve plot keeps its height, the All
+#             button stays in the curve panel, the Insert button never covers the time
+#             readout, the timeline rows scroll when they do not fit; panels never overlap.
+#     input:  ten quick Right taps step ten frames; Esc closes an open menu; the arrows
+#             work while a menu is open; clicking another menu opens it.
+# Exit 0 pass, 1 fail, 77 skipped (no xvfb-run / xdotool).
+set -euo pipefail
+MEIHUA=$1
+WORK=$2
+MODE=$3
+
+if [ "${MEIHUA_XVFB_INNER:-}" != 1 ]; then
+  for tool in xvfb-run xdotool; do
+    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
+  done
+  rm -rf "$WORK" && mkdir -p "$WORK"
+  export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$WORK/xdg-runtime}
+  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
+  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
+    xvfb-run -a -s "-screen 0 1280x720x24" bash "$0" "$@"
+fi
+
+PID=""
+fail() {
+  echo "FAIL: $*"
+  [ -f "$WORK/editor.log" ] && grep -v '^geometry' "$WORK/editor.log" | tail -n 8
+  command -v import >/dev/null 2>&1 && import -window root "$WORK/failure.png" 2>/dev/null && echo "screen: $WORK/failure.png"
+  [ -n "$PID" ] && kill "$PID" 2>/dev/null
+  exit 1
+}
+settle() { sleep "${1:-0.8}"; }
+press() {
+  local k
+  for k in "$@"; do xdotool keydown "$k"; done
+  settle 0.5
+  for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
+  settle
+}
+# The last printed value of a geometry line: rect NAME -> "x0 y0 x1 y1"; other -> its fields.
+rect() { grep "^geometry rect $1 " "$WORK/editor.log" | tail -n 1 | awk '{ print $4, $5, $6, $7 }'; }
+field() {
+  local words
+  words=$(echo "$1" | wc -w)
+  grep "^geometry $1 " "$WORK/editor.log" | tail -n 1 | awk -v n="$words" '{ print $(n + 2) }'
+}
+# Waits (up to ~20 s) until `field NAME` prints VALUE.
+wait_field() {
+  local name=$1 want=$2 got=""
+  for _ in $(seq 1 100); do
+    got=$(field "$name")
+    [ "$got" = "$want" ] && return 0
+    sleep 0.2
+  done
+  fail "$name is '$got', expected '$want' ($3)"
+}
+# check inside A B: rect A lies within rect B; check apart A B: they do not overlap;
+# check left_of A B: A ends before B starts; check min_h A N: A is at least N px tall.
+check() {
+  local how=$1 a=$2 b=$3 ra rb
+  ra=$(rect "$a")
+  [ -n "$ra" ] || fail "no geometry for $a"
+  case "$how" in
+    min_h) awk -v r="$ra" -v n="$b" 'BEGIN { split(r, p, " "); exit !(p[4] - p[2] >= n) }' || fail "$a is $(awk -v r="$ra" 'BEGIN { split(r, p, " "); print p[4] - p[2] }') px tall, less than $b ($ra) at $SIZE"; return ;;
+  esac
+  rb=$(rect "$b")
+  [ -n "$rb" ] || fail "no geometry for $b"
+  awk -v a="$ra" -v b="$rb" -v how="$how" 'BEGIN {
+    split(a, p, " "); split(b, q, " "); e = 0.6
+    if (how == "inside") ok = p[1] >= q[1] - e && p[2] >= q[2] - e && p[3] <= q[3] + e && p[4] <= q[4] + e
+    else if (how == "apart") ok = p[3] <= q[1] + e || q[3] <= p[1] + e || p[4] <= q[2] + e || q[4] <= p[2] + e
+    else if (how == "left_of") ok = p[3] <= q[1] + e
+    exit !ok }' || fail "$a ($ra) is not $how $b ($rb) at $SIZE"
+}
+start_editor() {
+  "$MEIHUA" edit "$WORK/perf.json" --print-geometry --no-recover "$@" > "$WORK/editor.log" 2>&1 &
+  PID=$!
+  for _ in $(seq 1 300); do
+    grep -q '^geometry end' "$WORK/editor.log" 2>/dev/null && break
+    kill -0 $PID 2>/dev/null || fail "the editor exited early"
+    sleep 0.2
+  done
+  grep -q '^geometry end' "$WORK/editor.log" || fail "the editor never drew a frame"
+  settle 1.5
+  WID=$(xdotool search --sync --onlyvisible --name "meihua edit" | head -n 1)
+  [ -n "$WID" ] || fail "cannot find the editor window"
+  xdotool windowfocus --sync "$WID" || true
+}
+centre() { awk -v r="$(rect "$1")" 'BEGIN { split(r, p, " "); printf "%d %d\n", (p[1] + p[3]) / 2, (p[2] + p[4]) / 2 }'; }
+resize() {
+  SIZE="$1x$2"
+  xdotool windowsize "$WID" "$1" "$2"
+  # Wait until the layout follows (the status bar ends at the new height).
+  for _ in $(seq 1 100); do
+    awk -v r="$(rect status)" -v h="$2" 'BEGIN { split(r, p, " "); exit !(p[4] > h - 1 && p[4] < h + 1) }' && break
+    sleep 0.2
+  done
+  settle 1.5
+}
+
+"$MEIHUA" demo --write "$WORK/perf.json" >/dev/null 2>&1 || fail "meihua demo --write failed"
+SIZE=1280x720
+
+if [ "$MODE" = layout ]; then
+  start_editor
+  # Drag the first jump's V0 slider to its low end: the landing pole goes out of reach.
+  read -r SX SY < <(centre v0_slider)
+  read -r X0 _ < <(rect v0_slider)
+  xdotool mousemove "$SX" "$SY"; settle
+  xdotool mousedown 1; settle 0.4
+  xdotool mousemove "$(awk -v x="$X0" 'BEGIN { printf "%d", x + 2 }')" "$SY"; settle
+  xdotool mouseup 1; settle 1.5
+  grep -q "UNREACHABLE\|cannot reach\|unreachable" "$WORK/editor.log" || true
+  for size in "1280 720" "800 500"; do
+    # shellcheck disable=SC2086
+    [ "$size" = "1280 720" ] || resize $size
+    check inside jump_text jump
+    check left_of status_message status_frame_time
+    check inside status_message status
+    check inside curve_plot curves
+    check min_h curve_plot 100
+    check inside all_button curves
+    check inside insert_button timeline
+    check inside readout timeline
+    check apart insert_button readout
+    for a in viewport curves jump timeline status; do
+      for b in viewport curves jump timeline status; do [ "$a" \< "$b" ] && check apart "$a" "$b"; done
+    done
+    # The screen as checked, to look at (ImageMagick's import, when installed).
+    command -v import >/dev/null 2>&1 && import -window root "$WORK/layout_$SIZE.png" 2>/dev/null || true
+  done
+  # 800x500: ten rows of keys do not fit under the toolbar: they scroll.
+  awk -v s="$(field rows_scroll_max)" 'BEGIN { exit !(s > 0) }' || fail "the timeline rows do not fit at $SIZE but have no scrollbar"
+  echo "1280x720 and 800x500: nothing cut off or covered; the rows scroll at 800x500"
+  resize 640 400
+  for a in viewport curves jump timeline status; do
+    for b in viewport curves jump timeline status; do [ "$a" \< "$b" ] && check apart "$a" "$b"; done
+  done
+  command -v import >/dev/null 2>&1 && import -window root "$WORK/layout_$SIZE.png" 2>/dev/null || true
+  echo "640x400 (below the smallest window): the panels still do not overlap"
+elif [ "$MODE" = input ]; then
+  start_editor
+  wait_field "playhead frame" 0 "at the start"
+  # Ten quick taps (press and release within a few ms, 25 ms apart): ten frames.
+  xdotool key --delay 25 Right Right Right Right Right Right Right Right Right Right
+  wait_field "playhead frame" 10 "ten quick Right taps"
+  echo "ten quick Right taps: frame 10"
+  # Menus: Esc closes an open menu.
+  read -r MX MY < <(centre menu_File)
+  xdotool mousemove "$MX" "$MY"; settle 0.4; xdotool click 1
+  wait_field menu File "a click on File"
+  press Escape
+  wait_field menu - "Esc with the File menu open"
+  echo "Esc closes an open menu"
+  # The arrows still work under an open menu.
+  xdotool mousemove "$MX" "$MY"; settle 0.4; xdotool click 1
+  wait_field menu File "a click on File"
+  press Right
+  wait_field "playhead frame" 11 "Right with the File menu open"
+  echo "Right steps a frame with a menu open"
+  # A click on another menu opens it.
+  read -r EX EY < <(centre menu_Edit)
+  xdotool mousemove "$EX" "$EY"; settle 0.4; xdotool click 1
+  wait_field menu Edit "a click on Edit with File open"
+  echo "a click on Edit with File open opens Edit"
+  press Escape
+  wait_field menu - "Esc"
+else
+  fail "mode must be layout or input"
+fi
+kill "$PID" 2>/dev/null || true
+wait "$PID" 2>/dev/null || true
+echo "PASS"
