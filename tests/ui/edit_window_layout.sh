@@ -61,7 +61,13 @@ wait_field() {
     [ "$got" = "$want" ] && return 0
     sleep 0.2
   done
-  fail "$name is '$got', expected '$want' ($3)"
+  broken "$name is '$got', expected '$want' ($3)"
+}
+# MEIHUA_CHECK_ALL=1: a failed check is reported and counted, the test goes on (to see
+# every check an old build fails), and fails at the end.
+FAILED_CHECKS=0
+broken() {
+  if [ "${MEIHUA_CHECK_ALL:-}" = 1 ]; then echo "FAIL: $*"; FAILED_CHECKS=$((FAILED_CHECKS + 1)); else fail "$@"; fi
 }
 # check inside A B: rect A lies within rect B; check apart A B: they do not overlap;
 # check left_of A B: A ends before B starts; check min_h A N: A is at least N px tall.
@@ -70,7 +76,7 @@ check() {
   ra=$(rect "$a")
   [ -n "$ra" ] || fail "no geometry for $a"
   case "$how" in
-    min_h) awk -v r="$ra" -v n="$b" 'BEGIN { split(r, p, " "); exit !(p[4] - p[2] >= n) }' || fail "$a is $(awk -v r="$ra" 'BEGIN { split(r, p, " "); print p[4] - p[2] }') px tall, less than $b ($ra) at $SIZE"; return ;;
+    min_h) awk -v r="$ra" -v n="$b" 'BEGIN { split(r, p, " "); exit !(p[4] - p[2] >= n) }' || broken "$a is $(awk -v r="$ra" 'BEGIN { split(r, p, " "); print p[4] - p[2] }') px tall, less than $b ($ra) at $SIZE"; return ;;
   esac
   rb=$(rect "$b")
   [ -n "$rb" ] || fail "no geometry for $b"
@@ -79,7 +85,7 @@ check() {
     if (how == "inside") ok = p[1] >= q[1] - e && p[2] >= q[2] - e && p[3] <= q[3] + e && p[4] <= q[4] + e
     else if (how == "apart") ok = p[3] <= q[1] + e || q[3] <= p[1] + e || p[4] <= q[2] + e || q[4] <= p[2] + e
     else if (how == "left_of") ok = p[3] <= q[1] + e
-    exit !ok }' || fail "$a ($ra) is not $how $b ($rb) at $SIZE"
+    exit !ok }' || broken "$a ($ra) is not $how $b ($rb) at $SIZE"
 }
 start_editor() {
   "$MEIHUA" edit "$WORK/perf.json" --print-geometry --no-recover "$@" > "$WORK/editor.log" 2>&1 &
@@ -139,7 +145,7 @@ if [ "$MODE" = layout ]; then
     command -v import >/dev/null 2>&1 && import -window root "$WORK/layout_$SIZE.png" 2>/dev/null || true
   done
   # 800x500: ten rows of keys do not fit under the toolbar: they scroll.
-  awk -v s="$(field rows_scroll_max)" 'BEGIN { exit !(s > 0) }' || fail "the timeline rows do not fit at $SIZE but have no scrollbar"
+  awk -v s="$(field rows_scroll_max)" 'BEGIN { exit !(s > 0) }' || broken "the timeline rows do not fit at $SIZE but have no scrollbar"
   echo "1280x720 and 800x500: nothing cut off or covered; the rows scroll at 800x500"
   resize 640 400
   for a in viewport curves jump timeline status; do
@@ -179,4 +185,5 @@ else
 fi
 kill "$PID" 2>/dev/null || true
 wait "$PID" 2>/dev/null || true
+[ "$FAILED_CHECKS" -eq 0 ] || { echo "FAIL: $FAILED_CHECKS checks"; exit 1; }
 echo "PASS"
