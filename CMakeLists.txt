@@ -28,8 +28,15 @@ target_compile_options(meihua_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 target_compile_definitions(meihua_warnings INTERFACE GLM_FORCE_XYZW_ONLY
   GLM_ENABLE_EXPERIMENTAL GLM_FORCE_DEPTH_ZERO_TO_ONE)
 if(MEIHUA_SANITIZE)
-  target_compile_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(meihua_warnings INTERFACE -fsanitize=address,undefined)
+  # Any report stops the program (and fails its test): no UBSan report is only printed.
+  target_compile_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  target_link_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+# libFuzzer harnesses (tests/fuzz): clang only; core is instrumented for coverage too.
+option(MEIHUA_FUZZ "Build the libFuzzer harnesses tests/fuzz/fuzz_*.cc (needs clang)" OFF)
+if(MEIHUA_FUZZ)
+  target_compile_options(meihua_warnings INTERFACE -fsanitize=fuzzer-no-link -Wno-error)
 endif()
 
 # ---- core: C++20 + GLM only (no Vulkan, no ImGui, no GLFW) -------------------
@@ -118,3 +125,6 @@ enable_testing()
 include(GoogleTest)
 add_subdirectory(tests)
 add_subdirectory(bench)
+if(MEIHUA_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

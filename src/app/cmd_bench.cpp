@@ -23,6 +23,13 @@ std::vector<Section>& sections() {
 int run_bench(bool json, const BenchOptions& options, const std::vector<std::string>& only) {
   auto& list = sections();
   std::stable_sort(list.begin(), list.end(), [](const Section& a, const Section& b) { return a.order < b.order; });
+  for (const std::string& name : only) {
+    if (std::none_of(list.begin(), list.end(), [&](const Section& s) { return s.name == name; })) {
+      std::string known;
+      for (const Section& s : list) known += (known.empty() ? "" : ", ") + s.name;
+      throw CommandError(kExitUsage, "bench: --only " + name + ": no such section (known: " + known + ")");
+    }
+  }
   nlohmann::json report = nlohmann::json::object();
   for (const Section& s : list) {
     if (!only.empty() && std::find(only.begin(), only.end(), s.name) == only.end()) continue;

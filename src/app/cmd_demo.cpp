@@ -135,12 +135,18 @@ int run_demo(const DemoArgs& args) {
 const bool registered = register_command({"demo", "The built-in demo performance: write, render or edit it",
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
-      sub.add_option("--write", args->write, "Write the demo performance to this file");
+      sub.add_option("--write", args->write, "Write the demo performance to this file")
+          ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); },
+                                 "FILE"));
       sub.add_option("--min-keys", args->min_keys,
                      "With --write: lengthen the routine (in place: stances and gestures) to at least N keys")
           ->check(CLI::Range(1, kMaxMinKeys));
-      sub.add_option("--out", args->out, "Render the demo headless into this folder (frame_00000.png ...)");
-      sub.add_option("--video", args->video, "With --out: also encode this .mp4 (needs ffmpeg)");
+      sub.add_option("--out", args->out, "Render the demo headless into this folder (frame_00000.png ...)")
+          ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the folder name is empty") : std::string(); },
+                                 "DIR"));
+      sub.add_option("--video", args->video, "With --out: also encode this .mp4 (needs ffmpeg)")
+          ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); },
+                                 "FILE"));
       sub.add_flag("--tour", args->tour, "Also print the rig, IK and easing tour");
       return [=] { return run_demo(*args); };
     }, 10});

@@ -16,7 +16,8 @@ namespace meihua::app {
 namespace {
 
 glm::vec3 parse_goal(const std::string& text) {
-  const std::string what = "ik: --goal '" + text + "' must be three finite numbers X,Y,Z (metres, model space)";
+  const std::string what =
+      "ik: --goal '" + text + "' must be three finite numbers X,Y,Z (metres, model space, each within +-1000)";
   std::vector<double> values;
   size_t start = 0;
   while (true) {
@@ -25,7 +26,8 @@ glm::vec3 parse_goal(const std::string& text) {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || end == part.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+    if (part.empty() || end == part.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v) ||
+        std::fabs(v) > 1000.0) {
       throw CommandError(kExitUsage, what);
     }
     values.push_back(v);
@@ -51,7 +53,9 @@ int run_ik(const std::string& limb_text, const std::string& goal_text, double sw
     throw CommandError(kExitUsage, "ik: unknown --limb '" + limb_text + "'; use left-arm, right-arm, left-leg or right-leg");
   }
   const glm::vec3 goal = parse_goal(goal_text);
-  if (!std::isfinite(swivel_deg)) throw CommandError(kExitUsage, "ik: --swivel must be a finite angle in degrees");
+  if (!std::isfinite(swivel_deg) || std::fabs(swivel_deg) > 1e6) {
+    throw CommandError(kExitUsage, "ik: --swivel must be a finite angle in degrees, within +-1e6");
+  }
 
   const Skeleton skeleton;
   std::vector<Transform> pose = bind_pose(skeleton);

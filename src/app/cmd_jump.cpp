@@ -25,12 +25,20 @@ nlohmann::json arc_json(const JumpArc& arc) {
 }
 
 int run_jump(const JumpOptions& o) {
-  if (!std::isfinite(o.distance) || o.distance < 0.0) {
-    throw CommandError(kExitUsage, "jump: --distance R must be a finite number of metres >= 0");
+  // Ranges far beyond any stage, small enough that no figure overflows or underflows
+  // (apex <= v0^2 / 2g = 5e6 m at the extremes).
+  if (!std::isfinite(o.distance) || o.distance < 0.0 || o.distance > 1000.0) {
+    throw CommandError(kExitUsage, "jump: --distance R must be a finite number of metres in [0, 1000]");
   }
-  if (!std::isfinite(o.v0) || o.v0 <= 0.0) throw CommandError(kExitUsage, "jump: --v0 V must be a speed > 0 m/s");
-  if (!std::isfinite(o.rise)) throw CommandError(kExitUsage, "jump: --rise DH must be a finite number of metres");
-  if (!std::isfinite(o.g) || o.g <= 0.0) throw CommandError(kExitUsage, "jump: --g G must be > 0 m/s^2");
+  if (!std::isfinite(o.v0) || o.v0 <= 0.0 || o.v0 > 1000.0) {
+    throw CommandError(kExitUsage, "jump: --v0 V must be a speed in (0, 1000] m/s");
+  }
+  if (!std::isfinite(o.rise) || std::fabs(o.rise) > 1000.0) {
+    throw CommandError(kExitUsage, "jump: --rise DH must be a finite number of metres in [-1000, 1000]");
+  }
+  if (!std::isfinite(o.g) || o.g < 0.1 || o.g > 1000.0) {
+    throw CommandError(kExitUsage, "jump: --g G must be in [0.1, 1000] m/s^2");
+  }
   JumpSolution s;
   JumpJob job{o.distance, o.rise, o.v0, o.g, &s};
   if (!job.run()) {

@@ -1,7 +1,10 @@
 // `meihua render [FILE] --out DIR ...`: the scene headless (offscreen Vulkan, no window,
 // no display) to frame_NNNNN.png, optionally an MP4 through ffmpeg.
 #include "app/command.h"
+#include "app/arg_checks.h"
+#include "app/render_checks.h"
 #include "app/render_command.h"
+#include "app/spawn.h"
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
@@ -70,7 +73,13 @@ class PngWriter {
         space_.notify_one();
       }
       std::string error;
-      if (!render::write_png(job.path, job.w, job.h, job.rgba, &error)) {
+      bool written = false;
+      try {
+        written = render::write_png(job.path, job.w, job.h, job.rgba, &error);
+      } catch (const std::bad_alloc&) {
+        error = "out of memory encoding " + job.path;
+      }
+      if (!written) {
         std::lock_guard lock(mutex_);
         if (error_.empty()) error_ = error;
       }
@@ -87,7 +96,7 @@ class PngWriter {
 // Redrawn in place on a terminal; elsewhere (logs, tests) one line at 25/50/75/100 %.
 void progress_bar(int done, int total) {
   const int width = 30;
-  const int filled = total > 0 ? done * width / total : width;
+  const int filled = total > 0 ? static_cast<int>(int64_t{done} * width / total) : width;
   if (!isatty(STDERR_FILENO)) {
     const int quarter = total > 0 ? done * 4 / total : 4;
     const int before = total > 0 ? (done - 1) * 4 / total : 3;
@@ -100,19 +109,16 @@ void progress_bar(int done, int total) {
   std::fflush(stderr);
 }
 
-bool have_command(const char* name) {
-  const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
-  return std::system(cmd.c_str()) == 0;
-}
-
 }  // namespace
 
 int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   if (o.out_dir.empty()) throw CommandError(kExitUsage, "render: --out DIR is required");
-  if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384) {
+  if (o.width == 0 || o.height == 0 || o.width > kMaxRenderSide || o.height > kMaxRenderSide) {
     throw CommandError(kExitUsage, "render: --size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                                       " is out of range (1..16384 each)");
+                                       " is out of range (1.." + std::to_string(kMaxRenderSide) + " each)");
   }
+  const unsigned png_workers = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  check_render_memory(o.width, o.height, png_workers);
   std::optional<render::PerformanceScene> source;
   if (o.file.empty()) {
     source.emplace();
@@ -127,9 +133,12 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 1000.0) {
     throw CommandError(kExitUsage, "render: --fps must be in (0, 1000]");
   }
-  const int last_available = static_cast<int>(std::floor(source->duration() * fps + 1e-9));
-  const int first = o.first_frame;
-  const int last = o.last_frame < 0 ? last_available : o.last_frame;
+  // A loaded performance is at most kMaxPerformanceSeconds long; the clamp keeps a
+  // hand-built one from overflowing the count as well.
+  const int64_t last_available =
+      static_cast<int64_t>(std::floor(std::min(source->duration() * fps, 1e15) + 1e-9));
+  const int64_t first = o.first_frame;
+  const int64_t last = o.last_frame < 0 ? last_available : o.last_frame;
   if (first < 0 || last < first) {
     throw CommandError(kExitUsage, "render: --frames " + std::to_string(first) + ":" + std::to_string(last) +
                                        " is not a range A:B with 0 <= A <= B");
@@ -162,7 +171,9 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   device_options.select = o.device;
   if (render::Status s = render::createDevice(device, instance, device_options); !s) {
     render::destroyInstance(instance);
-    throw CommandError(s.code == render::Status::no_device ? kExitNoDevice : kExitFailure, s.message);
+    throw CommandError(s.code == render::Status::bad_request ? kExitUsage
+                       : s.code == render::Status::no_device ? kExitNoDevice : kExitFailure,
+                       s.message);
   }
   render::RendererOptions renderer_options;
   renderer_options.width = o.width;
@@ -178,24 +189,24 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   render::createOffscreen(offscreen, device);
 
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
-  const int total = last - first + 1;
+  const int total = static_cast<int>(last - first + 1);  // <= the performance's frames
   std::string write_error;
   const auto start = std::chrono::steady_clock::now();
   {
-    PngWriter writer(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+    PngWriter writer(png_workers);
     std::vector<uint8_t> rgba;
-    for (int frame = first; frame <= last; ++frame) {
-      render::SceneFrame scene = source->frame(frame / fps, aspect);
+    for (int64_t frame = first; frame <= last; ++frame) {
+      render::SceneFrame scene = source->frame(static_cast<double>(frame) / fps, aspect);
       if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
       if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
       if (o.camera_distance) scene.camera.distance = *o.camera_distance;
       if (o.camera_target) scene.camera.target = *o.camera_target;
       render::renderFrame(offscreen, device, renderer, scene, &rgba);
       char name[32];
-      std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+      std::snprintf(name, sizeof(name), "frame_%05lld.png", static_cast<long long>(frame));
       writer.push((std::filesystem::path(o.out_dir) / name).string(), renderer.width, renderer.height, std::move(rgba));
       rgba = {};
-      if (o.progress) progress_bar(frame - first + 1, total);
+      if (o.progress) progress_bar(static_cast<int>(frame - first + 1), total);
     }
     write_error = writer.finish();
   }
@@ -217,15 +228,21 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   }
 
   if (!o.video.empty()) {
-    if (!have_command("ffmpeg")) {
+    if (!find_program("ffmpeg")) {
       throw CommandError(kExitFailure, "render: --video needs the ffmpeg command (apt install ffmpeg); the PNG frames are in " + o.out_dir);
     }
-    const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(fps) + " -start_number " +
-                            std::to_string(first) + " -i '" + (std::filesystem::path(o.out_dir) / "frame_%05d.png").string() +
-                            "' -frames:v " + std::to_string(total) +
-                            " -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + o.video + "'";
-    if (std::system(cmd.c_str()) != 0) {
-      throw CommandError(kExitFailure, "render: ffmpeg failed to write " + o.video);
+    // An argument vector, never a shell: no character of a path is interpreted. "file:"
+    // keeps ffmpeg from reading a name like "pipe:x" or "-y" as anything but a file.
+    const std::vector<std::string> argv = {
+        "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", std::to_string(fps),
+        "-start_number", std::to_string(first), "-i", (std::filesystem::path(o.out_dir) / "frame_%05d.png").string(),
+        "-frames:v", std::to_string(total), "-c:v", "libx264", "-pix_fmt", "yuv420p",
+        "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "file:" + o.video};
+    std::string spawn_error;
+    const int status = run_program(argv, &spawn_error);
+    if (status != 0) {
+      throw CommandError(kExitFailure, "render: ffmpeg failed to write " + o.video +
+                                           (status < 0 ? " (" + spawn_error + ")" : " (exit status " + std::to_string(status) + ")"));
     }
   }
   return kExitOk;
@@ -244,35 +261,19 @@ const bool registered = register_command({"render", "Render the performance head
       sub.add_option("FILE", p->options.file, "Performance file (default: the built-in demo)");
       sub.add_option("--out", p->options.out_dir, "Output directory for frame_NNNNN.png")->required();
       sub.add_option("--frames", p->frames, "Frame range A:B, inclusive (default: all)");
-      sub.add_option("--fps", p->options.fps, "Frames per second (default: the performance's)");
+      sub.add_option("--fps", p->options.fps, "Frames per second (default: the performance's)")
+          ->check(finite_in(0.0, 1000.0, "frames per second", true));
       sub.add_option("--size", p->size, "Image size WxH (default 1280x720)");
       sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
       sub.add_option("--camera", p->camera,
                      "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres");
-      sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg");
+      sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg")->check(non_empty("--video FILE"));
       sub.add_flag("--validate", p->options.validate, "Enable the Vulkan validation layers");
       sub.add_option("--device", p->options.device, "Vulkan device index or name substring (see meihua devices)");
       return [p] {
         RenderOptions o = p->options;
-        if (!p->frames.empty()) {
-          int a = 0, b = 0;
-          char extra = 0;
-          if (std::sscanf(p->frames.c_str(), "%d:%d%c", &a, &b, &extra) != 2) {
-            throw CommandError(kExitUsage, "render: --frames '" + p->frames + "' is not A:B (e.g. 0:89)");
-          }
-          o.first_frame = a;
-          o.last_frame = b;
-          if (b < a || a < 0) throw CommandError(kExitUsage, "render: --frames " + p->frames + " needs 0 <= A <= B");
-        }
-        if (!p->size.empty()) {
-          unsigned w = 0, h = 0;
-          char extra = 0;
-          if (std::sscanf(p->size.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0) {
-            throw CommandError(kExitUsage, "render: --size '" + p->size + "' is not WxH (e.g. 1280x720)");
-          }
-          o.width = w;
-          o.height = h;
-        }
+        if (!p->frames.empty()) parse_frame_range(p->frames, o.first_frame, o.last_frame);
+        if (!p->size.empty()) parse_image_size(p->size, o.width, o.height);
         if (!p->camera.empty()) {
           float y = 0, pt = 0, d = 0, tx = 0, ty = 0, tz = 0;
           char extra = 0;

@@ -85,7 +85,10 @@ int run_sample(const SampleOptions& o) {
   if (o.time.has_value() == o.fps.has_value()) {
     throw CommandError(kExitUsage, "sample: give exactly one of --t SECONDS (one frame) or --fps N (every frame)");
   }
-  if (o.time && !std::isfinite(*o.time)) throw CommandError(kExitUsage, "sample: --t must be a finite number of seconds");
+  if (o.time && !(std::isfinite(*o.time) && std::fabs(*o.time) <= kMaxPerformanceSeconds)) {
+    throw CommandError(kExitUsage, "sample: --t must be a finite number of seconds within +-" +
+                                       std::to_string(static_cast<int64_t>(kMaxPerformanceSeconds)));
+  }
   if (o.fps && !(*o.fps > 0.0 && *o.fps <= 1000.0)) {
     throw CommandError(kExitUsage, "sample: --fps must be in (0, 1000]");
   }
@@ -94,32 +97,38 @@ int run_sample(const SampleOptions& o) {
   const Performance& perf = *loaded;
   const Skeleton skeleton;
   const double duration = perf.timeline.duration();
-  const int frames = o.time ? 1 : frame_count(duration, *o.fps);
+  const int64_t frames = o.time ? 1 : frame_count(duration, *o.fps);
 
   PoseSample pose;
   SamplePoseJob job{&perf, &skeleton, 0.0, true, &pose};
-  Json frames_json = Json::array();
   if (!o.json) {
-    std::printf("%s: %zu poles, %zu routine items, %zu keys, %.3f s; %d frame%s\n",
+    std::printf("%s: %zu poles, %zu routine items, %zu keys, %.3f s; %lld frame%s\n",
                 o.file.empty() ? "demo" : o.file.c_str(), perf.poles.size(), perf.routine.size(),
-                perf.timeline.key_count(), duration, frames, frames == 1 ? "" : "s");
+                perf.timeline.key_count(), duration, static_cast<long long>(frames), frames == 1 ? "" : "s");
   }
-  for (int f = 0; f < frames; ++f) {
-    job.time = o.time ? *o.time : f / *o.fps;
+  Json poles = Json::array();
+  for (const Pole& p : perf.poles) poles.push_back({{"id", p.id}, {"top", vec_json(p.top())}, {"radius", rounded(p.radius)}});
+  if (o.json && frames == 1) {
+    job.time = o.time ? *o.time : 0.0;
+    if (!job.run()) throw CommandError(kExitFailure, "sample: the pose job refused its input");
+    const Json out = {{"poles", poles}, {"frames", Json::array({frame_json(pose)})}};
+    std::printf("%s\n", out.dump(2).c_str());  // pretty for one frame
+    return kExitOk;
+  }
+  // Many frames: streamed one at a time, in constant memory, as the one line that
+  // dumping {"poles": ..., "frames": [...]} whole would print.
+  if (o.json) std::printf("{\"poles\":%s,\"frames\":[", poles.dump().c_str());
+  for (int64_t f = 0; f < frames; ++f) {
+    job.time = o.time ? *o.time : static_cast<double>(f) / *o.fps;
     if (!job.run()) throw CommandError(kExitFailure, "sample: the pose job refused its input");
     if (o.json) {
-      frames_json.push_back(frame_json(pose));
+      std::printf(f ? ",%s" : "%s", frame_json(pose).dump().c_str());
     } else {
       print_summary_line(pose);
     }
   }
-  if (o.json) {
-    Json poles = Json::array();
-    for (const Pole& p : perf.poles) poles.push_back({{"id", p.id}, {"top", vec_json(p.top())}, {"radius", rounded(p.radius)}});
-    // Pretty for one frame; one line for many (a whole performance is large).
-    const Json out = {{"poles", poles}, {"frames", frames_json}};
-    std::printf("%s\n", out.dump(frames == 1 ? 2 : -1).c_str());
-  }
+  if (o.json) std::printf("]}\n");
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw CommandError(kExitFailure, "sample: cannot write the output");
   return kExitOk;
 }
 

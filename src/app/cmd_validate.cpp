@@ -21,7 +21,10 @@ int run_validate(const std::string& path) {
 const bool registered = register_command({"validate", "Check a performance file: `ok`, or its errors with line:col",
     [](CLI::App& sub) {
       auto path = std::make_shared<std::string>();
-      sub.add_option("file", *path, "The performance file (JSON)")->required();
+      sub.add_option("file", *path, "The performance file (JSON)")
+          ->required()
+          ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); },
+                                 "FILE"));
       return [=] { return run_validate(*path); };
     }, 55});
 

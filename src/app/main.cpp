@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <vector>
 
 namespace meihua::app {
@@ -54,6 +55,9 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("meihua: out of memory\n", stderr);
+    return kExitFailure;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -71,6 +75,10 @@ int main(int argc, char** argv) {
   } catch (const CommandError& e) {
     std::fprintf(stderr, "meihua: %s\n", e.what());
     return e.code;
+  } catch (const std::bad_alloc&) {
+    // Anywhere, for any input: one line and a failure, never an abort.
+    std::fputs("meihua: out of memory\n", stderr);
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meihua: error: %s\n", e.what());
     return kExitFailure;

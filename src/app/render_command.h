@@ -2,6 +2,7 @@
 // of `meihua render`, shared with `meihua demo --out DIR`.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include <glm/glm.hpp>
@@ -12,8 +13,8 @@ namespace meihua::app {
 struct RenderOptions {
   std::string file;                 // performance file; "" = the built-in demo performance
   std::string out_dir;              // required: frames go to out_dir/frame_00000.png ...
-  int first_frame = 0;              // inclusive
-  int last_frame = -1;              // inclusive; -1 = the performance's last frame
+  int64_t first_frame = 0;          // inclusive
+  int64_t last_frame = -1;          // inclusive; -1 = the performance's last frame
   double fps = 0.0;                 // frames per second; 0 = the performance's fps
   unsigned width = 1280, height = 720;  // pixels
   std::string skinning = "lbs";     // "lbs" or "dqs"

@@ -11,6 +11,7 @@
 // line and col 1-based (col counts bytes) at the offending value. Loading never throws.
 #pragma once
 
+#include "core/json_document.h"
 #include "core/performance.h"
 
 #include <cstddef>
@@ -22,38 +23,26 @@
 
 namespace meihua {
 
-// Where a JSON value starts in the text.
-struct TextPosition {
-  int line = 0;  // 1-based; 0 = unknown (the error is about the whole file)
-  int col = 0;   // 1-based byte column
-};
-
 // JSON pointer (RFC 6901, e.g. "/tracks/left_foot/3/t"; "" is the root) -> where that
-// value starts. Built by one tokenizer pass that also checks the JSON syntax, so a
-// syntax error is reported at its line:col before anything else reads the text.
+// value starts: the parsed document, which knows each value's position (one parse).
 struct JsonPositionIndex {
-  std::unordered_map<std::string, TextPosition> positions;
+  JsonDocument document;
 
-  // The position of `pointer`, or of its nearest ancestor that is known.
+  // The position of `pointer`, or of its nearest ancestor that exists.
   TextPosition find(std::string_view pointer) const;
 };
 
-// Syntax error from building the index.
-struct JsonSyntaxError {
-  TextPosition position;
-  std::string pointer;  // the value being read when it failed ("" = the root)
-  std::string message;  // e.g. "expected ',' or ']' after an array element"
-};
+// The limit on a whole file; the limits on JSON nesting and strings are in json_document.h.
+constexpr size_t kMaxPerformanceFileBytes = 64u << 20;  // 64 MiB
+// The longest performance: every time in the file (key times, jump phases, routine
+// durations) lies in [0, kMaxPerformanceSeconds], so frame counts and indices stay far
+// inside 32 bits even at the highest rate (86400 s x 1000 fps = 8.64e7 frames).
+constexpr double kMaxPerformanceSeconds = 86400.0;  // 24 h
 
-// Limits that keep hostile input from costing unbounded time or memory.
-constexpr int kMaxJsonDepth = 64;                         // nesting of arrays/objects
-constexpr size_t kMaxPerformanceFileBytes = 64u << 20;    // 64 MiB
-constexpr size_t kMaxJsonStringBytes = 4096;              // any one string (names, keys)
-
-// Tokenize `text`, filling `index` (cleared first). Returns the first syntax error, or
-// nullopt when `text` is one valid JSON value (with optional surrounding whitespace)
-// nested at most kMaxJsonDepth deep with no string longer than kMaxJsonStringBytes and
-// no duplicate object key.
+// Parse `text` into `index` (cleared first). Returns the first syntax error, or nullopt
+// when `text` is one valid JSON value (with optional surrounding whitespace) nested at
+// most kMaxJsonDepth deep with no string longer than kMaxJsonStringBytes and no
+// duplicate object key.
 std::optional<JsonSyntaxError> build_json_position_index(std::string_view text, JsonPositionIndex& index);
 
 struct PerformanceError {
@@ -86,10 +75,12 @@ std::string performance_to_json(const Performance& performance);
 // pointer says where the value would be in the file). Empty when it would load.
 std::vector<PerformanceError> check_performance(const Performance& performance);
 
-// Write `performance` to `path` atomically: the text goes to `path + ".tmp"` in the same
-// folder, is fsync'ed, then renamed over `path`. On any failure the old file is left
-// untouched, the temporary is removed and the returned message says what failed and
-// where (e.g. "cannot create /x/perf.json.tmp: Not a directory"). A performance that
+// Write `performance` to `path` safely (write_file_atomically in core/file_io.h): a
+// temporary created exclusively under a unique name in the same folder, with the old
+// file's mode, fsync'ed, then renamed over `path` (over the final target when `path` is
+// a symlink, which stays a link). On any failure the old file is left untouched, the
+// temporary is removed and the returned message says what failed and where (e.g.
+// "cannot create a temporary file in /x: Not a directory"). A performance that
 // check_performance() rejects is not written. nullopt on success.
 std::optional<std::string> save_performance(const Performance& performance, const std::string& path);
 

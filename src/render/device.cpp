@@ -368,7 +368,7 @@ Status createDevice(Device& result, const Instance& instance, const DeviceOption
     if (numeric) {
       const unsigned long n = std::strtoul(s.c_str(), nullptr, 10);
       if (n >= infos.size()) {
-        return Status::error(Status::no_device, "--device " + s + ": there are only " + std::to_string(infos.size()) +
+        return Status::error(Status::bad_request, "--device " + s + ": there are only " + std::to_string(infos.size()) +
                                                     " Vulkan devices (see meihua devices)");
       }
       chosen = static_cast<int>(n);
@@ -380,7 +380,7 @@ Status createDevice(Device& result, const Instance& instance, const DeviceOption
         }
       }
       if (chosen < 0) {
-        return Status::error(Status::no_device, "--device '" + s + "': no Vulkan device has that in its name (see meihua devices)");
+        return Status::error(Status::bad_request, "--device '" + s + "': no Vulkan device has that in its name (see meihua devices)");
       }
     }
     if (!infos[static_cast<size_t>(chosen)].suitable) {

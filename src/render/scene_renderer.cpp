@@ -593,9 +593,12 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
     createDrawMesh(r.overlay, device, r.upload_pool, reserve, true);
     r.overlay_capacity = cap;
   } else {
-    std::memcpy(r.overlay.vertices.data, g.vertices.data(), g.vertices.size() * sizeof(gpu::DrawVertex));
-    std::memcpy(r.overlay.colors.data, g.colors.data(), g.colors.size() * sizeof(glm::u8vec4));
-    std::memcpy(r.overlay.indices.data, g.indices.data(), g.indices.size() * sizeof(uint32_t));
+    // An empty overlay has null data(): memcpy from null is undefined even for 0 bytes.
+    if (!g.vertices.empty()) {
+      std::memcpy(r.overlay.vertices.data, g.vertices.data(), g.vertices.size() * sizeof(gpu::DrawVertex));
+    }
+    if (!g.colors.empty()) std::memcpy(r.overlay.colors.data, g.colors.data(), g.colors.size() * sizeof(glm::u8vec4));
+    if (!g.indices.empty()) std::memcpy(r.overlay.indices.data, g.indices.data(), g.indices.size() * sizeof(uint32_t));
   }
   r.overlay.index_count = static_cast<uint32_t>(g.indices.size());
 }

@@ -25,7 +25,9 @@ const char* vk_result_name(VkResult result);
 // A recoverable failure, returned (never thrown) from device and renderer set-up.
 // `no_device` maps to exit code 3 (no Vulkan driver, no suitable device), `failed` to 1.
 struct Status {
-  enum Code { ok, no_device, failed };
+  // bad_request: the caller asked for something that is not there (e.g. --device 99):
+  // a usage error, not a missing device.
+  enum Code { ok, no_device, failed, bad_request };
   Code code = ok;
   std::string message;  // one line: what, where, what to do
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -156,7 +158,8 @@ Performance random_performance(uint32_t seed) {
   for (int i = 0; i < 4; ++i) {
     RoutineItem r;
     r.kind = static_cast<RoutineItem::Kind>(i % 3);
-    r.name = "AS" + std::to_string(i);
+    // Names the graphs know, so the performance would generate.
+    r.name = std::array<const char*, 4>{"AS1", "pole", "HA1", "AS4"}[static_cast<size_t>(i)];
     r.left_pole = (i % 2) ? 7 : -1;
     r.duration = (i % 2) ? 1.0 / 3.0 : 0.0;
     r.jump.v0 = pos(rng) + 1.0f;
@@ -180,7 +183,15 @@ Performance random_performance(uint32_t seed) {
       k.pole = (i % 2) ? 10 : -1;
       k.group = (i % 3) ? static_cast<int>(rng() % 5) : -1;
       if (i == 4) k.params = {{"step", awkward()}};
+      // A foot that names a pole stands on its top (as the posers place it); so the
+      // feet's flights stay short, every foot key is there.
+      if (id == TrackId::left_foot || id == TrackId::right_foot) k.position = p.find_pole(10)->top();
       p.timeline.track(id).keys.push_back(k);
+    }
+    // A ballistic flight lands where a performer could: here, where it took off.
+    auto& keys = p.timeline.track(id).keys;
+    for (size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (keys[i].interp == Interp::ballistic) keys[i + 1].position = keys[i].position;
     }
   }
   p.timeline.jumps.push_back({0.25, 0.5, 1.0 / 3.0 + 0.5, 1.5, 1, 1, 13});
@@ -513,7 +524,7 @@ TEST(PerformanceSave, FailureLeavesOldFileIntact) {
   write_text(dir + "/plain", old_text);
   const auto e1 = save_performance(p, dir + "/plain/perf.json");
   ASSERT_TRUE(e1.has_value());
-  EXPECT_NE(e1->find(dir + "/plain/perf.json.tmp"), std::string::npos) << *e1;
+  EXPECT_NE(e1->find("cannot create a temporary file in " + dir + "/plain"), std::string::npos) << *e1;
   EXPECT_NE(e1->find("Not a directory"), std::string::npos) << *e1;
   EXPECT_EQ(read_text(dir + "/plain"), old_text);
 
@@ -523,15 +534,15 @@ TEST(PerformanceSave, FailureLeavesOldFileIntact) {
   ASSERT_TRUE(e2.has_value());
   EXPECT_NE(e2->find("cannot rename"), std::string::npos) << *e2;
   EXPECT_TRUE(fs::is_directory(dir + "/folder.json/inside"));
-  EXPECT_FALSE(fs::exists(dir + "/folder.json.tmp"));
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find("meihua-tmp"), std::string::npos) << entry.path();
+  }
 
-  // The temporary's name is taken by a directory: the old file keeps its bytes.
+  // The old name of the temporary is taken by a directory: it no longer matters.
   write_text(dir + "/perf.json", old_text);
   fs::create_directories(dir + "/perf.json.tmp");
-  const auto e3 = save_performance(p, dir + "/perf.json");
-  ASSERT_TRUE(e3.has_value());
-  EXPECT_NE(e3->find("cannot create " + dir + "/perf.json.tmp"), std::string::npos) << *e3;
-  EXPECT_EQ(read_text(dir + "/perf.json"), old_text);
+  EXPECT_EQ(save_performance(p, dir + "/perf.json"), std::nullopt);
+  EXPECT_TRUE(load_performance(dir + "/perf.json").ok());
 }
 
 TEST(PerformanceSave, ReadOnlyDirectory) {

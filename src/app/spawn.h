@@ -1,0 +1,21 @@
+// meihua app: starting external programs (ffmpeg) without a shell.
+//
+// The program gets an argument vector (posix_spawnp), so no character of a file name is
+// ever interpreted: a path with an apostrophe, a space or "$(...)" is passed as it is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace meihua::app {
+
+// Whether `name` is an executable file in one of the folders of $PATH (or, when it
+// contains a '/', at that path).
+bool find_program(const std::string& name);
+
+// Runs argv[0] (looked up in $PATH) with `argv`, waits for it and returns its exit status
+// (128 + signal number when a signal ended it). -1 when it could not be started;
+// `error` then says why.
+int run_program(const std::vector<std::string>& argv, std::string* error);
+
+}  // namespace meihua::app

@@ -1,0 +1,63 @@
+# Hostile input: files, arguments, saves killed half-way, FIFOs. See tests/data/hostile/.
+set(_hostile_scripts ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts)
+set(_hostile_scratch ${CMAKE_BINARY_DIR}/test-scratch/hostile)
+
+# >= 80 files, each with its exit code and exact first line (tests/data/hostile/MANIFEST).
+add_test(NAME cli.hostile.corpus
+  COMMAND bash ${_hostile_scripts}/hostile_corpus.sh $<TARGET_FILE:meihua>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile ${_hostile_scratch}/corpus)
+
+# Odd arguments: each a range, a one-line message and exit 2 (tests/data/hostile/ARGUMENTS).
+add_test(NAME cli.hostile.arguments
+  COMMAND bash ${_hostile_scripts}/hostile_args.sh $<TARGET_FILE:meihua>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/ARGUMENTS ${_hostile_scratch}/args)
+
+# SIGKILL during `demo --write` 200 times: always the old or the new complete file.
+add_test(NAME cli.hostile.kill_during_save
+  COMMAND bash ${_hostile_scripts}/hostile_kill_save.sh $<TARGET_FILE:meihua> ${_hostile_scratch}/kill 200)
+set_tests_properties(cli.hostile.kill_during_save PROPERTIES TIMEOUT 300)
+
+# A FIFO as FILE is refused at once by every command that reads a file (a blocking open
+# would hang until `timeout` kills it, and the test fails).
+add_test(NAME cli.hostile.fifo COMMAND bash -c "
+  set -u; d='${_hostile_scratch}/fifo'; rm -rf \"$d\"; mkdir -p \"$d\"; mkfifo \"$d/f.json\"
+  want=\"$d/f.json: is a FIFO (named pipe), not a regular file\"
+  for cmd in 'validate' 'sample --t 0' 'render --out $d/out' 'edit'; do
+    got=$(timeout 10 $<TARGET_FILE:meihua> $cmd \"$d/f.json\" 2>&1 >/dev/null | head -n 1); rc=$?
+    code=$(timeout 10 $<TARGET_FILE:meihua> $cmd \"$d/f.json\" >/dev/null 2>&1; echo $?)
+    case \"$got\" in *\"$want\"*) ;; *) echo \"$cmd: got '$got'\"; exit 1 ;; esac
+    [ \"$code\" -eq 2 ] || { echo \"$cmd: exit $code, want 2\"; exit 1; }
+  done
+  echo 'every command refused the FIFO'")
+set_tests_properties(cli.hostile.fifo PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
+
+# render --video runs ffmpeg with an argument vector: a path with an apostrophe works and
+# a crafted path runs nothing of its own.
+add_test(NAME cli.hostile.video_path COMMAND bash ${_hostile_scripts}/hostile_video.sh $<TARGET_FILE:meihua>
+         ${_hostile_scratch}/video)
+set_tests_properties(cli.hostile.video_path PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 600)
+
+# render --size states the memory a size needs and refuses what the machine cannot hold
+# (here: an address-space limit of 4 GB against the ~11 GB of 16384x16384).
+add_test(NAME cli.hostile.render_memory COMMAND bash -c "
+  ulimit -v 4000000
+  msg=$($<TARGET_FILE:meihua> render --out '${_hostile_scratch}/mem' --size 16384x16384 2>&1 >/dev/null); rc=$?
+  echo \"$msg\"
+  [ $rc -eq 2 ] && case \"$msg\" in *'--size 16384x16384 needs about '*' GB of memory; this machine has '*' GB available'*) exit 0 ;; esac
+  exit 1")
+set_tests_properties(cli.hostile.render_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 60)
+
+# Out of memory is one line and exit 1, never an abort: an 8 MB file under a 400 MB limit.
+add_test(NAME cli.hostile.out_of_memory COMMAND bash -c "
+  d='${_hostile_scratch}/oom'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/big.json\" --min-keys 60000 >/dev/null || exit 1
+  for limit in 400000 150000 60000; do
+    out=$(ulimit -v $limit; $<TARGET_FILE:meihua> validate \"$d/big.json\" 2>&1); rc=$?
+    echo \"ulimit -v $limit: exit $rc: $out\"
+    case $rc in
+      0) [ \"$out\" = ok ] || exit 1 ;;
+      1) [ \"$out\" = 'meihua: out of memory' ] || exit 1 ;;
+      *) exit 1 ;;
+    esac
+  done")
+set_tests_properties(cli.hostile.out_of_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
