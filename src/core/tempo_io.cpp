@@ -7,7 +7,7 @@
 namespace meihua {
 namespace {
 
-using nlohmann::json;
+using json = JsonValue;
 
 class TempoReader {
  public:
@@ -38,7 +38,7 @@ class TempoReader {
       if (known) continue;
       std::string list;
       for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      std::string shown = it.key().substr(0, 64);
+      std::string shown(it.key().substr(0, 64));
       for (char& c : shown) c = static_cast<unsigned char>(c) < 0x20 ? '?' : c;
       error(p + "/" + escape_token(it.key()), "unknown field \"" + shown + "\" (known: " + list + ")");
     }
@@ -59,15 +59,15 @@ class TempoReader {
     unknown_fields(v, p, {"bpm", "first_beat", "beats_per_bar", "changes"});
     const size_t before = errors_.size();
     TempoSettings s;
-    if (const auto it = v.find("bpm"); it == v.end()) {
+    if (const auto it = v.find("bpm"); !it) {
       error(p, "missing field \"bpm\"");
     } else if (auto d = number(*it, p + "/bpm")) {
       s.bpm = *d;
     }
-    if (const auto it = v.find("first_beat"); it != v.end()) {
+    if (const auto it = v.find("first_beat")) {
       if (auto d = number(*it, p + "/first_beat")) s.first_beat = *d;
     }
-    if (const auto it = v.find("beats_per_bar"); it != v.end()) {
+    if (const auto it = v.find("beats_per_bar")) {
       if (!it->is_number_integer()) {
         error(p + "/beats_per_bar", std::string("expected an integer, got ") +
                                         (it->is_number() ? "a fractional number" : it->type_name()));
@@ -78,7 +78,7 @@ class TempoReader {
         s.beats_per_bar = static_cast<int>(it->get<int64_t>());
       }
     }
-    if (const auto it = v.find("changes"); it != v.end()) {
+    if (const auto it = v.find("changes")) {
       const std::string cp = p + "/changes";
       if (!it->is_array()) {
         error(cp, std::string("expected the tempo changes (a JSON array), got ") + it->type_name());
@@ -86,7 +86,7 @@ class TempoReader {
         error(cp, "at most " + std::to_string(kMaxTempoChanges) + " tempo changes, got " + std::to_string(it->size()));
       } else {
         for (size_t i = 0; i < it->size(); ++i) {
-          const json& c = (*it)[i];
+          const json c = (*it)[i];
           const std::string ip = cp + "/" + std::to_string(i);
           if (!c.is_object()) {
             error(ip, std::string("expected a tempo change {\"beat\": B, \"bpm\": X}, got ") + c.type_name());
@@ -97,7 +97,7 @@ class TempoReader {
           bool ok = true;
           for (const char* key : {"beat", "bpm"}) {
             const auto f = c.find(key);
-            if (f == c.end()) {
+            if (!f) {
               error(ip, std::string("missing field \"") + key + "\"");
               ok = false;
             } else if (auto d = number(*f, ip + "/" + key)) {
@@ -164,12 +164,12 @@ void write_json_string(std::string& out, std::string_view s) {
 
 }  // namespace
 
-void read_tempo_fields(const nlohmann::json& root, const JsonPositionIndex& index, std::string_view file,
+void read_tempo_fields(const JsonValue& root, const JsonPositionIndex& index, std::string_view file,
                        Performance& perf, std::vector<PerformanceError>& errors) {
   if (!root.is_object()) return;
   TempoReader reader(index, file, errors);
-  if (const auto it = root.find("tempo"); it != root.end()) reader.read_tempo(*it, perf);
-  if (const auto it = root.find("audio"); it != root.end()) reader.read_audio(*it, perf);
+  if (const auto it = root.find("tempo")) reader.read_tempo(*it, perf);
+  if (const auto it = root.find("audio")) reader.read_audio(*it, perf);
 }
 
 void write_tempo_fields(std::string& out, const Performance& perf) {

@@ -12,7 +12,6 @@
 
 #include "core/performance_io.h"
 
-#include <nlohmann/json.hpp>
 
 #include <string>
 #include <string_view>
@@ -22,7 +21,7 @@ namespace meihua {
 
 // Reads "tempo" and "audio" from the document's root object into `perf`, appending every
 // problem to `errors` located through `index` (file:line:col: /tempo/bpm: ...).
-void read_tempo_fields(const nlohmann::json& root, const JsonPositionIndex& index, std::string_view file,
+void read_tempo_fields(const JsonValue& root, const JsonPositionIndex& index, std::string_view file,
                        Performance& perf, std::vector<PerformanceError>& errors);
 
 // Appends the canonical lines for "tempo" and "audio" (each only when set), each line
