@@ -180,7 +180,7 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
   {
     std::vector<double> kept{start};
     for (double t : cuts) {
-      if (t - kept.back() >= kMinCutGap && end - t >= kMinCutGap) kept.push_back(t);
+      if (t - kept.back() >= kMinCutGap - 1e-9 && end - t >= kMinCutGap - 1e-9) kept.push_back(t);
     }
     if (end > start) kept.push_back(end);
     cuts = std::move(kept);
@@ -257,13 +257,20 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
   };
   // Slopes of a point whose value is set: one-sided at a cut (the slope may jump there),
   // central elsewhere. The stencil reaches neither past the cuts around the point nor
-  // past its neighbouring points (`near`: the smaller gap to them), so a bend between
+  // past `near` (after refinement: the smaller gap to its neighbours), so a bend between
   // two points does not blur the slopes beside it.
   auto slopes = [&](Point& p, double near) {
     if (p.cut) {
       const double gap_left = p.t - p.prev_cut_before, gap_right = p.next_cut_after - p.t;
       if (gap_right > 0.0) one_sided(p.t, std::min({0.01, gap_right / 3.5, near / 3.5}), p.value, p.right);
-      if (gap_left > 0.0) one_sided(p.t, -std::min({0.01, gap_left / 3.5, near / 3.5}), p.value, p.left);
+      if (gap_left > 0.0) {
+        // From the left limit: at a key that steps (after a hold) the value at t is the
+        // right-hand one.
+        Values limit;
+        source.sample(p.t - 1e-7, limit, nullptr);
+        align(limit, p.value);
+        one_sided(p.t - 1e-7, -std::min({0.01, gap_left / 3.5, near / 3.5}), limit, p.left);
+      }
       if (gap_right <= 0.0) p.right = p.left;
       if (gap_left <= 0.0) p.left = p.right;
       if (gap_left <= 0.0 && gap_right <= 0.0) p.left = p.right = Values{};
@@ -309,7 +316,9 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
     Point& p = pts[i];
     source.sample(p.t, p.value, &p.world);
     if (i > 0) align(p.value, pts[i - 1].value);
-    slopes(p, near_gap(pts, i));
+    // Frames and cuts take the widest stencil their cuts allow (float samples make a
+    // narrow one noisy); only refinement narrows it, where the motion bends.
+    slopes(p, 1e300);
     if (i > 0) sample_mid(pts[i - 1], p);
     if (i % 64 == 0) progress(0.7 * static_cast<double>(i) / static_cast<double>(initial));
   }
