@@ -28,6 +28,8 @@ struct ExportOptions {
   std::string file, gltf, bvh, frames, interpolation = "auto", units = "m";
   double fps = 0.0;
   int lod = 32;
+  bool gltf_only_given = false;  // --interpolation or --lod on the command line
+  bool bvh_only_given = false;   // --units on the command line
 };
 
 std::string lower(std::string s) {
@@ -163,6 +165,8 @@ int run_export(const ExportOptions& o) {
     throw CommandError(kExitUsage, "export: --gltf " + o.gltf + ": the name must end in .glb (binary) or .gltf (text)");
   }
   if (!o.bvh.empty() && !ends_with(o.bvh, ".bvh")) throw CommandError(kExitUsage, "export: --bvh " + o.bvh + ": the name must end in .bvh");
+  if (o.gltf_only_given && o.gltf.empty()) throw CommandError(kExitUsage, "export: --interpolation and --lod are glTF options: give --gltf OUT too");
+  if (o.bvh_only_given && o.bvh.empty()) throw CommandError(kExitUsage, "export: --units is a BVH option: give --bvh OUT too");
   const std::optional<KeyInterpolation> interpolation = parse_key_interpolation(o.interpolation);
   if (!interpolation) {
     throw CommandError(kExitUsage, "export: --interpolation must be auto, linear or cubicspline, not '" + o.interpolation + "'");
@@ -249,11 +253,16 @@ const bool registered = register_command({"export", "Export the performance as g
       sub.add_option("--bvh", o->bvh, "Write BVH motion capture: OUT.bvh");
       sub.add_option("--frames", o->frames, "Frame range A:B at --fps, inclusive (default: all); frame A is time 0");
       sub.add_option("--fps", o->fps, "Bake rate, frames per second (default: the performance's)");
-      sub.add_option("--interpolation", o->interpolation,
-                     "glTF keys: auto (cubic pieces where exact to 0.1 mm, baked elsewhere), linear or cubicspline (baked)");
-      sub.add_option("--lod", o->lod, "glTF mesh detail: segments around each ring, 6..512 (default 32)");
-      sub.add_option("--units", o->units, "BVH positions and offsets: m (default) or cm");
-      return [=] { return run_export(*o); };
+      CLI::Option* interpolation = sub.add_option(
+          "--interpolation", o->interpolation,
+          "glTF keys: auto (cubic pieces where exact to 0.1 mm, baked elsewhere), linear or cubicspline (baked)");
+      CLI::Option* lod = sub.add_option("--lod", o->lod, "glTF mesh detail: segments around each ring, 6..512 (default 32)");
+      CLI::Option* units = sub.add_option("--units", o->units, "BVH positions and offsets: m (default) or cm");
+      return [=] {
+        o->gltf_only_given = interpolation->count() > 0 || lod->count() > 0;
+        o->bvh_only_given = units->count() > 0;
+        return run_export(*o);
+      };
     }, 52});
 
 }  // namespace

@@ -46,6 +46,8 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
   meihua_export_cli(bad_interpolation 2 "--interpolation must be auto, linear or cubicspline, not 'step'"
     export --gltf ${_out}/x.glb --interpolation step)
   meihua_export_cli(bad_units 2 "--units must be m or cm" export --bvh ${_out}/x.bvh --units in)
+  meihua_export_cli(units_without_bvh 2 "--units is a BVH option: give --bvh OUT too" export --gltf ${_out}/x.glb --units cm)
+  meihua_export_cli(lod_without_gltf 2 "--interpolation and --lod are glTF options" export --bvh ${_out}/x.bvh --lod 12)
   meihua_export_cli(bad_lod 2 "--lod must be in \\[6, 512\\]" export --gltf ${_out}/x.glb --lod 2)
   meihua_export_cli(bad_frames 2 "--frames '9:3' is not A:B" export --gltf ${_out}/x.glb --frames 9:3)
   meihua_export_cli(frames_past_end 2 "--frames 0:999999 is past the end: the performance has frames 0\\.\\.[0-9]+ at 30 fps"
