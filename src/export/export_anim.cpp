@@ -188,6 +188,14 @@ std::optional<std::string> bake_animation(const Performance& performance, const 
 
   // ---- baked times: the cuts and every frame not too close to one
   const int frames = frame_count(end - start, o.fps);
+  if (frames <= 0 || frames > kMaxBakeFrames) {
+    return "the range has " + std::to_string(frames) + " frames at this rate; a glTF export bakes at most " +
+           std::to_string(kMaxBakeFrames) + " (lower --fps or export part of it with --frames)";
+  }
+  if (cuts.size() > static_cast<size_t>(kMaxBakeFrames)) {
+    return "the range has " + std::to_string(cuts.size()) + " key times; a glTF export takes at most " +
+           std::to_string(kMaxBakeFrames);
+  }
   const double frame_gap = std::min(kMinCutGap, 0.25 / o.fps);
   struct Point {
     double t = 0.0;           // performance seconds

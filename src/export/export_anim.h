@@ -93,6 +93,9 @@ struct AnimationBake {
   int max_error_target = -1;         // joint index or kLionHeadTarget
 };
 
+// The most frames (and key times) one bake takes: about 2.4 kB of samples each.
+constexpr int kMaxBakeFrames = 200000;
+
 // Samples the performance and keys the curves. nullopt on success, else why not (a bad
 // range or rate; nothing is written to `out` then).
 std::optional<std::string> bake_animation(const Performance& performance, const Skeleton& skeleton,

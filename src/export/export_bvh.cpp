@@ -124,6 +124,11 @@ std::optional<std::string> build_bvh(const Performance& performance, const BvhEx
   write_joint(write_joint, joint::pelvis, 0);
 
   const int frames = frame_count(end - o.start, o.fps);
+  constexpr int kMaxFrames = 1000000;  // about 640 bytes of text each
+  if (frames <= 0 || frames > kMaxFrames) {
+    return "the range has " + std::to_string(frames) + " frames at this rate; a BVH export writes at most " +
+           std::to_string(kMaxFrames) + " (lower --fps or export part of it with --frames)";
+  }
   char head[96];
   std::snprintf(head, sizeof head, "MOTION\nFrames: %d\nFrame Time: %.8f\n", frames, 1.0 / o.fps);
   out += head;

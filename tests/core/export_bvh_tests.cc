@@ -215,6 +215,11 @@ TEST(ExportBvh, RefusesBadOptions) {
   o.start = 3.0;
   o.end = 2.0;
   EXPECT_TRUE(build_bvh(demo(), o, text).has_value());
+  o.start = 0.0;
+  o.end = 86400.0;  // a day at 30 fps: 2.6 million frames
+  const auto err = build_bvh(demo(), o, text);
+  ASSERT_TRUE(err.has_value());
+  EXPECT_NE(err->find("at most 1000000"), std::string::npos) << *err;
 }
 
 }  // namespace

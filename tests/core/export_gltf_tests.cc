@@ -435,6 +435,16 @@ TEST(ExportGltf, RefusesBadOptions) {
   o.bake.start = 5.0;
   o.bake.end = 4.0;
   EXPECT_TRUE(build_gltf(demo(), o, bytes).has_value());
+  // A routine of a day would need gigabytes of samples: refused with the reason.
+  Performance long_one = demo();
+  Key late = long_one.timeline.track(TrackId::pelvis).keys.back();
+  late.time = 86400.0;
+  long_one.timeline.track(TrackId::pelvis).keys.push_back(late);
+  o.bake.start = 0.0;
+  o.bake.end = -1.0;
+  const auto err = build_gltf(long_one, o, bytes);
+  ASSERT_TRUE(err.has_value());
+  EXPECT_NE(err->find("at most 200000"), std::string::npos) << *err;
 }
 
 TEST(ExportGltf, UnwritablePathLeavesNothing) {
