@@ -1,28 +1,20 @@
 #include "audio/performance_audio.h"
 
+#include "core/file_io.h"
 #include "core/performance_io.h"
 #include "core/tempo_io.h"
 
-#include <fstream>
-#include <sstream>
 
 namespace meihua::audio {
 namespace {
 
 // Where "audio" sits in the performance file, read again (bounded like the loader).
 TextPosition audio_position(const std::string& performance_path) {
-  std::ifstream in(performance_path, std::ios::binary);
-  if (!in) return {};
   std::string text;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxPerformanceFileBytes) return {};
-  }
+  if (read_regular_file(performance_path, kMaxPerformanceFileBytes, text)) return {};
   JsonPositionIndex index;
   if (build_json_position_index(text, index)) return {};
-  const auto it = index.positions.find("/audio");
-  return it == index.positions.end() ? TextPosition{} : it->second;
+  return index.find("/audio");
 }
 
 }  // namespace
