@@ -81,6 +81,19 @@ TEST_P(BeatsAtTempo, DrumPatternWithAccents) {
 INSTANTIATE_TEST_SUITE_P(Tempi, BeatsAtTempo, ::testing::Values(80.0, 100.0, 120.0, 140.0, 160.0),
                          [](const auto& p) { return std::to_string(static_cast<int>(p.param)) + "bpm"; });
 
+TEST(Beats, FractionalTempoAt48kHzWithALatePickup) {
+  // Not a round tempo, another sample rate, a first beat well into the track.
+  const SynthTrack track = drum_pattern(97.3, 1.23, 20.0, 48000, 3);
+  const BeatTracking bt = track_beats(as_audio(track));
+  ASSERT_TRUE(bt.result) << bt.error;
+  const Accuracy a = measure(*bt.result, track, 97.3);
+  EXPECT_LT(a.bpm_error, 0.5);
+  EXPECT_LT(a.worst_beat_ms, 10.0);
+  EXPECT_EQ(a.missing, 0u);
+  // Beat 0 at 1.23 s is preceded by one at 0.613 s: the pattern starts before it.
+  EXPECT_NEAR(bt.result->offset, track.beats.front(), 0.010);
+}
+
 TEST(Beats, EveryFormatDecodesAndTracks) {
   const SynthTrack track = drum_pattern(120.0, 0.25, 12.0, 44100);
   for (const auto& [format, ext] : {std::pair{AudioFileFormat::wav_pcm16, "wav"}, {AudioFileFormat::wav_float, "wav"},
@@ -107,6 +120,8 @@ TEST(Beats, EveryFormatDecodesAndTracks) {
     const BeatTracking bt = track_beats(*r.audio);
     ASSERT_TRUE(bt.result) << ext << ": " << bt.error;
     const Accuracy a = measure(*bt.result, track, 120.0);
+    std::printf("%s (%s): %.3f BPM, worst beat %.2f ms\n", ext, r.audio->format.c_str(), bt.result->bpm,
+                a.worst_beat_ms);
     EXPECT_LT(a.bpm_error, 0.5) << ext;
     EXPECT_LT(a.worst_beat_ms, 10.0) << ext;
   }
