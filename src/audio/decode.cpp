@@ -79,6 +79,11 @@ AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view 
       return fail("the audio data is longer than the " + std::to_string(kMaxAudioFrames) +
                   " sample frames (10 min at 48 kHz) meihua reads");
     }
+    // Grow by doubling but never past the limit (the header's length may be short).
+    const size_t need = audio.samples.size() + static_cast<size_t>(got);
+    if (need > audio.samples.capacity()) {
+      audio.samples.reserve(std::min(static_cast<size_t>(kMaxAudioFrames), std::max(need, 2 * audio.samples.capacity())));
+    }
     for (sf_count_t f = 0; f < got; ++f) {
       float sum = 0.0f;
       const float* frame = chunk.data() + f * info.channels;

@@ -5,8 +5,9 @@
 // Bounded: a file is refused before any sample is decoded when it is not a regular file,
 // is larger than kMaxAudioFileBytes, or its header announces more than kMaxAudioFrames
 // sample frames; decoding stops with an error if the data turns out longer than the
-// header said. The decoded audio therefore never takes more than kMaxAudioFrames * 4
-// bytes (110 MiB) plus one 64 KiB-frame read buffer.
+// header said. The decoded samples therefore never take more than kMaxAudioFrames * 4
+// bytes (110 MiB; twice that for a moment while a file whose header understated its
+// length grows its buffer), plus a read buffer of 4096 frames.
 #pragma once
 
 #include <cstddef>
