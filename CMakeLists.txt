@@ -58,11 +58,12 @@ target_sources(meihua_core PRIVATE ${MEIHUA_EMBED_CPP})
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
 pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)  # only to quiet its stderr chatter (playback.cpp)
 file(GLOB MEIHUA_AUDIO_SOURCES CONFIGURE_DEPENDS src/audio/*.cpp)
 add_library(meihua_audio STATIC ${MEIHUA_AUDIO_SOURCES})
 target_include_directories(meihua_audio PUBLIC src)
 target_link_libraries(meihua_audio PUBLIC meihua_core
-  PRIVATE PkgConfig::SNDFILE PkgConfig::AUBIO PkgConfig::SDL2 Threads::Threads meihua_warnings)
+  PRIVATE PkgConfig::SNDFILE PkgConfig::AUBIO PkgConfig::SDL2 PkgConfig::ALSA Threads::Threads meihua_warnings)
 
 # ---- render: Vulkan backend + GLSL compiled to SPIR-V at build time ----------
 if(MEIHUA_WITH_RENDER)

@@ -1,6 +1,7 @@
 #include "audio/playback.h"
 
 #include <SDL2/SDL.h>
+#include <alsa/error.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,10 @@ int64_t clamp_frame(double seconds, const DecodedAudio& a) {
   return static_cast<int64_t>(std::min(f, static_cast<double>(a.samples.size())));
 }
 
+// ALSA prints its configuration errors to stderr (a dozen lines on a machine without a
+// sound card) while SDL probes it; SDL's own error says what failed, in one line.
+void quiet_alsa(const char*, int, const char*, int, const char*, ...) {}
+
 }  // namespace
 
 std::unique_ptr<AudioPlayer> AudioPlayer::open(std::shared_ptr<const DecodedAudio> audio, std::string* error) {
@@ -24,6 +29,7 @@ std::unique_ptr<AudioPlayer> AudioPlayer::open(std::shared_ptr<const DecodedAudi
   };
   if (!audio || audio->sample_rate <= 0 || audio->samples.empty()) return fail("no audio to play");
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  snd_lib_error_set_handler(&quiet_alsa);
   if (SDL_InitSubSystem(SDL_INIT_AUDIO) != 0) return fail(std::string("no audio driver (") + SDL_GetError() + ")");
   std::unique_ptr<AudioPlayer> p(new AudioPlayer());
   p->audio_ = std::move(audio);

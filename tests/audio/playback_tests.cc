@@ -43,6 +43,23 @@ TEST(Playback, NoDeviceFailsCleanly) {
   ::unsetenv("SDL_AUDIODRIVER");
 }
 
+TEST(Playback, AnAlsaDeviceThatIsNotThereFailsQuietly) {
+  // SDL's ALSA driver with a card no machine has: one line in the notice, nothing on
+  // stderr (alsa-lib would print its configuration errors there).
+  ::setenv("SDL_AUDIODRIVER", "alsa", 1);
+  ::setenv("AUDIODEV", "hw:97,3", 1);
+  ::testing::internal::CaptureStderr();
+  Playback p(ramp(8000, 1.0));
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  ::unsetenv("SDL_AUDIODRIVER");
+  ::unsetenv("AUDIODEV");
+  EXPECT_FALSE(p.audible());
+  const std::string notice = p.take_notice();
+  EXPECT_NE(notice.find("playing silently"), std::string::npos) << notice;
+  EXPECT_EQ(notice.find('\n'), std::string::npos);
+  EXPECT_EQ(printed, "");
+}
+
 TEST(Playback, SilentPlaybackKeepsTimeAndSaysSoOnce) {
   ::setenv("SDL_AUDIODRIVER", "no_such_driver", 1);
   Playback p(ramp(8000, 2.0));
