@@ -71,33 +71,45 @@ std::string poles_text(int a, int b) {
 
 class Builder {
  public:
-  Builder(Performance& perf, const Skeleton& sk) : perf_(perf), sk_(sk) {}
+  // `routine` is the items to generate (perf.routine, or one item a planner tries);
+  // `first_index` the routine index of routine[0] (for messages and jump spans).
+  Builder(const Performance& perf, std::span<const RoutineItem> routine, const Skeleton& sk, int first_index = 0)
+      : perf_(perf), routine_(routine), first_index_(first_index), sk_(sk) {}
 
-  std::optional<ChoreographyError> run() {
+  // The whole routine from the start stance; `states` (optional) gets the generator's
+  // state before every item and at the end.
+  std::optional<ChoreographyError> run(Timeline* out, std::vector<ChoreographyState>* states) {
     if (auto e = check_stage()) return e;
     start();
-    for (size_t i = 0; i < perf_.routine.size(); ++i) {
-      index_ = static_cast<int>(i);
-      const RoutineItem& item = perf_.routine[i];
-      bool ok = false;
-      switch (item.kind) {
-        case RoutineItem::Kind::action: ok = action(item); break;
-        case RoutineItem::Kind::jump: ok = jump(item); break;
-        case RoutineItem::Kind::gesture: ok = gesture(item); break;
-      }
-      if (!ok) return error_;
-    }
-    Performance check = perf_;
-    check.timeline = tl_;
-    if (auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0))) {
-      return ChoreographyError{-1, "generated keys fail the reach check: " + *bad};
-    }
-    perf_.timeline = std::move(tl_);
+    if (error_) return error_;
+    return run_from(0, out, states);
+  }
+
+  // Items [begin, end) from the state `from` onto `timeline` (which holds the keys
+  // before it); the reach check covers the whole result.
+  std::optional<ChoreographyError> resume(size_t begin, const ChoreographyState& from, Timeline timeline, Timeline* out,
+                                          std::vector<ChoreographyState>* states) {
+    if (auto e = check_stage()) return e;
+    load(from);
+    tl_ = std::move(timeline);
+    return run_from(begin, out, states);
+  }
+
+  // One item, no reach check (the caller checks the interval it cares about).
+  std::optional<ChoreographyError> one(ChoreographyState& state, Timeline& timeline) {
+    load(state);
+    tl_ = std::move(timeline);
+    const bool ok = item(0);
+    timeline = std::move(tl_);
+    if (!ok) return error_;
+    save(state);
     return std::nullopt;
   }
 
  private:
-  Performance& perf_;
+  const Performance& perf_;
+  std::span<const RoutineItem> routine_;
+  int first_index_ = 0;
   const Skeleton& sk_;
   Timeline tl_;
   PoseState st_;
@@ -107,10 +119,60 @@ class Builder {
   std::string prev_action_ = "AS1", prev_gesture_ = "HA1";
   std::optional<ChoreographyError> error_;
 
+  std::optional<ChoreographyError> run_from(size_t begin, Timeline* out, std::vector<ChoreographyState>* states) {
+    if (states) {
+      states->resize(routine_.size() + 1);
+      save((*states)[begin]);
+    }
+    for (size_t i = begin; i < routine_.size(); ++i) {
+      if (!item(i)) return error_;
+      if (states) save((*states)[i + 1]);
+    }
+    Performance check;
+    check.fps = perf_.fps;
+    check.g = perf_.g;
+    check.timeline = std::move(tl_);
+    if (auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0))) {
+      return ChoreographyError{-1, "generated keys fail the reach check: " + *bad};
+    }
+    *out = std::move(check.timeline);
+    return std::nullopt;
+  }
+
+  bool item(size_t i) {
+    index_ = first_index_ + static_cast<int>(i);
+    const RoutineItem& it = routine_[i];
+    switch (it.kind) {
+      case RoutineItem::Kind::action: return action(it);
+      case RoutineItem::Kind::jump: return jump(it);
+      case RoutineItem::Kind::gesture: return gesture(it);
+    }
+    return fail("unknown item kind");
+  }
+
+  void save(ChoreographyState& s) const {
+    s.pose = st_;
+    s.body_t = body_t_;
+    s.hand_t = hand_t_;
+    s.prev_action = prev_action_;
+    s.prev_gesture = prev_gesture_;
+    s.groups = groups_;
+    for (size_t t = 0; t < s.keys.size(); ++t) s.keys[t] = tl_.tracks[t].keys.size();
+    s.jumps = tl_.jumps.size();
+  }
+  void load(const ChoreographyState& s) {
+    st_ = s.pose;
+    body_t_ = s.body_t;
+    hand_t_ = s.hand_t;
+    prev_action_ = s.prev_action;
+    prev_gesture_ = s.prev_gesture;
+    groups_ = s.groups;
+  }
+
   bool fail(const std::string& what) {
     std::string label = "routine[" + std::to_string(index_) + "]";
-    if (index_ >= 0) {
-      const RoutineItem& item = perf_.routine[static_cast<size_t>(index_)];
+    if (index_ >= first_index_ && index_ - first_index_ < static_cast<int>(routine_.size())) {
+      const RoutineItem& item = routine_[static_cast<size_t>(index_ - first_index_)];
       label += " (" + std::string(routine_kind_name(item.kind)) + " " + item.name + ")";
     }
     error_ = ChoreographyError{index_, label + ": " + what};
@@ -610,13 +672,94 @@ class Builder {
 
 std::span<const ChoreographyParam> choreography_params() { return kParams; }
 
-std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton) {
+double default_action_duration(std::string_view prev_action, std::string_view action) {
+  const ActionGraph& g = stance_graph();
+  std::vector<int> nodes;
+  if (!PlanJob{&g, std::string(prev_action), std::string(action), &nodes, nullptr}.run()) return -1.0;
+  double natural = 0.0;
+  for (int n : nodes) natural += poser_duration(g.nodes[static_cast<size_t>(n)].posers[0].poser);
+  return natural;
+}
+
+double default_jump_duration(double flight) {
+  const PoserParams none;
+  return 2 * poser_duration(Poser::PT1) + choreo_param(none, "anticipate") + choreo_param(none, "push") +
+         choreo_param(none, "recover") + flight;
+}
+
+std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton,
+                                                   std::vector<ChoreographyState>* states) {
   try {
-    Builder b(performance, skeleton);
-    return b.run();
+    Builder b(performance, performance.routine, skeleton);
+    Timeline out;
+    if (auto e = b.run(&out, states)) return e;
+    performance.timeline = std::move(out);
+    return std::nullopt;
   } catch (const std::exception& e) {
     // A broken shipped graph file: stance_graph() / hand_graph() throw with its message.
     return ChoreographyError{-1, e.what()};
+  }
+}
+
+std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton) {
+  return generate_timeline(performance, skeleton, nullptr);
+}
+
+std::optional<ChoreographyError> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
+                                                 std::vector<ChoreographyState>* states) {
+  if (!states || states->size() != performance.routine.size() + 1 || first > performance.routine.size()) {
+    // Nothing to resume from: the whole routine.
+    return generate_timeline(performance, skeleton, states);
+  }
+  if (first == 0) return generate_timeline(performance, skeleton, states);
+  const ChoreographyState& from = (*states)[first];
+  Timeline kept;
+  for (size_t t = 0; t < kept.tracks.size(); ++t) {
+    const auto& keys = performance.timeline.tracks[t].keys;
+    if (from.keys[t] > keys.size()) return generate_timeline(performance, skeleton, states);
+    kept.tracks[t].keys.assign(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(from.keys[t]));
+  }
+  if (from.jumps > performance.timeline.jumps.size()) return generate_timeline(performance, skeleton, states);
+  kept.jumps.assign(performance.timeline.jumps.begin(),
+                    performance.timeline.jumps.begin() + static_cast<std::ptrdiff_t>(from.jumps));
+  try {
+    std::vector<ChoreographyState> fresh(states->begin(), states->end());
+    Builder b(performance, performance.routine, skeleton);
+    Timeline out;
+    if (auto e = b.resume(first, from, std::move(kept), &out, &fresh)) return e;
+    performance.timeline = std::move(out);
+    *states = std::move(fresh);
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return ChoreographyError{-1, e.what()};
+  }
+}
+
+std::optional<ChoreographyError> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
+                                               const Skeleton& skeleton, ChoreographyState& state, Timeline& timeline) {
+  try {
+    Builder b(stage, std::span<const RoutineItem>(&item, 1), skeleton, routine_index);
+    return b.one(state, timeline);
+  } catch (const std::exception& e) {
+    return ChoreographyError{-1, e.what()};
+  }
+}
+
+std::optional<ChoreographyState> start_state(const Performance& stage, const Skeleton& skeleton, Timeline* keys) {
+  try {
+    Performance empty;
+    empty.fps = stage.fps;
+    empty.g = stage.g;
+    empty.poles = stage.poles;
+    empty.start_left_pole = stage.start_left_pole;
+    empty.start_right_pole = stage.start_right_pole;
+    empty.start_yaw = stage.start_yaw;
+    std::vector<ChoreographyState> states;
+    if (generate_timeline(empty, skeleton, &states)) return std::nullopt;
+    if (keys) *keys = std::move(empty.timeline);
+    return states.front();
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
 }
 
@@ -626,13 +769,22 @@ std::optional<ChoreographyError> generate_timeline(Performance& performance) {
 }
 
 std::optional<std::string> check_reach(const Performance& perf, const Skeleton& sk, double step) {
+  return check_reach(perf, sk, step, 0.0, perf.timeline.duration());
+}
+
+std::optional<std::string> check_reach(const Performance& perf, const Skeleton& sk, double step, double t0, double t1) {
   const Timeline& tl = perf.timeline;
-  const double duration = tl.duration();
   if (!(step > 0.0)) return "check_reach: step must be > 0";
   std::vector<double> times;
-  for (double t = 0.0; t <= duration + 1e-9; t += step) times.push_back(t);
+  for (double i = std::max(0.0, std::ceil(t0 / step - 1e-9));; i += 1.0) {
+    const double t = i * step;
+    if (t > t1 + 1e-9) break;
+    times.push_back(t);
+  }
   for (const Track& tr : tl.tracks) {
-    for (const Key& k : tr.keys) times.push_back(k.time);
+    for (const Key& k : tr.keys) {
+      if (k.time >= t0 - 1e-9 && k.time <= t1 + 1e-9) times.push_back(k.time);
+    }
   }
   const float leg = leg_length(sk), arm = arm_length(sk);
   const float leg_fold = std::fabs(sk.bone_length(joint::left_knee) - sk.bone_length(joint::left_ankle)) + 0.01f;

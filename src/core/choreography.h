@@ -18,7 +18,11 @@
 #pragma once
 
 #include "core/performance.h"
+#include "core/posers.h"
 #include "core/rig.h"
+
+#include <array>
+#include <vector>
 
 #include <optional>
 #include <span>
@@ -40,6 +44,12 @@ struct ChoreographyParam {
 };
 std::span<const ChoreographyParam> choreography_params();
 
+// How long an item lasts with the posers' defaults (duration 0, no timing parameters):
+// a stance action after `prev_action` (the sum of its planned posers' times; -1 when the
+// graph plans no such action), and a jump whose flight takes `flight` seconds.
+double default_action_duration(std::string_view prev_action, std::string_view action);
+double default_jump_duration(double flight);
+
 // Replaces performance.timeline with the keys generated from its poles and routine
 // (the default 1.70 m skeleton, or `skeleton`). On error the timeline is left as it
 // was. Errors: bad poles or start poles, an unknown pole, action or gesture, a step
@@ -48,11 +58,46 @@ std::span<const ChoreographyParam> choreography_params();
 std::optional<ChoreographyError> generate_timeline(Performance& performance);
 std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton);
 
+// The generator between two routine items: the pose the next item starts from, the
+// body and hand clocks, the previous stance action and gesture, and how many keys each
+// track and how many jump spans the timeline has so far (the keys before the item).
+struct ChoreographyState {
+  PoseState pose;
+  double body_t = 0.0, hand_t = 0.0;
+  std::string prev_action = "AS1", prev_gesture = "HA1";
+  int groups = 0;
+  std::array<size_t, kTrackCount> keys{};
+  size_t jumps = 0;
+};
+
+// generate_timeline that also fills *states with routine.size() + 1 entries: states[i]
+// is the generator before item i, states.back() after the last item.
+std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton,
+                                                   std::vector<ChoreographyState>* states);
+// Regenerates items [first, end): keeps the keys and jump spans the timeline has before
+// (*states)[first] and generates the rest from that state (states from a generation of
+// this stage whose items before `first` are unchanged). Updates *states. When states
+// do not fit the routine, regenerates everything. Same errors as generate_timeline.
+std::optional<ChoreographyError> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
+                                                 std::vector<ChoreographyState>* states);
+// Generates one item (for planners that try moves): from `state`, appending keys to
+// `timeline` (only the last key of each track is read), then advances `state`.
+// `routine_index` labels messages and jump spans. No reach check (check_reach over the
+// item's interval does it). On error state and timeline are unspecified.
+std::optional<ChoreographyError> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
+                                               const Skeleton& skeleton, ChoreographyState& state, Timeline& timeline);
+// The state before the first item of a routine on `stage` (its poles, start, fps, g),
+// with the start keys in *keys; nullopt when the start cannot be stood on.
+std::optional<ChoreographyState> start_state(const Performance& stage, const Skeleton& skeleton, Timeline* keys);
+
 // Samples the eased tracks every `step` seconds over the whole timeline (and at every
 // key) and checks each limb's root-to-end distance: legs (pelvis key + rotated hip
 // offset to the foot key's sole - rotated sole offset) within [|L1-L2| + 1 cm,
 // 0.97 (L1+L2)], arms (shoulder to palm, plus or minus the grip length) likewise.
 // Returns the first violation ("left leg at t = 3.200 s: 0.981 of its length") or nullopt.
 std::optional<std::string> check_reach(const Performance& performance, const Skeleton& skeleton, double step);
+// The same over [t0, t1] only: the frame times i * step inside it and the keys inside it.
+std::optional<std::string> check_reach(const Performance& performance, const Skeleton& skeleton, double step,
+                                       double t0, double t1);
 
 }  // namespace meihua

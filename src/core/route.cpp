@@ -1,0 +1,836 @@
+#include "core/route.h"
+
+#include "core/action_graph.h"
+#include "core/choreography.h"
+#include "core/jump.h"
+#include "core/posers.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <queue>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace meihua {
+namespace {
+
+constexpr float kDeg = kPi / 180.0f;
+constexpr int kActionCount = 7;  // AS1..AS7: index 0..6
+constexpr double kTie = 1e-9;
+
+std::string fmt(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c, d);
+  return buf;
+}
+
+glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
+
+std::string action_id(int index) { return "AS" + std::to_string(index + 1); }
+int action_index(std::string_view id) {
+  if (id.size() == 3 && id[0] == 'A' && id[1] == 'S' && id[2] >= '1' && id[2] <= '7') return id[2] - '1';
+  return 0;
+}
+
+// Lexicographic cost: the measure asked for, then time.
+struct Cost {
+  double primary = 0.0, time = 0.0;
+  Cost operator+(const Cost& o) const { return {primary + o.primary, time + o.time}; }
+  bool operator<(const Cost& o) const {
+    if (primary < o.primary - kTie) return true;
+    if (primary > o.primary + kTie) return false;
+    return time < o.time - kTie;
+  }
+};
+
+struct Move {
+  bool jump = false;
+  uint8_t kind = 0;      // action index (1..5: AS2..AS6) for steps
+  uint8_t variant = 0;   // jump arc variant
+  int left = -1, right = -1;  // pole indices after the move
+  float v0 = 0.0f;
+  bool high_arc = false;
+  double distance = 0.0;  // jump R (for the name)
+  double duration = 0.0;
+};
+
+struct Node {
+  uint64_t key = 0;
+  int parent = -1;
+  Move move;
+  Cost g;
+  int depth = 0;
+  int via = 0;
+  ChoreographyState state;
+  Timeline tail;
+};
+
+struct Entry {
+  Cost f, g;
+  int parent = -1;
+  Move move;
+  int via = 0;
+  uint64_t key = 0;  // the state the move is expected to reach
+  uint64_t seq = 0;
+  bool operator<(const Entry& o) const {  // for std::priority_queue: the smallest f on top
+    if (o.f < f) return true;
+    if (f < o.f) return false;
+    return seq > o.seq;
+  }
+};
+
+class Planner {
+ public:
+  explicit Planner(const RouteRequest& rq) : rq_(rq), stage_(*rq.stage) {
+    for (size_t i = 0; i < stage_.poles.size(); ++i) index_[stage_.poles[i].id] = static_cast<int>(i);
+    hmin_ = 1e9f;
+    hmax_ = -1e9f;
+    for (const Pole& p : stage_.poles) hmin_ = std::min(hmin_, p.height), hmax_ = std::max(hmax_, p.height);
+    // Spatial hash: 1 m cells.
+    for (size_t i = 0; i < stage_.poles.size(); ++i) cells_[cell_of(stage_.poles[i].ground)].push_back(static_cast<int>(i));
+    const PoserParams none;
+    spacing_ = poser_param(Poser::PF3, none, "spacing");
+    stand_ext_ = poser_param(Poser::PT1, none, "extension");
+    free_ext_ = poser_param(Poser::PT1, none, "free_extension");
+    for (const ChoreographyParam& c : choreography_params()) {
+      if (c.name == "takeoff_extension") takeoff_ext_ = c.value;
+      if (c.name == "landing_extension") landing_ext_ = c.value;
+    }
+    // Step plans and durations by (previous action, action); classes of previous actions
+    // that plan every action alike.
+    const ActionGraph& g = stance_graph();
+    std::array<std::vector<std::vector<int>>, kActionCount> plans;
+    for (int p = 0; p < kActionCount; ++p) {
+      plans[p].resize(kActionCount);
+      for (int a = 1; a <= 5; ++a) {
+        std::vector<int> nodes;
+        if (PlanJob{&g, action_id(p), action_id(a), &nodes, nullptr}.run()) plans[p][a] = nodes;
+        step_cost_[p][a] = default_action_duration(action_id(p), action_id(a));
+        pivot_[p][a] = false;
+        for (int n : nodes) pivot_[p][a] = pivot_[p][a] || g.nodes[static_cast<size_t>(n)].id == "PF1.pivot";
+      }
+    }
+    for (int p = 0; p < kActionCount; ++p) {
+      class_[p] = p;
+      for (int q = 0; q < p; ++q) {
+        if (plans[q] == plans[p]) {
+          class_[p] = class_[q];
+          break;
+        }
+      }
+    }
+    jump_fixed_ = default_jump_duration(0.0);
+    c_min_ = jump_fixed_;
+    for (int p = 0; p < kActionCount; ++p) {
+      for (int a = 1; a <= 5; ++a) {
+        if (step_cost_[p][a] > 0) c_min_ = std::min(c_min_, step_cost_[p][a]);
+      }
+    }
+    // The longest a stance's midpoint can travel in one move: a step at most the stance
+    // width plus the shared-pole offset; a jump its R, bounded by the projectile's reach
+    // from the highest take-off pelvis to the lowest landing pelvis.
+    const float L = leg_length(sk_);
+    // Pelvis heights: at least the ankle's less the hip's offset above the lowest top,
+    // at most that plus the leg at take-off extension above the highest.
+    lift_min_ = -sk_.sole_offset().y - (sk_.bind_position(joint::left_hip).y - sk_.bind_position(joint::pelvis).y);
+    const double dh_min = double(hmin_) - double(hmax_) - takeoff_ext_ * L;
+    const double v0 = rq_.max_v0, gg = stage_.g;
+    r_max_ = v0 / gg * std::sqrt(std::max(0.0, v0 * v0 - 2.0 * gg * dh_min));
+    step_mid_ = kRouteStanceWidth + 0.1;
+  }
+
+  RouteResult run();
+  std::vector<RouteCandidate> candidates(const std::vector<RoutineItem>& routine);
+
+ private:
+  const RouteRequest& rq_;
+  const Performance& stage_;
+  Skeleton sk_;
+  std::unordered_map<int, int> index_;
+  std::unordered_map<int64_t, std::vector<int>> cells_;
+  std::unordered_map<int, std::vector<int>> near_;  // pole index -> poles within the stance width
+  float hmin_ = 0, hmax_ = 0, spacing_ = 0.13f, stand_ext_ = 0.88f, free_ext_ = 0.95f;
+  float takeoff_ext_ = 0.95f, landing_ext_ = 0.8f;
+  double step_cost_[kActionCount][kActionCount]{};
+  bool pivot_[kActionCount][kActionCount]{};
+  int class_[kActionCount]{};
+  double jump_fixed_ = 0, c_min_ = 0, r_max_ = 0, step_mid_ = 0;
+  double lift_min_ = 0;  // the pelvis stands at least this far above the lower sole
+  float start_yaw_ = 0.0f;
+  bool exact_arcs_ = false;  // enumerate() picks arcs at once (candidates()) or lazily (run())
+  static constexpr uint8_t kArcPending = 255;
+  Performance scratch_;  // fps, g and a tail timeline for the reach check
+  double longest_step_ = 0.0;
+  size_t generated_ = 0;
+
+  const Pole& pole(int index) const { return stage_.poles[static_cast<size_t>(index)]; }
+  static int64_t cell_key(int x, int z) { return (int64_t(x) << 32) ^ int64_t(uint32_t(z)); }
+  static int64_t cell_of(const glm::vec2& p) {
+    return cell_key(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)));
+  }
+  template <class F>
+  void for_poles_within(const glm::vec2& at, double radius, F&& f) const {
+    const int x0 = static_cast<int>(std::floor(at.x - radius)), x1 = static_cast<int>(std::floor(at.x + radius));
+    const int z0 = static_cast<int>(std::floor(at.y - radius)), z1 = static_cast<int>(std::floor(at.y + radius));
+    const float r2 = static_cast<float>(radius * radius);
+    for (int x = x0; x <= x1; ++x) {
+      for (int z = z0; z <= z1; ++z) {
+        const auto it = cells_.find(cell_key(x, z));
+        if (it == cells_.end()) continue;
+        for (int i : it->second) {
+          const glm::vec2 d = pole(i).ground - at;
+          if (glm::dot(d, d) <= r2) f(i);
+        }
+      }
+    }
+  }
+  const std::vector<int>& near(int i) {
+    auto it = near_.find(i);
+    if (it != near_.end()) return it->second;
+    std::vector<int> list;
+    for_poles_within(pole(i).ground, kRouteStanceWidth, [&](int j) {
+      if (j != i) list.push_back(j);
+    });
+    std::sort(list.begin(), list.end());
+    return near_[i] = std::move(list);
+  }
+
+  int pole_index(int id) const {
+    const auto it = index_.find(id);
+    return it == index_.end() ? -1 : it->second;
+  }
+
+  static int yaw_bin(float yaw, float bin) {
+    float w = std::remainder(yaw, 2.0f * kPi);
+    return static_cast<int>(std::floor((w + kPi) / bin + 1e-4f));
+  }
+  uint64_t key_of(int left, int right, float heading, float left_yaw, float right_yaw, int prev, int via) const {
+    const uint64_t h = static_cast<uint64_t>(yaw_bin(heading, 1.0f * kDeg)) & 0x1ff;
+    const uint64_t yl = static_cast<uint64_t>(yaw_bin(left_yaw - heading, 10.0f * kDeg)) & 0x3f;
+    const uint64_t yr = static_cast<uint64_t>(yaw_bin(right_yaw - heading, 10.0f * kDeg)) & 0x3f;
+    return (uint64_t(uint16_t(left)) << 48) | (uint64_t(uint16_t(right)) << 32) | (h << 23) | (yl << 17) |
+           (yr << 11) | (uint64_t(class_[prev] & 0x7) << 8) | uint64_t(via & 0xff);
+  }
+  uint64_t key_of(const ChoreographyState& s, int via) const {
+    return key_of(pole_index(s.pose.feet[0].pole), pole_index(s.pose.feet[1].pole), s.pose.yaw, s.pose.feet[0].yaw,
+                  s.pose.feet[1].yaw, action_index(s.prev_action), via);
+  }
+
+  // Via poles passed after standing on (left, right) with `via` passed before.
+  int advance_via(int left, int right, int via) const {
+    while (via < static_cast<int>(rq_.via.size())) {
+      const int v = pole_index(rq_.via[static_cast<size_t>(via)]);
+      if (v != left && v != right) break;
+      ++via;
+    }
+    return via;
+  }
+
+  // ---- the heuristic ----------------------------------------------------------------
+  glm::vec2 goal_mid() const {
+    return 0.5f * (pole(pole_index(rq_.to.left)).ground + pole(pole_index(rq_.to.right)).ground);
+  }
+  double relaxed_cost(double distance) const {
+    if (distance <= 0.0) return 0.0;
+    const double d_max = std::max(step_mid_, r_max_);
+    const double k = std::ceil(distance / d_max - 1e-9);
+    return c_min_ * k + std::max(0.0, distance - k * step_mid_) / rq_.max_v0;
+  }
+  Cost heuristic(const glm::vec2& mid, int via) const {
+    constexpr double half = 0.5 * kRouteStanceWidth + 0.1;  // a stance's midpoint to its poles
+    double d = 0.0;
+    glm::vec2 at = mid;
+    double slack = half;
+    for (size_t k = static_cast<size_t>(via); k < rq_.via.size(); ++k) {
+      const glm::vec2 v = pole(pole_index(rq_.via[k])).ground;
+      d += std::max(0.0, double(glm::length(v - at)) - slack);
+      at = v;
+      slack = 2.0 * half;
+    }
+    d += std::max(0.0, double(glm::length(goal_mid() - at)) - (slack - half) - 0.1);
+    return {rq_.prefer == RoutePrefer::time ? relaxed_cost(d) : 0.0, relaxed_cost(d)};
+  }
+  Cost move_cost(const Move& m) const {
+    const double primary = rq_.prefer == RoutePrefer::time    ? m.duration
+                           : rq_.prefer == RoutePrefer::steps ? (m.jump ? 0.0 : 1.0)
+                                                              : (m.jump ? 1.0 : 0.0);
+    return {primary, m.duration};
+  }
+
+  // ---- moves ------------------------------------------------------------------------
+  std::optional<glm::vec3> pelvis_over(const std::array<FootState, 2>& feet, float yaw, float ext) const {
+    const glm::vec2 at = (xz(feet[0].sole) + xz(feet[1].sole)) * 0.5f;
+    const auto yl = pelvis_height_for(sk_, at, yaw, Side::left, feet[0], ext);
+    const auto yr = pelvis_height_for(sk_, at, yaw, Side::right, feet[1], ext);
+    if (!yl || !yr) return std::nullopt;
+    return glm::vec3(at.x, std::min(*yl, *yr), at.y);
+  }
+
+  // The arc of a jump: variant 0 the fastest that lands, 1 halfway to the least V0.
+  struct Arc {
+    float v0;
+    bool high;
+    double flight;
+  };
+  std::optional<Arc> arc(double distance, double rise, int variant) const {
+    const double g = stage_.g, least = least_launch_speed(distance, rise, g);
+    if (least > rq_.max_v0 + 1e-9) return std::nullopt;
+    auto try_v = [&](double v, std::optional<Arc>& best) {
+      const float vf = static_cast<float>(std::round(v * 100.0) / 100.0);
+      if (vf > rq_.max_v0 + 1e-6 || !(vf > 0.0f)) return;
+      JumpSolution sol;
+      if (!JumpJob{distance, rise, double(vf), g, &sol}.run()) return;
+      for (bool high : {false, true}) {
+        const JumpArc& a = high ? sol.high : sol.low;
+        if (rise > 0.0 && a.apex_time >= a.flight_time) continue;  // still rising at contact
+        if (!best || a.flight_time < best->flight - 1e-12) best = Arc{vf, high, a.flight_time};
+      }
+    };
+    std::optional<Arc> fastest;
+    double top = rq_.max_v0;
+    if (rise > 0.0 && distance > 1e-6) {
+      // The low arc stops rising at contact at the speed whose apex is the landing point.
+      const double vy = std::sqrt(2.0 * g * rise), t = vy / g, vx = distance / t;
+      top = std::min(top, std::sqrt(vx * vx + vy * vy));
+    }
+    const double floor_v = std::floor(top * 100.0 + 1e-6) / 100.0;
+    for (double v : {floor_v, floor_v - 0.01, floor_v - 0.02, std::ceil(least * 100.0 - 1e-6) / 100.0,
+                     std::ceil(least * 100.0 - 1e-6) / 100.0 + 0.01}) {
+      if (v >= least - 1e-9) try_v(v, fastest);
+    }
+    if (!fastest || variant == 0) return fastest;
+    std::optional<Arc> half;
+    try_v(0.5 * (least + double(fastest->v0)) + 0.005, half);
+    if (!half || half->v0 == fastest->v0) return std::nullopt;
+    return half;
+  }
+
+  // A jump from `pose` onto (la, rb): the landing heading and the pelvis at take-off and
+  // at landing contact, as the choreographer computes them.
+  struct Landing {
+    float heading = 0.0f;
+    glm::vec3 p0{0.0f}, p1{0.0f};
+  };
+  std::optional<Landing> landing(const PoseState& pose, int la, int rb) const {
+    Landing out;
+    float heading = pose.yaw;
+    if (la != rb && glm::length(pole(la).ground - pole(rb).ground) >= 0.2f) {
+      heading = yaw_of(glm::vec3(-(pole(la).ground.y - pole(rb).ground.y), 0.0f, pole(la).ground.x - pole(rb).ground.x));
+    }
+    out.heading = pose.yaw + std::remainder(heading - pose.yaw, 2.0f * kPi);
+    std::array<FootState, 2> land;
+    land[0] = {pole(la).top(), out.heading, pole(la).id};
+    land[1] = {pole(rb).top(), out.heading, pole(rb).id};
+    if (la == rb) {
+      const glm::vec3 off = rotate_yaw(out.heading, {spacing_ * 0.5f, 0.0f, 0.0f});
+      land[0].sole += off;
+      land[1].sole -= off;
+    }
+    const auto p0 = pelvis_over(pose.feet, pose.yaw, takeoff_ext_);
+    const auto p1 = pelvis_over(land, out.heading, landing_ext_);
+    if (!p0 || !p1) return std::nullopt;
+    out.p0 = *p0;
+    out.p1 = *p1;
+    return out;
+  }
+  // The move of variant `variant` onto (la, rb) with its arc, or nullopt.
+  std::optional<Move> jump_move(const PoseState& pose, int la, int rb, int variant) const {
+    const auto l = landing(pose, la, rb);
+    if (!l) return std::nullopt;
+    const double distance = glm::length(xz(l->p1) - xz(l->p0));
+    const auto a = arc(distance, double(l->p1.y) - double(l->p0.y), variant);
+    if (!a) return std::nullopt;
+    Move m;
+    m.jump = true;
+    m.variant = static_cast<uint8_t>(variant);
+    m.left = la;
+    m.right = rb;
+    m.v0 = a->v0;
+    m.high_arc = a->high;
+    m.distance = distance;
+    m.duration = jump_fixed_ + a->flight;
+    return m;
+  }
+
+  // Every move from `s` passing the cheap checks: f(move, predicted key, stance midpoint after).
+  template <class F>
+  void enumerate(const ChoreographyState& s, int via, F&& f) {
+    const PoseState& pose = s.pose;
+    const int prev = action_index(s.prev_action);
+    const int cur[2] = {pole_index(pose.feet[0].pole), pole_index(pose.feet[1].pole)};
+    if (cur[0] < 0 || cur[1] < 0) return;
+    const glm::vec3 left_dir = rotate_yaw(pose.yaw, {1.0f, 0.0f, 0.0f});
+    const glm::vec3 fwd_dir = rotate_yaw(pose.yaw, {0.0f, 0.0f, 1.0f});
+    // Steps.
+    for (Side free : {Side::left, Side::right}) {
+      const Side sup = free == Side::left ? Side::right : Side::left;
+      const size_t fi = static_cast<size_t>(free), si = static_cast<size_t>(sup);
+      const int s_pole = cur[si];
+      const FootState& sup_foot = pose.feet[si];
+      const FootState& free_foot = pose.feet[fi];
+      std::vector<int> targets = near(s_pole);
+      targets.push_back(s_pole);
+      for (int v : targets) {
+        if (v == cur[fi]) continue;
+        const glm::vec3 goal = sole_on_pole(pole(v), free, sup_foot, pose.yaw, spacing_);
+        const glm::vec3 ls = free == Side::left ? goal : sup_foot.sole, rs = free == Side::left ? sup_foot.sole : goal;
+        float heading = pose.yaw;
+        const glm::vec2 d = xz(ls) - xz(rs);
+        if (glm::length(d) >= 0.2f) heading = yaw_of(glm::vec3(-d.y, 0.0f, d.x));
+        heading = pose.yaw + std::remainder(heading - pose.yaw, 2.0f * kPi);
+        const float turn = std::fabs(heading - pose.yaw);
+        const float side = glm::dot(goal - sup_foot.sole, left_dir) * (free == Side::left ? 1.0f : -1.0f);
+        if (side < 0.02f) continue;  // the feet would cross
+        const float fwd = glm::dot(goal - free_foot.sole, fwd_dir);
+        const float lat = std::fabs(glm::dot(goal - free_foot.sole, left_dir));
+        std::optional<bool> standable[2];  // by pivot
+        for (int kind = 1; kind <= 5; ++kind) {
+          bool ok = false;
+          switch (kind) {
+            case 1: ok = fwd > 0.05f && turn <= 45.0f * kDeg; break;               // AS2
+            case 2: ok = fwd < -0.05f && turn <= 45.0f * kDeg; break;              // AS3
+            case 3: ok = turn <= 90.0f * kDeg; break;                              // AS4
+            case 4: ok = turn <= 20.0f * kDeg && lat >= std::fabs(fwd); break;    // AS5
+            case 5: ok = turn >= 20.0f * kDeg && turn <= 150.0f * kDeg; break;    // AS6
+          }
+          if (!ok || step_cost_[prev][kind] <= 0.0) continue;
+          const bool pivot = pivot_[prev][kind];
+          auto& st = standable[pivot ? 1 : 0];
+          if (!st) {
+            // The action ends with the pelvis over the feet's middle (PT1, shift 0).
+            FootState sf = sup_foot, ff{goal, heading, pole(v).id};
+            if (pivot) sf.yaw = heading;
+            const glm::vec2 at = (xz(sf.sole) + xz(ff.sole)) * 0.5f;
+            st = pelvis_height_for(sk_, at, heading, sup, sf, stand_ext_).has_value() &&
+                 pelvis_height_for(sk_, at, heading, free, ff, free_ext_).has_value();
+          }
+          if (!*st) continue;
+          Move m;
+          m.kind = static_cast<uint8_t>(kind);
+          m.left = free == Side::left ? v : cur[0];
+          m.right = free == Side::left ? cur[1] : v;
+          m.duration = step_cost_[prev][kind];
+          const float sup_yaw = pivot ? heading : sup_foot.yaw;
+          const float yl = free == Side::left ? heading : sup_yaw, yr = free == Side::left ? sup_yaw : heading;
+          f(m, key_of(m.left, m.right, heading, yl, yr, kind, advance_via(m.left, m.right, via)), xz(ls + rs) * 0.5f);
+        }
+      }
+    }
+    // Jumps.
+    const auto p0 = pelvis_over(pose.feet, pose.yaw, takeoff_ext_);
+    if (!p0) return;
+    const double g = stage_.g, v0 = rq_.max_v0;
+    const double dh_lb = double(hmin_) + std::max(0.0, lift_min_) - double(p0->y);
+    const double reach = v0 / g * std::sqrt(std::max(0.0, v0 * v0 - 2.0 * g * dh_lb)) + 0.5 * kRouteStanceWidth + 0.1;
+    for_poles_within(xz(*p0), reach, [&](int a) {
+      auto land_on = [&](int la, int rb) {
+        const auto l = landing(pose, la, rb);
+        if (!l || std::fabs(l->heading - pose.yaw) > 120.0f * kDeg) return;
+        const glm::vec2 travel = xz(l->p1) - xz(l->p0);
+        const double distance = glm::length(travel);
+        if (distance > 0.3 && glm::dot(travel, xz(fwd_dir)) < std::cos(100.0f * kDeg) * distance) return;
+        const double rise = double(l->p1.y) - double(l->p0.y);
+        if (least_launch_speed(distance, rise, g) > rq_.max_v0 + 1e-9) return;
+        Move m;
+        m.jump = true;
+        m.left = la;
+        m.right = rb;
+        m.distance = distance;
+        if (exact_arcs_) {
+          const auto a0 = arc(distance, rise, 0);
+          if (!a0) return;
+          m.v0 = a0->v0;
+          m.high_arc = a0->high;
+          m.duration = jump_fixed_ + a0->flight;
+        } else {
+          // The arc is chosen when the move is popped; until then a lower bound of its
+          // time (no flight is shorter than R at V0).
+          m.variant = kArcPending;
+          m.duration = jump_fixed_ + distance / rq_.max_v0;
+        }
+        f(m, key_of(la, rb, l->heading, l->heading, l->heading, 6, advance_via(la, rb, via)), xz(l->p1));
+      };
+      if (a == cur[0] && a == cur[1]) {
+        // no hop in place: it changes nothing
+      } else {
+        land_on(a, a);
+      }
+      for (int b : near(a)) {
+        if (a == cur[0] && b == cur[1]) continue;
+        land_on(a, b);
+      }
+    });
+  }
+
+  RoutineItem item_of(const Move& m) const {
+    RoutineItem it;
+    it.left_pole = pole(m.left).id;
+    it.right_pole = pole(m.right).id;
+    if (m.jump) {
+      it.kind = RoutineItem::Kind::jump;
+      it.name = m.distance <= 1.0 ? "standing" : "pole";
+      it.jump.v0 = m.v0;
+      it.jump.high_arc = m.high_arc;
+    } else {
+      it.kind = RoutineItem::Kind::action;
+      it.name = action_id(m.kind);
+    }
+    return it;
+  }
+
+  // Generates the move in full from `s` (advancing it and `tail`); true when it
+  // generates, passes the reach check over its interval and plants the feet as named.
+  bool generate(const Move& m, int index, ChoreographyState& s, Timeline& tail) {
+    ++generated_;
+    const RoutineItem it = item_of(m);
+    const double t0 = s.body_t;
+    if (generate_item(stage_, it, index, sk_, s, tail)) return false;
+    scratch_.timeline = std::move(tail);
+    const bool reach_ok = !check_reach(scratch_, sk_, 1.0 / std::max(stage_.fps, 1.0), t0, s.body_t);
+    tail = std::move(scratch_.timeline);
+    if (!reach_ok) return false;
+    if (s.pose.feet[0].pole != it.left_pole || s.pose.feet[1].pole != it.right_pole) return false;
+    trim(tail);
+    return true;
+  }
+  static void trim(Timeline& tl) {
+    for (Track& t : tl.tracks) {
+      if (t.keys.size() > 1) t.keys.erase(t.keys.begin(), t.keys.end() - 1);
+    }
+    tl.jumps.clear();
+  }
+
+  std::optional<std::string> check_request(RouteResult& r) {
+    auto bad = [&](const std::string& what) {
+      r.bad_request = true;
+      r.error = what;
+      return what;
+    };
+    if (!(rq_.max_v0 > 0.0) || !std::isfinite(rq_.max_v0)) return bad("--max-v0 must be > 0 m/s");
+    for (int id : {rq_.from.left, rq_.from.right}) {
+      if (pole_index(id) < 0) return bad("from: no pole " + std::to_string(id) + " on the stage");
+    }
+    for (int id : {rq_.to.left, rq_.to.right}) {
+      if (pole_index(id) < 0) return bad("to: no pole " + std::to_string(id) + " on the stage");
+    }
+    for (int id : rq_.via) {
+      if (pole_index(id) < 0) return bad("via: no pole " + std::to_string(id) + " on the stage");
+    }
+    if (stage_.poles.size() > 65535) return bad("the planner handles at most 65535 poles");
+    if (rq_.via.size() > 200) return bad("at most 200 via poles");
+    return std::nullopt;
+  }
+
+  bool start(ChoreographyState* s, Timeline* tail, std::string* why) {
+    Performance p;
+    p.fps = stage_.fps;
+    p.g = stage_.g;
+    p.poles = stage_.poles;
+    p.start_left_pole = rq_.from.left;
+    p.start_right_pole = rq_.from.right;
+    p.start_yaw = start_yaw_;
+    const auto st = start_state(p, sk_, tail);
+    if (!st) {
+      *why = "cannot stand on the start stance (poles " + std::to_string(rq_.from.left) + " and " +
+             std::to_string(rq_.from.right) + ")";
+      return false;
+    }
+    *s = *st;
+    trim(*tail);
+    return true;
+  }
+
+  void compute_start_yaw() {
+    if (rq_.start_yaw) {
+      start_yaw_ = *rq_.start_yaw;
+    } else if (rq_.from.left == stage_.start_left_pole && rq_.from.right == stage_.start_right_pole) {
+      start_yaw_ = stage_.start_yaw;
+    } else {
+      const glm::vec2 d = pole(pole_index(rq_.from.left)).ground - pole(pole_index(rq_.from.right)).ground;
+      start_yaw_ = glm::length(d) >= 0.2f ? yaw_of(glm::vec3(-d.y, 0.0f, d.x)) : stage_.start_yaw;
+    }
+  }
+
+  RouteGap find_gap(const std::unordered_set<int>& reached, int target) const {
+    RouteGap best;
+    best.least_v0 = INFINITY;
+    best.longest_step = longest_step_;
+    const glm::vec2 goal = pole(target).ground;
+    for (int a : reached) {
+      const float da = glm::length(pole(a).ground - goal);
+      for (size_t b = 0; b < stage_.poles.size(); ++b) {
+        if (reached.count(static_cast<int>(b))) continue;
+        const Pole& pb = stage_.poles[b];
+        if (glm::length(pb.ground - goal) >= da - 1e-4f) continue;  // not towards the goal
+        const double distance = glm::length(pb.ground - pole(a).ground);
+        const double rise = double(pb.height) - double(pole(a).height);
+        const double v = least_launch_speed(distance, rise, stage_.g);
+        if (v < best.least_v0) {
+          best.least_v0 = v;
+          best.from_pole = pole(a).id;
+          best.to_pole = pb.id;
+          best.distance = distance;
+          best.rise = rise;
+        }
+      }
+    }
+    return best;
+  }
+
+  std::vector<Node> nodes_;
+};
+
+RouteResult Planner::run() {
+  RouteResult r;
+  if (check_request(r)) return r;
+  compute_start_yaw();
+  scratch_.fps = stage_.fps;
+  scratch_.g = stage_.g;
+  Node root;
+  std::string why;
+  if (!start(&root.state, &root.tail, &why)) {
+    r.bad_request = true;
+    r.error = why;
+    return r;
+  }
+  root.via = advance_via(pole_index(rq_.from.left), pole_index(rq_.from.right), 0);
+  root.key = key_of(root.state, root.via);
+  const int goal_l = pole_index(rq_.to.left), goal_r = pole_index(rq_.to.right);
+  const int n_via = static_cast<int>(rq_.via.size());
+  std::unordered_map<uint64_t, int> closed;
+  std::priority_queue<Entry> open;
+  uint64_t seq = 0;
+  std::unordered_set<int> reached;
+  int goal_node = -1;
+
+  auto expand = [&](int n) {
+    ++r.expanded;
+    const Node& node = nodes_[static_cast<size_t>(n)];
+    const Cost g = node.g;
+    const int via = node.via;
+    reached.insert(pole_index(node.state.pose.feet[0].pole));
+    reached.insert(pole_index(node.state.pose.feet[1].pole));
+    enumerate(node.state, via, [&](const Move& m, uint64_t key, const glm::vec2& mid) {
+      if (closed.count(key)) return;
+      Entry e;
+      e.g = g + move_cost(m);
+      e.move = m;
+      e.parent = n;
+      e.via = advance_via(m.left, m.right, via);
+      e.key = key;
+      e.f = e.g + heuristic(mid, e.via);
+      e.seq = seq++;
+      open.push(e);
+    });
+  };
+
+  auto is_goal = [&](const Node& node) {
+    return node.via == n_via && pole_index(node.state.pose.feet[0].pole) == goal_l &&
+           pole_index(node.state.pose.feet[1].pole) == goal_r;
+  };
+
+  nodes_.push_back(std::move(root));
+  closed[nodes_[0].key] = 0;
+  if (is_goal(nodes_[0])) {
+    goal_node = 0;
+  } else {
+    expand(0);
+  }
+  while (goal_node < 0 && !open.empty() && r.expanded < rq_.max_expansions) {
+    Entry e = open.top();
+    open.pop();
+    if (closed.count(e.key)) continue;  // reached already, at no more cost
+    const Node& parent = nodes_[static_cast<size_t>(e.parent)];
+    if (e.move.jump && e.move.variant == kArcPending) {
+      // Choose the arc now and queue the move again at its real cost.
+      if (const auto m0 = jump_move(parent.state.pose, e.move.left, e.move.right, 0)) {
+        Entry again = e;
+        const Cost old_cost = move_cost(e.move), new_cost = move_cost(*m0);
+        again.move = *m0;
+        again.g = Cost{e.g.primary - old_cost.primary + new_cost.primary, e.g.time - old_cost.time + new_cost.time};
+        again.f = Cost{e.f.primary - old_cost.primary + new_cost.primary, e.f.time - old_cost.time + new_cost.time};
+        again.seq = seq++;
+        open.push(again);
+      }
+      continue;
+    }
+    Node child;
+    child.state = parent.state;
+    child.tail = parent.tail;
+    child.parent = e.parent;
+    child.move = e.move;
+    child.g = e.g;
+    child.depth = parent.depth + 1;
+    child.via = e.via;
+    if (!generate(e.move, parent.depth, child.state, child.tail)) {
+      if (e.move.jump && e.move.variant == 0) {
+        // The fastest arc does not generate: try the one halfway to the least V0.
+        if (const auto m1 = jump_move(parent.state.pose, e.move.left, e.move.right, 1)) {
+          Entry again = e;
+          const Cost old_cost = move_cost(e.move), new_cost = move_cost(*m1);
+          again.move = *m1;
+          again.g = Cost{e.g.primary - old_cost.primary + new_cost.primary, e.g.time - old_cost.time + new_cost.time};
+          again.f = Cost{e.f.primary - old_cost.primary + new_cost.primary, e.f.time - old_cost.time + new_cost.time};
+          again.seq = seq++;
+          open.push(again);
+        }
+      }
+      continue;
+    }
+    child.key = key_of(child.state, child.via);
+    if (closed.count(child.key)) continue;
+    if (!e.move.jump) {
+      const glm::vec2 sup = e.move.left == pole_index(parent.state.pose.feet[0].pole) ? pole(e.move.left).ground
+                                                                                     : pole(e.move.right).ground;
+      const glm::vec2 to = e.move.left == pole_index(parent.state.pose.feet[0].pole) ? pole(e.move.right).ground
+                                                                                    : pole(e.move.left).ground;
+      longest_step_ = std::max(longest_step_, double(glm::length(to - sup)));
+    }
+    const int index = static_cast<int>(nodes_.size());
+    closed[child.key] = index;
+    nodes_.push_back(std::move(child));
+    if (is_goal(nodes_.back())) {
+      goal_node = index;
+      break;
+    }
+    expand(index);
+  }
+  r.generated = generated_;
+  if (goal_node < 0) {
+    const int target = goal_l;
+    int next_target = target;
+    // The next pole the route had to reach: the first via not passed by any state, else the goal.
+    int most_via = 0;
+    for (const Node& n : nodes_) most_via = std::max(most_via, n.via);
+    if (most_via < n_via) next_target = pole_index(rq_.via[static_cast<size_t>(most_via)]);
+    RouteGap gap = find_gap(reached, next_target);
+    r.gap = gap;
+    const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
+                                                            : "poles " + std::to_string(rq_.to.left) + " and " +
+                                                                  std::to_string(rq_.to.right);
+    std::string msg = "no route to " + to_text;
+    if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
+    if (r.expanded >= rq_.max_expansions) msg += fmt(" within %g states", double(rq_.max_expansions));
+    if (std::isfinite(gap.least_v0)) {
+      msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
+             fmt(" (distance %.2f m, rise %.2f m) cannot be crossed: a jump needs v0 %.2f m/s (--max-v0 %.2f)",
+                 gap.distance, gap.rise, gap.least_v0, rq_.max_v0) +
+             fmt(", a step a reach of %.2f m (the longest step here reached %.2f m)", gap.distance, gap.longest_step);
+    } else {
+      msg += ": every pole towards it was reached, but no stance on the goal poles works (they may be too far "
+             "apart to stand on, or the feet would cross)";
+    }
+    r.error = msg;
+    return r;
+  }
+  std::vector<int> chain;
+  for (int n = goal_node; n > 0; n = nodes_[static_cast<size_t>(n)].parent) chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  for (int n : chain) {
+    const Node& node = nodes_[static_cast<size_t>(n)];
+    r.moves.push_back({item_of(node.move), node.move.duration});
+    r.duration += node.move.duration;
+  }
+  r.cost = nodes_[static_cast<size_t>(goal_node)].g.primary;
+  r.feasible = true;
+  return r;
+}
+
+std::vector<RouteCandidate> Planner::candidates(const std::vector<RoutineItem>& routine) {
+  std::vector<RouteCandidate> out;
+  RouteResult r;
+  if (check_request(r)) return out;
+  compute_start_yaw();
+  scratch_.fps = stage_.fps;
+  scratch_.g = stage_.g;
+  ChoreographyState s;
+  Timeline tail;
+  std::string why;
+  exact_arcs_ = true;
+  if (!start(&s, &tail, &why)) return out;
+  for (size_t i = 0; i < routine.size(); ++i) {
+    if (generate_item(stage_, routine[i], static_cast<int>(i), sk_, s, tail)) return out;
+    trim(tail);
+  }
+  enumerate(s, 0, [&](const Move& m, uint64_t, const glm::vec2&) {
+    out.push_back({{item_of(m), m.duration}, 0});
+    if (m.jump) {
+      if (const auto m1 = jump_move(s.pose, m.left, m.right, 1)) out.push_back({{item_of(*m1), m1->duration}, 1});
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+RouteResult plan_route(const RouteRequest& request) {
+  if (!request.stage) {
+    RouteResult r;
+    r.bad_request = true;
+    r.error = "no stage";
+    return r;
+  }
+  Planner p(request);
+  RouteResult r = p.run();
+  if (!r.feasible) return r;
+  // The whole plan regenerated once more, as a performance: it must generate.
+  Performance perf;
+  if (auto err = route_performance(request, r, &perf)) {
+    r.feasible = false;
+    r.error = "internal: the planned route does not generate: " + *err;
+  }
+  return r;
+}
+
+std::optional<std::string> route_performance(const RouteRequest& request, const RouteResult& result,
+                                             Performance* out) {
+  Performance p;
+  p.name = request.stage->name;
+  p.fps = request.stage->fps;
+  p.g = request.stage->g;
+  p.poles = request.stage->poles;
+  p.start_left_pole = request.from.left;
+  p.start_right_pole = request.from.right;
+  if (request.start_yaw) {
+    p.start_yaw = *request.start_yaw;
+  } else if (request.from.left == request.stage->start_left_pole && request.from.right == request.stage->start_right_pole) {
+    p.start_yaw = request.stage->start_yaw;
+  } else {
+    const Pole* l = request.stage->find_pole(request.from.left);
+    const Pole* r = request.stage->find_pole(request.from.right);
+    if (!l || !r) return "unknown start pole";
+    const glm::vec2 d = l->ground - r->ground;
+    p.start_yaw = glm::length(d) >= 0.2f ? yaw_of(glm::vec3(-d.y, 0.0f, d.x)) : request.stage->start_yaw;
+  }
+  for (const RouteMove& m : result.moves) p.routine.push_back(m.item);
+  if (auto err = generate_timeline(p)) return err->message;
+  *out = std::move(p);
+  return std::nullopt;
+}
+
+RouteStance far_corner_stance(const Performance& stage) {
+  const Pole* a = stage.find_pole(stage.start_left_pole);
+  const Pole* b = stage.find_pole(stage.start_right_pole);
+  if (!a || !b || stage.poles.size() < 2) return {};
+  const glm::vec2 mid = 0.5f * (a->ground + b->ground);
+  const Pole* far = &stage.poles[0];
+  for (const Pole& p : stage.poles) {
+    if (glm::length(p.ground - mid) > glm::length(far->ground - mid)) far = &p;
+  }
+  const Pole* partner = nullptr;
+  for (const Pole& p : stage.poles) {
+    if (&p == far) continue;
+    if (!partner || glm::length(p.ground - far->ground) < glm::length(partner->ground - far->ground)) partner = &p;
+  }
+  if (!partner) return {far->id, far->id};
+  return far->ground.x >= partner->ground.x ? RouteStance{far->id, partner->id} : RouteStance{partner->id, far->id};
+}
+
+std::vector<RouteCandidate> route_candidates(const RouteRequest& request, const std::vector<RoutineItem>& routine) {
+  Planner p(request);
+  return p.candidates(routine);
+}
+
+}  // namespace meihua

@@ -1,0 +1,324 @@
+// core/route.h: plans are feasible move by move when regenerated and sampled, optimal
+// against a brute-force search on small stages, and a missing route names its gap.
+#include "core/route.h"
+
+#include "core/choreography.h"
+#include "core/demo_performance.h"
+#include "core/jump.h"
+#include "core/sampler.h"
+#include "core/stage_layout.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace meihua {
+namespace {
+
+Performance stage_of(const char* spec, uint32_t seed = 1) {
+  StageLayoutSpec s;
+  EXPECT_FALSE(parse_stage_layout(spec, &s));
+  s.seed = seed;
+  return make_new_performance(make_stage_layout(s), spec);
+}
+
+// Regenerates the plan as a performance and samples it: at the end of every move each
+// foot is planted on the pole the plan names; at every frame no leg falls short.
+void expect_feasible(const RouteRequest& rq, const RouteResult& r) {
+  ASSERT_TRUE(r.feasible) << r.error;
+  Performance p;
+  const auto err = route_performance(rq, r, &p);
+  ASSERT_FALSE(err) << *err;
+  std::vector<ChoreographyState> states;
+  Performance again = p;
+  ASSERT_FALSE(generate_timeline(again, Skeleton(), &states));
+  ASSERT_EQ(states.size(), r.moves.size() + 1);
+  const Skeleton sk;
+  double expected_end = states[0].body_t;
+  for (size_t i = 0; i < r.moves.size(); ++i) {
+    const double t = states[i + 1].body_t;
+    expected_end += r.moves[i].duration;
+    EXPECT_NEAR(t, expected_end, 1e-6) << "move " << i << ": the planned duration is the generated one";
+    PoseSample s;
+    ASSERT_TRUE((SamplePoseJob{&p, &sk, t, true, &s}).run());
+    EXPECT_EQ(s.planted[0], r.moves[i].item.left_pole) << "move " << i << " " << r.moves[i].item.name;
+    EXPECT_EQ(s.planted[1], r.moves[i].item.right_pole) << "move " << i << " " << r.moves[i].item.name;
+  }
+  const int frames = frame_count(p.timeline.duration(), p.fps);
+  for (int f = 0; f < frames; ++f) {
+    PoseSample s;
+    ASSERT_TRUE((SamplePoseJob{&p, &sk, f / p.fps, true, &s}).run());
+    for (size_t limb = 0; limb < s.ik.size(); ++limb) {
+      ASSERT_LT(s.ik[limb].shortfall, 1e-3f) << "frame " << f << " limb " << limb;
+    }
+  }
+  EXPECT_EQ(p.routine.size(), r.moves.size());
+}
+
+TEST(Route, DemoStartToTheLastPoles) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq;
+  rq.stage = &demo;
+  rq.from = {demo.start_left_pole, demo.start_right_pole};
+  rq.to = {19, 20};
+  const RouteResult r = plan_route(rq);
+  ASSERT_TRUE(r.feasible) << r.error;
+  EXPECT_GT(r.moves.size(), 3u);
+  EXPECT_GT(r.expanded, 0u);
+  EXPECT_NEAR(r.cost, r.duration, 1e-9);
+  expect_feasible(rq, r);
+  const RouteMove& last = r.moves.back();
+  EXPECT_EQ(last.item.left_pole, 19);
+  EXPECT_EQ(last.item.right_pole, 20);
+}
+
+TEST(Route, ViaPolesAreVisitedInOrder) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq;
+  rq.stage = &demo;
+  rq.from = {1, 0};
+  rq.to = {13, 12};
+  rq.via = {6, 10};
+  const RouteResult r = plan_route(rq);
+  ASSERT_TRUE(r.feasible) << r.error;
+  size_t k = 0;
+  for (const RouteMove& m : r.moves) {
+    if (k < rq.via.size() && (m.item.left_pole == rq.via[k] || m.item.right_pole == rq.via[k])) ++k;
+  }
+  EXPECT_EQ(k, rq.via.size());
+  expect_feasible(rq, r);
+  // Without the via poles the route is no longer.
+  rq.via.clear();
+  const RouteResult direct = plan_route(rq);
+  ASSERT_TRUE(direct.feasible);
+  EXPECT_LE(direct.cost, r.cost + 1e-9);
+}
+
+TEST(Route, PreferStepsAndJumpsCountThem) {
+  const Performance stage = stage_of("grid:4x3");
+  for (RoutePrefer prefer : {RoutePrefer::time, RoutePrefer::steps, RoutePrefer::jumps}) {
+    RouteRequest rq;
+    rq.stage = &stage;
+    rq.from = {0, 1};
+    rq.to = {10, 11};
+    rq.prefer = prefer;
+    const RouteResult r = plan_route(rq);
+    ASSERT_TRUE(r.feasible) << r.error;
+    int steps = 0, jumps = 0;
+    for (const RouteMove& m : r.moves) (m.item.kind == RoutineItem::Kind::jump ? jumps : steps)++;
+    if (prefer == RoutePrefer::steps) {
+      EXPECT_EQ(r.cost, steps);
+    } else if (prefer == RoutePrefer::jumps) {
+      EXPECT_EQ(r.cost, jumps);
+    } else {
+      EXPECT_NEAR(r.cost, r.duration, 1e-9);
+    }
+    expect_feasible(rq, r);
+  }
+}
+
+// Brute force: every sequence of candidate moves (generated in full with the public
+// choreographer, no states merged), depth-first, cut at `bound`; the least cost found.
+struct Brute {
+  const RouteRequest& rq;
+  Skeleton sk;
+  double best = INFINITY;
+  double bound;
+  size_t tried = 0;
+
+  double cost_of(const RouteMove& m) const {
+    switch (rq.prefer) {
+      case RoutePrefer::time: return m.duration;
+      case RoutePrefer::steps: return m.item.kind == RoutineItem::Kind::jump ? 0.0 : 1.0;
+      case RoutePrefer::jumps: return m.item.kind == RoutineItem::Kind::jump ? 1.0 : 0.0;
+    }
+    return 0.0;
+  }
+
+  void search(std::vector<RoutineItem>& routine, ChoreographyState st, Timeline tail, double cost, double time,
+              size_t via) {
+    const int l = st.pose.feet[0].pole, r = st.pose.feet[1].pole;
+    while (via < rq.via.size() && (rq.via[via] == l || rq.via[via] == r)) ++via;
+    if (via == rq.via.size() && l == rq.to.left && r == rq.to.right) {
+      best = std::min(best, cost);
+      bound = std::min(bound, cost);
+      return;
+    }
+    if (time > 40.0) return;
+    const auto candidates = route_candidates(rq, routine);
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const RouteCandidate& c = candidates[i];
+      if (c.variant != 0) continue;
+      const RouteMove* move = &c.move;
+      ChoreographyState s2 = st;
+      Timeline t2 = tail;
+      bool ok = cost + cost_of(*move) <= bound + 1e-9 && generate(*move, routine.size(), s2, t2);
+      if (!ok && move->item.kind == RoutineItem::Kind::jump && i + 1 < candidates.size() &&
+          candidates[i + 1].variant == 1) {
+        move = &candidates[i + 1].move;
+        s2 = st;
+        t2 = tail;
+        ok = cost + cost_of(*move) <= bound + 1e-9 && generate(*move, routine.size(), s2, t2);
+      }
+      if (!ok) continue;
+      routine.push_back(move->item);
+      search(routine, s2, t2, cost + cost_of(*move), time + move->duration, via);
+      routine.pop_back();
+    }
+  }
+
+  bool generate(const RouteMove& m, size_t index, ChoreographyState& s, Timeline& tail) {
+    ++tried;
+    const double t0 = s.body_t;
+    if (generate_item(*rq.stage, m.item, static_cast<int>(index), sk, s, tail)) return false;
+    Performance p;
+    p.fps = rq.stage->fps;
+    p.g = rq.stage->g;
+    p.timeline = tail;
+    if (check_reach(p, sk, 1.0 / p.fps, t0, s.body_t)) return false;
+    return s.pose.feet[0].pole == m.item.left_pole && s.pose.feet[1].pole == m.item.right_pole;
+  }
+};
+
+void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, RoutePrefer prefer,
+                    std::vector<int> via = {}, double max_v0 = 5.0) {
+  RouteRequest rq;
+  rq.stage = &stage;
+  rq.from = from;
+  rq.to = to;
+  rq.prefer = prefer;
+  rq.via = via;
+  rq.max_v0 = max_v0;
+  const RouteResult r = plan_route(rq);
+  ASSERT_TRUE(r.feasible) << r.error;
+  Brute brute{rq, Skeleton(), INFINITY, r.cost + 1e-6};
+  Performance start = stage;
+  start.start_left_pole = from.left;
+  start.start_right_pole = from.right;
+  Timeline tail;
+  const auto st = start_state(start, brute.sk, &tail);
+  ASSERT_TRUE(st);
+  std::vector<RoutineItem> routine;
+  brute.search(routine, *st, tail, 0.0, 0.0, 0);
+  EXPECT_NEAR(brute.best, r.cost, 1e-6) << stage.name << ": " << r.moves.size() << " moves, brute force tried "
+                                        << brute.tried;
+  expect_feasible(rq, r);
+}
+
+TEST(RouteOptimal, LineOfSix) {
+  const Performance s = stage_of("line:6");
+  expect_optimal(s, {0, 1}, {3, 4}, RoutePrefer::time);
+}
+
+TEST(RouteOptimal, GridTwoByFour) {
+  const Performance s = stage_of("grid:2x4");
+  expect_optimal(s, {0, 1}, {6, 7}, RoutePrefer::time);
+}
+
+TEST(Route, FewestJumpsNeverHasMoreJumpsThanFastest) {
+  const Performance s = stage_of("grid:2x4");
+  RouteRequest rq;
+  rq.stage = &s;
+  rq.from = {0, 1};
+  rq.to = {6, 7};
+  const RouteResult fast = plan_route(rq);
+  rq.prefer = RoutePrefer::jumps;
+  const RouteResult few = plan_route(rq);
+  ASSERT_TRUE(fast.feasible && few.feasible);
+  int fast_jumps = 0;
+  for (const RouteMove& m : fast.moves) fast_jumps += m.item.kind == RoutineItem::Kind::jump;
+  EXPECT_LE(few.cost, fast_jumps);
+  EXPECT_GE(few.duration, fast.duration - 1e-9);
+  expect_feasible(rq, few);
+}
+
+TEST(RouteOptimal, RandomStagesOfEight) {
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    const Performance s = stage_of("random:8", seed);
+    expect_optimal(s, {0, 1}, far_corner_stance(s), RoutePrefer::time);
+  }
+}
+
+TEST(RouteOptimal, ThroughAVia) {
+  const Performance s = stage_of("grid:3x2");
+  expect_optimal(s, {0, 1}, {4, 5}, RoutePrefer::time, {2});
+}
+
+TEST(Route, NoRouteNamesTheGap) {
+  // Two pairs of poles 3.5 m apart: no step reaches, and V0 3 m/s jumps 0.9 m at most.
+  Performance stage = stage_of("line:2");
+  Pole a = stage.poles[0], b = stage.poles[1];
+  a.id = 2;
+  b.id = 3;
+  a.ground.y += 3.5f;
+  b.ground.y += 3.5f;
+  stage.poles.push_back(a);
+  stage.poles.push_back(b);
+  RouteRequest rq;
+  rq.stage = &stage;
+  rq.from = {0, 1};
+  rq.to = {2, 3};
+  rq.max_v0 = 3.0;
+  const RouteResult r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  ASSERT_TRUE(r.gap);
+  EXPECT_FALSE(r.bad_request);
+  EXPECT_NEAR(r.gap->distance, 3.5, 1e-4);
+  EXPECT_NEAR(r.gap->least_v0, least_launch_speed(3.5, 0.0, stage.g), 1e-6);
+  EXPECT_GT(r.gap->least_v0, 3.0);
+  EXPECT_TRUE(r.gap->from_pole == 0 || r.gap->from_pole == 1);
+  EXPECT_TRUE(r.gap->to_pole == 2 || r.gap->to_pole == 3);
+  EXPECT_NE(r.error.find("(distance 3.50 m, rise 0.00 m)"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("a jump needs v0 5.86 m/s (--max-v0 3.00)"), std::string::npos) << r.error;
+  // With that V0 it crosses.
+  rq.max_v0 = 6.5;
+  const RouteResult ok = plan_route(rq);
+  EXPECT_TRUE(ok.feasible) << ok.error;
+}
+
+TEST(Route, BadRequestsAreRefused) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq;
+  rq.stage = &demo;
+  rq.from = {1, 0};
+  rq.to = {99, 20};
+  RouteResult r = plan_route(rq);
+  EXPECT_TRUE(r.bad_request);
+  EXPECT_NE(r.error.find("no pole 99"), std::string::npos) << r.error;
+  rq.to = {19, 20};
+  rq.max_v0 = -1;
+  r = plan_route(rq);
+  EXPECT_TRUE(r.bad_request);
+  rq.max_v0 = 5;
+  rq.from = {1, 20};  // 8 m apart: nobody stands there
+  r = plan_route(rq);
+  EXPECT_TRUE(r.bad_request);
+  EXPECT_NE(r.error.find("cannot stand"), std::string::npos) << r.error;
+}
+
+TEST(Route, StartIsTheGoal) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq;
+  rq.stage = &demo;
+  rq.from = {1, 0};
+  rq.to = {1, 0};
+  const RouteResult r = plan_route(rq);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_TRUE(r.moves.empty());
+  EXPECT_EQ(r.cost, 0.0);
+}
+
+TEST(Route, TwoHundredPolesCornerToCorner) {
+  const Performance s = stage_of("random:200");
+  RouteRequest rq;
+  rq.stage = &s;
+  rq.from = {s.start_left_pole, s.start_right_pole};
+  rq.to = far_corner_stance(s);
+  const RouteResult r = plan_route(rq);
+  ASSERT_TRUE(r.feasible) << r.error;
+  expect_feasible(rq, r);
+}
+
+}  // namespace
+}  // namespace meihua
