@@ -10,6 +10,7 @@
 #include "core/stage_layout.h"
 #include "core/performance_io.h"
 #include "core/route.h"
+#include "core/routine_edits.h"
 
 #include <chrono>
 #include <cstdio>
@@ -168,6 +169,34 @@ void bench_route(nlohmann::json& report, const BenchOptions& options) {
 }
 
 const bool bench_registered = register_bench("route", bench_route, 70);
+
+// `meihua bench` section "routine": a routine change on the demo with hand edits kept -
+// item 7 changed (regenerate_demo_ms) and item 0 changed (everything regenerated).
+void bench_routine(nlohmann::json& report, const BenchOptions& options) {
+  const int runs = options.quick ? 3 : 9;
+  const Performance demo = make_demo_performance();
+  GeneratedRoutine generated;
+  if (generate_routine(demo, &generated)) return;
+  Performance edited = demo;
+  edited.timeline.track(TrackId::pelvis).keys[10].position.y -= 0.02f;  // one hand edit
+  for (auto [item, key] : {std::pair{size_t{7}, "regenerate_demo_ms"}, std::pair{size_t{0}, "regenerate_demo_all_ms"}}) {
+    std::vector<RoutineItem> routine = demo.routine;
+    routine[item].params["swing"] = 0.2f;
+    if (routine[item].kind != RoutineItem::Kind::gesture) routine[item].params = {{"depth", 0.12f}};
+    std::vector<double> times;
+    bool ok = true;
+    for (int r = 0; r < runs + 1; ++r) {
+      Performance doc = edited;
+      GeneratedRoutine g = generated;
+      const double t0 = thread_seconds();
+      ok = !change_routine(doc, g, routine) && ok;
+      if (r > 0) times.push_back(thread_seconds() - t0);
+    }
+    report[key] = ok ? median(times) * 1e3 : -1.0;  // -1: the change did not generate
+  }
+}
+
+const bool routine_bench_registered = register_bench("routine", bench_routine, 71);
 
 const bool registered = register_command({"route", "Plan the steps and jumps from one stance to another over the poles",
     [](CLI::App& sub) {

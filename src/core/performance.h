@@ -6,6 +6,7 @@
 #include "core/timeline.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,19 @@ struct RoutineItem {
 };
 std::string_view routine_kind_name(RoutineItem::Kind kind);
 
+// A hand edit of a generated key, kept relative to the key its routine item generates
+// (core/routine_edits.h), so the edit survives when the routine is regenerated.
+struct KeyEdit {
+  TrackId track = TrackId::pelvis;
+  int item = -1;                // routine item whose keys it edits; -1: the start keys
+  int key = 0;                  // the key's index among that item's keys on the track
+  double dt = 0.0;              // seconds added to the generated time
+  glm::vec3 offset{0.0f};       // added to the generated position (swivel tracks: x)
+  float dyaw = 0.0f;            // radians added to the generated yaw
+  std::optional<Ease> ease;     // replaces the generated ease
+  std::optional<Interp> interp; // replaces the generated interpolation
+};
+
 struct Performance {
   std::string name = "untitled";
   double fps = 30.0;          // frames per second of playback and export, > 0
@@ -54,6 +68,7 @@ struct Performance {
   float start_yaw = 0.0f;                           // initial heading, radians about +Y
   std::vector<RoutineItem> routine;
   Timeline timeline;          // the keys
+  std::vector<KeyEdit> edits; // hand edits of generated keys (recorded when the routine changes)
 
   // The pole with this id, or nullptr.
   const Pole* find_pole(int id) const;

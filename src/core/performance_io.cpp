@@ -1,5 +1,7 @@
 #include "core/performance_io.h"
 
+#include "core/routine_edits.h"
+
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -554,7 +556,7 @@ void Reader::read(const json& root, Performance& perf) {
                           std::to_string(kPerformanceVersion) + ")");
     return;
   }
-  unknown_fields(root, "", {"format", "version", "name", "fps", "g", "poles", "start", "routine", "tracks", "jumps"});
+  unknown_fields(root, "", {"format", "version", "name", "fps", "g", "poles", "start", "routine", "tracks", "jumps", "edits"});
 
   if (const json* name = member(root, "", "name", false)) {
     if (auto s = text(*name, "/name")) perf.name = *s;
@@ -585,6 +587,9 @@ void Reader::read(const json& root, Performance& perf) {
   if (const json* routine = member(root, "", "routine", false)) read_routine(*routine, "/routine", perf);
   if (const json* tracks = member(root, "", "tracks", false)) read_tracks(*tracks, "/tracks", perf);
   if (const json* jumps = member(root, "", "jumps", false)) read_jumps(*jumps, "/jumps", perf);
+  if (const json* edits = member(root, "", "edits", false)) {
+    read_key_edits(*edits, "/edits", perf, [this](const std::string& p, std::string m) { error(p, std::move(m)); });
+  }
 }
 
 void Reader::read_poles(const json& v, const std::string& p, Performance& perf) {
@@ -1245,8 +1250,9 @@ std::string performance_to_json(const Performance& perf) {
     if (j.to_pole >= 0) w.integer("to_pole", j.to_pole);
     out += '}';
   }
-  out += perf.timeline.jumps.empty() ? "]\n" : "\n  ]\n";
-  out += "}\n";
+  out += perf.timeline.jumps.empty() ? "]" : "\n  ]";
+  append_key_edits_json(out, perf.edits);
+  out += "\n}\n";
   return out;
 }
 
