@@ -1,4 +1,5 @@
 #include "ui/editor_app.h"
+#include "ui/panels_routine.h"
 #include "ui/sprites.h"
 
 #include "render/image_io.h"
@@ -379,6 +380,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_timeline(ui);
     draw_curves(ui);
     draw_jump_panel(ui);
+    draw_routine_panel(ui);
+    draw_stage_panel(ui);
     draw_status_bar(ui);
     draw_modals(ui);
     ImGui::Render();

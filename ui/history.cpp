@@ -14,6 +14,7 @@ DocumentParts capture(const Performance& doc, PartMask parts) {
     out.start_left_pole = doc.start_left_pole;
     out.start_right_pole = doc.start_right_pole;
     out.start_yaw = doc.start_yaw;
+    out.edits = doc.edits;
   }
   if (parts & kSettingsPart) {
     out.name = doc.name;
@@ -34,6 +35,7 @@ void restore(Performance& doc, const DocumentParts& copy) {
     doc.start_left_pole = copy.start_left_pole;
     doc.start_right_pole = copy.start_right_pole;
     doc.start_yaw = copy.start_yaw;
+    doc.edits = copy.edits;
   }
   if (copy.parts & kSettingsPart) {
     doc.name = copy.name;

@@ -39,6 +39,7 @@ struct DocumentParts {
   std::vector<RoutineItem> routine;
   int start_left_pole = -1, start_right_pole = -1;
   float start_yaw = 0.0f;
+  std::vector<KeyEdit> edits;  // with the routine
   std::string name;
   double fps = 30.0, g = 9.81;
   std::vector<Pole> poles;

@@ -216,6 +216,40 @@ std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRouti
   return std::nullopt;
 }
 
+std::optional<ChoreographyError> change_stage(Performance& doc, GeneratedRoutine& g, std::vector<Pole> poles,
+                                              int start_left, int start_right, std::vector<std::string>* dropped) {
+  std::vector<std::string> unmapped;
+  const std::vector<KeyEdit> edits = diff_key_edits(doc, g, &unmapped);
+  Performance next = doc;
+  next.poles = std::move(poles);
+  next.start_left_pole = start_left;
+  next.start_right_pole = start_right;
+  GeneratedRoutine fresh;
+  if (auto e = generate_routine(next, &fresh)) return e;
+  next.timeline = fresh.keys;
+  for (const KeyEdit& e : edits) {
+    const size_t t = static_cast<size_t>(e.track);
+    const size_t base = e.item < 0 ? 0 : fresh.states[static_cast<size_t>(e.item)].keys[t];
+    const size_t end = e.item < 0 ? fresh.states[0].keys[t] : fresh.states[static_cast<size_t>(e.item) + 1].keys[t];
+    const size_t k = base + static_cast<size_t>(e.key);
+    auto& keys = next.timeline.tracks[t].keys;
+    bool ok = k < end && k < keys.size();
+    if (ok) {
+      const Key edited = apply(keys[k], e);
+      ok = (k == 0 || edited.time > keys[k - 1].time) && (k + 1 >= keys.size() || edited.time < keys[k + 1].time);
+      if (ok) keys[k] = edited;
+    }
+    if (!ok && dropped) dropped->push_back(describe_key_edit(doc, e) + " (no longer fits its regenerated item)");
+  }
+  if (dropped) {
+    for (const std::string& t : unmapped) dropped->push_back(t + ": keys inserted or deleted by hand (regenerated)");
+  }
+  doc = std::move(next);
+  g = std::move(fresh);
+  doc.edits = diff_key_edits(doc, g);
+  return std::nullopt;
+}
+
 void append_key_edits_json(std::string& out, const std::vector<KeyEdit>& edits) {
   if (edits.empty()) return;
   out += ",\n  \"edits\": [";

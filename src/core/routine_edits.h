@@ -58,6 +58,13 @@ RoutineChange plan_routine_change(const Performance& doc, const GeneratedRoutine
 std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRoutine& generated,
                                                 std::vector<RoutineItem> routine, RoutineChange* report = nullptr);
 
+// Changes doc's poles (and start stance) to `stage`'s and regenerates the whole
+// routine, re-applying every hand edit relative to its item's new keys (the edits that
+// no longer fit are dropped and listed in *dropped). On error nothing changes.
+std::optional<ChoreographyError> change_stage(Performance& doc, GeneratedRoutine& generated, std::vector<Pole> poles,
+                                              int start_left, int start_right,
+                                              std::vector<std::string>* dropped = nullptr);
+
 // ---- the file's "edits" field (docs/performance_format.md) ---------------------------
 // Appends `,\n  "edits": [...]` to `out` when there are edits (nothing otherwise).
 void append_key_edits_json(std::string& out, const std::vector<KeyEdit>& edits);
