@@ -2,6 +2,7 @@
 // modals and keyboard shortcuts.
 #include "ui/editor_ui.h"
 
+#include "ui/panels_routine.h"
 #include "ui/scene_frame.h"
 
 #include <GLFW/glfw3.h>
@@ -71,6 +72,7 @@ void draw_menu_bar(EditorUi& ui) {
   EditorModel& m = *ui.model;
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
+    draw_new_stage_menu_items(ui);
     if (ImGui::MenuItem("Save", "Ctrl+S")) request_save(ui);
     if (ImGui::MenuItem("Save as...")) ui.ask_save_as = true;
     ImGui::Separator();
@@ -100,6 +102,7 @@ void draw_menu_bar(EditorUi& ui) {
     if (ImGui::MenuItem("Frame all", "Home")) frame_all(ui);
     if (ImGui::MenuItem("Frame stage")) ui.camera_framed = false;
     ImGui::MenuItem("Loop playback", nullptr, &m.view.loop);
+    draw_routine_view_menu_items(ui);
     ImGui::EndMenu();
   }
   ImGui::TextDisabled("   %s%s   %s", m.path.empty() ? "(demo, not saved)" : m.path.c_str(), m.dirty() ? " *" : "",

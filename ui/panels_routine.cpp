@@ -1,5 +1,6 @@
 #include "ui/panels_routine.h"
 
+#include "core/stage_layout.h"
 #include "ui/routine_commands.h"
 
 #include <algorithm>
@@ -43,13 +44,54 @@ std::string item_label(const RoutineItem& it, size_t i) {
 
 }  // namespace
 
+bool& routine_panel_open() {
+  static bool open = false;
+  return open;
+}
+bool& stage_panel_open() {
+  static bool open = false;
+  return open;
+}
+
+void draw_routine_view_menu_items(EditorUi&) {
+  ImGui::Separator();
+  ImGui::MenuItem("Routine panel", nullptr, &routine_panel_open());
+  ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
+}
+
+void draw_new_stage_menu_items(EditorUi& ui) {
+  EditorModel& m = *ui.model;
+  if (!ImGui::BeginMenu("New stage")) return;
+  const char* layouts[] = {"empty", "competition", "line:8", "grid:4x4", "random:30"};
+  for (const char* l : layouts) {
+    if (!ImGui::MenuItem(l)) continue;
+    if (m.dirty()) {
+      m.status = "new stage: save or undo the edits first";
+      continue;
+    }
+    Performance p;
+    if (std::string(l) == "empty") {
+      p.name = "new stage";
+    } else {
+      StageLayoutSpec spec;
+      if (parse_stage_layout(l, &spec)) continue;
+      p = make_new_performance(make_stage_layout(spec), std::string("new stage: ") + l);
+    }
+    m.reset(std::move(p), "");
+    ui.camera_framed = false;
+    routine_panel_open() = stage_panel_open() = true;
+    m.status = std::string("new stage (") + l + "): File > Save as... to keep it";
+  }
+  ImGui::EndMenu();
+}
+
 void draw_routine_panel(EditorUi& ui) {
+  if (!routine_panel_open()) return;
   EditorModel& m = *ui.model;
   RoutinePanel& p = panel();
   ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 20, ui.layout.curves.y + 30), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(430, 360), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Routine")) {
+  if (!ImGui::Begin("Routine", &routine_panel_open())) {
     ImGui::End();
     return;
   }

@@ -9,7 +9,14 @@
 
 namespace meihua::ui {
 
+// Both panels start hidden; View > Routine / Stage shows them.
 void draw_routine_panel(EditorUi& ui);
 void draw_stage_panel(EditorUi& ui);
+// Menu items: File > New stage (empty, or a layout: the performer on its first poles),
+// View > Routine panel / Stage panel.
+void draw_new_stage_menu_items(EditorUi& ui);
+void draw_routine_view_menu_items(EditorUi& ui);
+bool& routine_panel_open();
+bool& stage_panel_open();
 
 }  // namespace meihua::ui

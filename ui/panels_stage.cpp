@@ -22,12 +22,12 @@ StagePanel& panel() {
 }  // namespace
 
 void draw_stage_panel(EditorUi& ui) {
+  if (!stage_panel_open()) return;
   EditorModel& m = *ui.model;
   StagePanel& p = panel();
-  ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 40, ui.layout.curves.y + 60), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 40, ui.layout.curves.y + 200), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(360, 300), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Stage")) {
+  if (!ImGui::Begin("Stage", &stage_panel_open())) {
     ImGui::End();
     return;
   }
