@@ -1,5 +1,6 @@
 #include "ui/editor_app.h"
 #include "ui/key_taps.h"
+#include "ui/panels_routine.h"
 #include "ui/sprites.h"
 
 #include "render/image_io.h"
@@ -415,6 +416,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_timeline(ui);
     draw_curves(ui);
     draw_jump_panel(ui);
+    draw_routine_panel(ui);
+    draw_stage_panel(ui);
     draw_status_bar(ui);
     draw_modals(ui);
     draw_keys_overlay(ui);

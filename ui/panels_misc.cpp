@@ -4,6 +4,7 @@
 
 #include "ui/export_menu.h"
 #include "ui/onion.h"
+#include "ui/panels_routine.h"
 #include "ui/scene_frame.h"
 
 #include <imgui_internal.h>
@@ -152,6 +153,7 @@ void draw_menu_bar(EditorUi& ui) {
   const bool open_File = menu(ui, "File", previous);
   if (open_File) {
     ui.open_menu = "File";
+    draw_new_stage_menu_items(ui);
     if (ImGui::MenuItem("Save", "Ctrl+S")) request_save(ui);
     if (ImGui::MenuItem("Save as...")) ui.ask_save_as = true;
     if (ImGui::BeginMenu("Export")) {
@@ -194,6 +196,7 @@ void draw_menu_bar(EditorUi& ui) {
     ImGui::Separator();
     ImGui::MenuItem("Onion skin", "O", &ui.onion_skin);
     ImGui::MenuItem("Motion trails", "T", &ui.motion_trails);
+    draw_routine_view_menu_items(ui);
     ImGui::EndMenu();
   }
   const bool open_Playback = menu(ui, "Playback", previous);

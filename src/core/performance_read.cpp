@@ -1,5 +1,6 @@
 // meihua core: reading a performance file (parse, locate, check). See performance_io.h.
 #include "core/file_io.h"
+#include "core/routine_edits.h"
 #include "core/tempo_io.h"
 #include "core/performance_check.h"
 #include "core/performance_io.h"
@@ -246,7 +247,7 @@ void Reader::read(const json& root, Performance& perf) {
     return;
   }
   unknown_fields(root, "", {"format", "version", "name", "fps", "g", "tempo", "audio", "poles", "start", "routine",
-                            "tracks", "jumps"});
+                            "tracks", "jumps", "edits"});
 
   if (const auto name = member(root, "", "name", false)) {
     if (auto s = text(*name, "/name")) perf.name = *s;
@@ -277,6 +278,9 @@ void Reader::read(const json& root, Performance& perf) {
   if (const auto routine = member(root, "", "routine", false)) read_routine(*routine, "/routine", perf);
   if (const auto tracks = member(root, "", "tracks", false)) read_tracks(*tracks, "/tracks", perf);
   if (const auto jumps = member(root, "", "jumps", false)) read_jumps(*jumps, "/jumps", perf);
+  if (const auto edits = member(root, "", "edits", false)) {
+    read_key_edits(*edits, "/edits", perf, [this](const std::string& p, std::string m) { error(p, std::move(m)); });
+  }
   read_tempo_fields(root, index_, file_, perf, errors);  // "tempo", "audio" (tempo_io.cpp)
 }
 

@@ -1,5 +1,6 @@
 // meihua core: writing a performance file in its canonical form. See performance_io.h.
 #include "core/performance_io.h"
+#include "core/routine_edits.h"
 #include "core/tempo_io.h"
 #include "core/performance_io_internal.h"
 
@@ -216,8 +217,9 @@ std::string performance_to_json(const Performance& perf) {
     if (j.to_pole >= 0) w.integer("to_pole", j.to_pole);
     out += '}';
   }
-  out += perf.timeline.jumps.empty() ? "]\n" : "\n  ]\n";
-  out += "}\n";
+  out += perf.timeline.jumps.empty() ? "]" : "\n  ]";
+  append_key_edits_json(out, perf.edits);
+  out += "\n}\n";
   return out;
 }
 
