@@ -1,4 +1,4 @@
-// `meihua ease H1 H2 [--samples N] [--json]`: the seed's timing curve
+// `meihua ease H1 H2 [--samples N] [--json]`: the pinned timing curve
 // cubic-bezier(h1, 0, 1 - h2, 1) sampled at N + 1 evenly spaced u in [0, 1].
 #include "app/command.h"
 #include "core/easing.h"
@@ -27,13 +27,6 @@ double parse_handle(const std::string& name, const std::string& text) {
   return v;
 }
 
-// A float as the shortest decimal that reads back as it (0.49999997, not 0.4999999701976776).
-double shortest(float v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", static_cast<double>(v));
-  return std::strtod(text, nullptr);
-}
-
 int run_ease(const std::string& h1_text, const std::string& h2_text, int samples, bool json) {
   const double h1 = parse_handle("H1", h1_text);
   const double h2 = parse_handle("H2", h2_text);
@@ -41,12 +34,13 @@ int run_ease(const std::string& h1_text, const std::string& h2_text, int samples
     throw CommandError(kExitUsage, "ease: --samples " + std::to_string(samples) + " is out of range; use 1 to " +
                                        std::to_string(kMaxSamples));
   }
-  const Ease e = Ease::handles(static_cast<float>(h1), static_cast<float>(h2));
+  // In double end to end: the handles as parsed, u as computed, the value as solved.
+  auto value = [&](double u) { return ease_curve(h1, 0.0, 1.0 - h2, 1.0, u); };
   if (json) {
     nlohmann::json list = nlohmann::json::array();
     for (int i = 0; i <= samples; ++i) {
       const double u = static_cast<double>(i) / samples;
-      list.push_back({u, shortest(ease(e, static_cast<float>(u)))});
+      list.push_back({u, value(u)});
     }
     print_json({{"h1", h1}, {"h2", h2}, {"samples", list}});
     return kExitOk;
@@ -55,12 +49,12 @@ int run_ease(const std::string& h1_text, const std::string& h2_text, int samples
   std::printf("  %10s  %10s\n", "u", "value");
   for (int i = 0; i <= samples; ++i) {
     const double u = static_cast<double>(i) / samples;
-    std::printf("  %10.6f  %10.6f\n", u, static_cast<double>(ease(e, static_cast<float>(u))));
+    std::printf("  %10.6f  %10.6f\n", u, value(u));
   }
   return kExitOk;
 }
 
-const bool registered = register_command({"ease", "Sample the Bezier easing curve of handles H1 H2 (SPEC 4)",
+const bool registered = register_command({"ease", "Sample the Bezier easing curve of handles H1 H2 (docs/design.md §4)",
     [](CLI::App& sub) {
       auto h1 = std::make_shared<std::string>();
       auto h2 = std::make_shared<std::string>();

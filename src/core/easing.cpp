@@ -63,9 +63,11 @@ double solve_bracketed(const Cubic& x, double u) {
     // Left the bracket (or a zero/NaN denominator): bisect instead.
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     // A step this small leaves an error far below it (third-order convergence), and a
-    // bisection step this small means the bracket is below 2e-10: either way y is
-    // within ~1e-9 of the curve.
-    if (std::fabs(next - s) < 1e-10) return next;
+    // bisection step this small means the bracket is that narrow: either way y is
+    // within ~1e-9 of the curve. Relative to the distance from the nearer end, because
+    // where x'(s) vanishes at an end the steps from a start at u grow only geometrically
+    // (x = s^3 from u = 6e-11: 6e-11, 1.2e-10, ... up to the root 4e-4).
+    if (std::fabs(next - s) < 1e-10 * std::fmin(next, 1.0 - next)) return next;
     s = next;
   }
   return s;
@@ -78,10 +80,11 @@ double solve_bracketed(const Cubic& x, double u) {
 // c0 = x(s0) - u needs extra precision: it is evaluated in double-double, the rest is
 // Cardano's formula for the (one) real root, polished by Newton.
 double solve_near_inflection(double p1, double p2, double u, double s0) {
-  // Exact power-basis coefficients as double-double (p1, p2 are floats).
-  const DD c = {3.0 * p1, 0.0};
-  const DD b = two_sum(3.0 * p2, -6.0 * p1);
-  const DD a = dd_add(two_sum(1.0, 3.0 * p1), {-3.0 * p2, 0.0});
+  // Exact power-basis coefficients as double-double (products by 3 and 6 are error-free
+  // transformations, so any double abscissae are represented exactly).
+  const DD c = two_prod(3.0, p1);
+  const DD b = dd_add(two_prod(3.0, p2), two_prod(-6.0, p1));
+  const DD a = dd_add(dd_add({1.0, 0.0}, c), two_prod(-3.0, p2));
   DD r = dd_add(dd_mul(a, s0), b);
   r = dd_add(dd_mul(r, s0), c);
   r = dd_mul(r, s0);
@@ -128,17 +131,20 @@ bool Ease::valid() const {
          x1 <= 1.0f && x2 >= 0.0f && x2 <= 1.0f;
 }
 
-float ease(const Ease& e, float u) {
+double ease_curve(double x1, double y1, double x2, double y2, double u) {
   // Written so NaN goes to 0 as well.
-  if (!(u > 0.0f)) return 0.0f;
-  if (!(u < 1.0f)) return 1.0f;
+  if (!(u > 0.0)) return 0.0;
+  if (!(u < 1.0)) return 1.0;
   // fmax/fmin also map a NaN abscissa to a bound, so the bracket stays [0, 1].
-  const double p1 = std::fmin(std::fmax(static_cast<double>(e.x1), 0.0), 1.0);
-  const double p2 = std::fmin(std::fmax(static_cast<double>(e.x2), 0.0), 1.0);
-  const double s = solve_s(p1, p2, static_cast<double>(u));
-  const Cubic y = power_basis(e.y1, e.y2);
-  return static_cast<float>(y.value(s));
+  const double p1 = std::fmin(std::fmax(x1, 0.0), 1.0);
+  const double p2 = std::fmin(std::fmax(x2, 0.0), 1.0);
+  const double s = solve_s(p1, p2, u);
+  return power_basis(y1, y2).value(s);
 }
+
+double ease(const Ease& e, double u) { return ease_curve(e.x1, e.y1, e.x2, e.y2, u); }
+
+float ease(const Ease& e, float u) { return static_cast<float>(ease(e, static_cast<double>(u))); }
 
 std::array<glm::vec2, 4> ease_control_points(const Ease& e, const EaseInterval& in) {
   const float dt = in.t1 - in.t0, dv = in.v1 - in.v0;

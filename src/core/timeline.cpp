@@ -87,10 +87,12 @@ TrackValue evaluate_track(std::span<const Key> keys, double t, double g) {
     out.yaw = a.yaw + yaw_delta * static_cast<float>(u);
     return out;
   }
-  const float f = ease(a.ease, static_cast<float>(u));
-  out.fraction = f;
-  out.position = a.position + (b.position - a.position) * f;
-  out.yaw = a.yaw + yaw_delta * f;
+  // In double until the result (docs/design.md §4.3).
+  const double f = ease(a.ease, u);
+  const glm::dvec3 p0(a.position);
+  out.fraction = static_cast<float>(f);
+  out.position = glm::vec3(p0 + (glm::dvec3(b.position) - p0) * f);
+  out.yaw = static_cast<float>(static_cast<double>(a.yaw) + static_cast<double>(yaw_delta) * f);
   return out;
 }
 

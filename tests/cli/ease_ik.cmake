@@ -2,7 +2,7 @@
 # unreachable goal reported (exit 0, reached false). No python: this one file is both the
 # test list (include()d by tests/CMakeLists.txt) and, run with `cmake -P`, the checker.
 if(NOT CMAKE_SCRIPT_MODE_FILE)
-  foreach(case ease_json ease_default_samples ease_steep ease_bad_input ik_reach ik_unreachable ik_swivel ik_bad_input)
+  foreach(case ease_json ease_default_samples ease_steep ease_steep_fine ease_bad_input ik_reach ik_unreachable ik_swivel ik_bad_input)
     string(REPLACE "_" "." name ${case})
     add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DMEIHUA=$<TARGET_FILE:meihua> -DCASE=${case}
              -P ${CMAKE_CURRENT_LIST_FILE})
@@ -245,6 +245,17 @@ elseif(CASE STREQUAL "ease_steep")
   check_samples("${out}" 200)
   json_micro("${out}" mid samples 100 1)
   expect_near("steep ease at u = 1/2" ${mid} 500000 0)
+elseif(CASE STREQUAL "ease_steep_fine")
+  # Near the vertical tangent dy/du is ~50: u = 0.5005 gives t = cbrt((u - 1/2) / 4) = 0.05
+  # and y = 1/2 + 3/2 t - 2 t^3 = 0.57475 exactly; a float anywhere on the way is 1e-6 off.
+  run_meihua(ease 1 1 --samples 2000 --json)
+  if(NOT rc EQUAL 0)
+    fail("exit ${rc}: ${err}")
+  endif()
+  json_micro("${out}" u samples 1001 0)
+  expect_near("u of sample 1001" ${u} 500500 0)
+  json_micro("${out}" y samples 1001 1)
+  expect_near("steep ease at u = 0.5005" ${y} 574750 0)
 elseif(CASE STREQUAL "ease_bad_input")
   expect_usage_error(ease 1.5 0)
   expect_usage_error(ease 0.2 -0.1)

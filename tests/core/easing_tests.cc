@@ -20,21 +20,23 @@ Quad bernstein(Quad p1, Quad p2, Quad s) {
   return 3 * t * t * s * p1 + 3 * t * s * s * p2 + s * s * s;
 }
 
-double reference_ease(const Ease& e, double u) {
+double reference_curve(double x1, double y1, double x2, double y2, double u) {
   if (u <= 0.0) return 0.0;
   if (u >= 1.0) return 1.0;
   Quad lo = 0, hi = 1;
   const Quad qu = u;
   for (int i = 0; i < 60; ++i) {  // 2^-60 ~ 1e-18, far below 1e-15
     const Quad mid = (lo + hi) / 2;
-    if (bernstein(e.x1, e.x2, mid) < qu) {
+    if (bernstein(x1, x2, mid) < qu) {
       lo = mid;
     } else {
       hi = mid;
     }
   }
-  return static_cast<double>(bernstein(e.y1, e.y2, (lo + hi) / 2));
+  return static_cast<double>(bernstein(y1, y2, (lo + hi) / 2));
 }
+
+double reference_ease(const Ease& e, double u) { return reference_curve(e.x1, e.y1, e.x2, e.y2, u); }
 
 // Dense u grid: uniform steps plus geometric runs into both ends, plus the floats
 // right next to 0.5 (the steep point of h1 = h2 = 1).
@@ -142,6 +144,39 @@ TEST(Easing, MatchesQuadPrecisionReferenceEverywhere) {
   }
   // The float result itself is the only rounding left.
   EXPECT_LE(worst, 2.5e-7);
+}
+
+// The double form keeps the precision the float form rounds away: at u = 0.5005 on the
+// steep curve dy/du is ~50, so rounding u to a float alone moves y by ~1e-6.
+TEST(Easing, DoubleFormMatchesQuadPrecisionReferenceAtDoubleTimes) {
+  std::vector<double> us;
+  for (int i = 0; i <= 2000; ++i) us.push_back(static_cast<double>(i) / 2000.0);
+  for (double d = 1e-2; d > 1e-15; d *= 0.37) {
+    for (double c : {0.0, 0.5, 1.0}) {
+      us.push_back(c + d);
+      us.push_back(c - d);
+    }
+  }
+  double worst = 0.0;
+  for (const Ease& e : handle_pairs()) {
+    for (double u : us) {
+      const double got = ease(e, u);
+      const double want = reference_ease(e, u);
+      worst = std::max(worst, std::fabs(got - want));
+      ASSERT_LE(std::fabs(got - want), 1e-8) << "u " << u << " x1 " << e.x1 << " x2 " << e.x2 << " got " << got;
+    }
+  }
+  EXPECT_LE(worst, 1e-9);
+  // Handles that are not floats (0.1, 0.7 as doubles): the curve is the double one.
+  for (double u : us) {
+    const double want = reference_curve(0.1, 0.0, 0.3, 1.0, u);
+    ASSERT_LE(std::fabs(ease_curve(0.1, 0.0, 0.3, 1.0, u) - want), 1e-9) << u;
+  }
+  // The command line's figure: 2000 intervals of cubic-bezier(1, 0, 0, 1).
+  for (int i = 0; i <= 2000; ++i) {
+    const double u = static_cast<double>(i) / 2000.0;
+    ASSERT_LE(std::fabs(ease_curve(1.0, 0.0, 0.0, 1.0, u) - reference_curve(1.0, 0.0, 0.0, 1.0, u)), 1e-9) << u;
+  }
 }
 
 TEST(Easing, SteepHandlesAtTheTripleRoot) {
