@@ -1,7 +1,9 @@
 #include "core/ik.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace meihua {
@@ -77,20 +79,34 @@ LimitTerms make_terms(const JointLimits& l) {
   return t;
 }
 
-// The sampler calls this for the same few limits every frame: remember the last ones.
+// The sampler solves the four limbs, each with its own limits, every frame: remember
+// the terms of the last few limits (a one-entry memo missed on every call and paid
+// seven cos/tan each time). Looked up by content, so a caller's changed limits are
+// never served stale terms.
+// (No member initialisers: a trivially constructible thread_local needs no guard.)
 struct TermsMemo {
-  unsigned char key[sizeof(JointLimits)];
-  bool set;
-  LimitTerms terms;
+  static constexpr int kSlots = 8;
+  unsigned char key[kSlots][sizeof(JointLimits)];
+  LimitTerms terms[kSlots];
+  int used, next, last;
 };
 const LimitTerms& terms_for(const JointLimits& l) {
   thread_local TermsMemo memo;
-  if (!memo.set || std::memcmp(memo.key, &l, sizeof(JointLimits)) != 0) {
-    std::memcpy(memo.key, &l, sizeof(JointLimits));
-    memo.terms = make_terms(l);
-    memo.set = true;
+  // Callers cycle through their limbs in order: the slot after the last hit comes first.
+  for (int k = 1; k <= memo.used; ++k) {
+    const int i = (memo.last + k) % memo.used;
+    if (std::memcmp(memo.key[i], &l, sizeof(JointLimits)) == 0) {
+      memo.last = i;
+      return memo.terms[i];
+    }
   }
-  return memo.terms;
+  const int slot = memo.next;
+  memo.next = (memo.next + 1) % TermsMemo::kSlots;
+  memo.used = std::max(memo.used, slot + 1);
+  std::memcpy(memo.key[slot], &l, sizeof(JointLimits));
+  memo.terms[slot] = make_terms(l);
+  memo.last = slot;
+  return memo.terms[slot];
 }
 
 // The quantities the limits bound, for a unit rotation q = (w, v) and its bind axis a:
@@ -383,11 +399,17 @@ const LimbGeometry& limb_geometry(const Skeleton& skeleton, Limb limb, const Lim
   return g;
 }
 
-// Sum of x * 0 over the values: 0 when all are finite, NaN otherwise.
+// True when no value is an infinity or NaN (exponent bits all set). Bit tests, not a
+// sum of x * 0: the float adds form one serial chain the compiler may not reorder, which
+// cost ~30 dependent adds per solve.
 bool all_finite(const float* values, int count) {
-  float acc = 0.0f;
-  for (int i = 0; i < count; ++i) acc += values[i] * 0.0f;
-  return acc == 0.0f;
+  uint32_t bad = 0;
+  for (int i = 0; i < count; ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, &values[i], sizeof bits);
+    bad |= (bits & 0x7f800000u) == 0x7f800000u;
+  }
+  return bad == 0;
 }
 
 bool finite_limits(const JointLimits& l) {
@@ -453,6 +475,13 @@ JointLimits limits_for(Limb limb) {
 
 namespace {
 
+// limits_for() of each limb, built once.
+const JointLimits& default_limits(Limb limb) {
+  static const std::array<JointLimits, 4> limits = {limits_for(Limb::left_arm), limits_for(Limb::right_arm),
+                                                    limits_for(Limb::left_leg), limits_for(Limb::right_leg)};
+  return limits[static_cast<size_t>(limb)];
+}
+
 // validate() and run() share this: the limb's bind geometry, or nullptr when the job
 // is not valid.
 const LimbGeometry* checked_geometry(const LimbIkJob& job) {
@@ -514,7 +543,7 @@ bool LimbIkJob::run() const {
   sv.goal_q = glm::conjugate(parent_q) * glm::normalize(dquat(goal_rotation));
 
   const LimitTerms* terms = nullptr;
-  if (apply_limits) terms = limits ? &terms_for(*limits) : &terms_for(limits_for(limb));
+  if (apply_limits) terms = limits ? &terms_for(*limits) : &terms_for(default_limits(limb));
 
   // 1. Reach: clamp the distance into the shell the elbow/knee can make.
   const double dmax = l1 + l2, dmin0 = std::fabs(l1 - l2);
