@@ -19,6 +19,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(GTest CONFIG REQUIRED)
 find_package(benchmark CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 # Our own code: warnings on and fatal. Third-party headers come in as SYSTEM.
@@ -36,7 +37,7 @@ endif()
 file(GLOB MEIHUA_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(meihua_core STATIC ${MEIHUA_CORE_SOURCES})
 target_include_directories(meihua_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(meihua_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE meihua_warnings)
+target_link_libraries(meihua_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE fmt::fmt meihua_warnings)
 target_compile_definitions(meihua_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
   GLM_FORCE_DEPTH_ZERO_TO_ONE
   MEIHUA_VERSION="${PROJECT_VERSION}")

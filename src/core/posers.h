@@ -1,4 +1,4 @@
-// meihua core: the ten posers (SPEC §2, seed 5.1 and 5.3). A poser is one motion
+// meihua core: the ten posers (docs/design.md §2, §6.3). A poser is one motion
 // controller: from the current pose state and its parameters it yields ONE key on ONE
 // track. The choreographer (choreography.h) runs them in the order the action graph
 // plans; the editor can re-run one with other parameters.
