@@ -104,7 +104,7 @@ endif()
 # directly into the executable, never through a library that could drop them.
 file(GLOB MEIHUA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(meihua ${MEIHUA_APP_SOURCES})
-target_link_libraries(meihua PRIVATE meihua_core CLI11::CLI11 meihua_warnings)
+target_link_libraries(meihua PRIVATE meihua_core meihua_bench CLI11::CLI11 meihua_warnings)
 if(TARGET meihua_render)
   target_link_libraries(meihua PRIVATE meihua_render)
   target_compile_definitions(meihua PRIVATE MEIHUA_HAS_RENDER=1)

@@ -1,23 +1,17 @@
-// Google Benchmark: one ease evaluation, one limb IK solve, whole-skeleton FK.
-#include "core/easing.h"
-#include "core/ik.h"
-#include "core/rig.h"
+// Google Benchmark: one ease evaluation, one limb IK solve, whole-skeleton FK, on the
+// fixtures `meihua bench` (section core) uses (bench/lib/fixtures.h).
+#include "bench/lib/fixtures.h"
 
 #include <benchmark/benchmark.h>
 
-#include <random>
+#include <algorithm>
+#include <string>
 #include <vector>
 
 namespace meihua {
 namespace {
 
-std::vector<float> u_samples() {
-  std::vector<float> us(1024);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (float& x : us) x = u(rng);
-  return us;
-}
+std::vector<float> u_samples() { return bench::ease_fractions(1024, 1); }
 
 void BM_Ease(benchmark::State& state) {
   const Ease e = Ease::handles(static_cast<float>(state.range(0)) / 100.0f, static_cast<float>(state.range(1)) / 100.0f);
@@ -38,47 +32,23 @@ void BM_EaseFreeHandles(benchmark::State& state) {
 }
 BENCHMARK(BM_EaseFreeHandles);
 
-// Goals for one limb on a moving body: reachable, random orientation near the
-// natural one so that `limited` is rare unless asked for.
-struct IkCase {
-  Skeleton skeleton;
+void run_ik(benchmark::State& state, Limb limb, bool limits, bool wild) {
+  const Skeleton skeleton;
+  const bench::IkGoals goals = bench::natural_ik_goals(skeleton, limb, 256, wild);
   std::vector<Transform> pose = bind_pose(skeleton);
-  std::vector<glm::vec3> goals;
-  std::vector<glm::quat> rotations;
-  glm::mat4 parent{1.0f};
-
-  explicit IkCase(Limb limb, bool wild_rotation) {
-    const LimbJoints lj = limb_joints(limb);
-    parent = skeleton.bind_model()[static_cast<size_t>(lj.parent)];
-    const glm::vec3 root = skeleton.bind_position(lj.root);
-    const float reach = skeleton.bone_length(lj.mid) + skeleton.bone_length(lj.end);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    for (int i = 0; i < 256; ++i) {
-      const glm::vec3 rest = is_leg(limb) ? glm::vec3(0, -1, 0) : glm::vec3(limb_side(limb) == Side::left ? 1.0f : -1.0f, 0, 0);
-      const glm::vec3 dir = glm::normalize(rest + 0.5f * glm::vec3(u(rng), u(rng), u(rng)));
-      goals.push_back(root + dir * reach * (0.6f + 0.35f * (u(rng) * 0.5f + 0.5f)));
-      rotations.push_back(wild_rotation ? glm::normalize(glm::quat(u(rng), u(rng), u(rng), u(rng)))
-                                        : glm::angleAxis(0.2f * u(rng), glm::vec3(0, 0, 1)));
-    }
-  }
-};
-
-void run_ik(benchmark::State& state, Limb limb, bool limits, bool wild_rotation) {
-  IkCase c(limb, wild_rotation);
   IkResult result;
   LimbIkJob job;
-  job.skeleton = &c.skeleton;
+  job.skeleton = &skeleton;
   job.limb = limb;
-  job.parent_model = c.parent;
+  job.parent_model = goals.parent;
   job.apply_limits = limits;
-  job.pose = c.pose;
+  job.pose = pose;
   job.result = &result;
   size_t i = 0;
   int limited = 0;
   for (auto _ : state) {
-    job.goal_position = c.goals[i & 255];
-    job.goal_rotation = c.rotations[i & 255];
+    job.goal_position = goals.positions[i & 255];
+    job.goal_rotation = goals.rotations[i & 255];
     ++i;
     benchmark::DoNotOptimize(job.run());
     limited += result.limited ? 1 : 0;
@@ -98,10 +68,7 @@ BENCHMARK(BM_IkSolveLimitsWildGoals);
 
 void BM_LocalToModel(benchmark::State& state) {
   const Skeleton skeleton;
-  std::vector<Transform> pose = bind_pose(skeleton);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (Transform& t : pose) t.rotation = glm::normalize(glm::quat(1.0f, 0.3f * u(rng), 0.3f * u(rng), 0.3f * u(rng)));
+  const std::vector<Transform> pose = bench::bent_pose(skeleton, 3);
   std::vector<glm::mat4> model(kJointCount);
   const LocalToModelJob job{skeleton.parents(), pose, glm::mat4(1.0f), model};
   for (auto _ : state) {

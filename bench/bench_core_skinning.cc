@@ -1,34 +1,27 @@
 // CPU skinning speed: LBS and DQS on 1 M vertices with 4 influences each (positions +
 // normals), one core; items_per_second is vertices per second. Also the performer mesh
 // at ~200 k vertices (segments 104, mostly 1-2 influences).
-#include "app/skinning_bench_data.h"
-#include "core/mesh.h"
-#include "core/rig.h"
-#include "core/skinning.h"
+#include "bench/lib/fixtures.h"
 
 #include <benchmark/benchmark.h>
 
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/quaternion.hpp>
-
-#include <random>
 #include <vector>
 
 namespace {
 
 using namespace meihua;
 
-using Data = meihua::app::SkinBenchData;
+using Data = bench::SkinBenchData;
 
 // 1 M vertices, 4 random influences each over the 21-joint palette of a posed skeleton.
 // (Mutable: the jobs write the outputs it holds.)
 Data& four_influences() {
-  static Data data = meihua::app::make_skin_bench_data(size_t{1} << 20);
+  static Data data = bench::random_skin_data(size_t{1} << 20);
   return data;
 }
 
 void skin(benchmark::State& state, Data& d, SkinningMethod method, SkinningPath path) {
-  SkinningJob job = meihua::app::skinning_job(d);
+  SkinningJob job = bench::skinning_job(d);
   job.method = method;
   job.path = path;
   for (auto _ : state) {
@@ -49,28 +42,14 @@ BENCHMARK(BM_Dqs1M)->Unit(benchmark::kMillisecond);
 // validate() scans every joint index; its share of a skinning pass.
 void BM_Validate1M(benchmark::State& state) {
   Data& d = four_influences();
-  const SkinningJob job = meihua::app::skinning_job(d);
+  const SkinningJob job = bench::skinning_job(d);
   for (auto _ : state) benchmark::DoNotOptimize(job.validate());
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(d.positions.size()));
 }
 BENCHMARK(BM_Validate1M)->Unit(benchmark::kMillisecond);
 
 Data& performer() {
-  static Data data = [] {
-    Data d;
-    const Skeleton sk;
-    MeshDetail detail;
-    detail.segments = 104;
-    SkinnedMesh m = build_performer_mesh(sk, detail);
-    d.palette = four_influences().palette;
-    d.positions = std::move(m.positions);
-    d.normals = std::move(m.normals);
-    d.joints = std::move(m.joints);
-    d.weights = std::move(m.weights);
-    d.out_positions.resize(d.positions.size());
-    d.out_normals.resize(d.positions.size());
-    return d;
-  }();
+  static Data data = bench::performer_skin_data(104);
   return data;
 }
 

@@ -1,4 +1,4 @@
-// `meihua bench` section "pose": sampling the performer's pose (SPEC §4, §5; issue 3).
+// `meihua bench` section "pose": sampling the performer's pose (docs/design.md §5.6).
 //   pose_eval_us        one SamplePoseJob (9 tracks, 4 limb IK solves, FK, lion head,
 //                       contacts) per performer per frame, playing the built-in demo at
 //                       its fps, microseconds on one core
@@ -8,15 +8,12 @@
 // The seeks use make_stepping_performance (the same motion at both key counts). Each
 // figure is the median of several runs after a warm-up run, in thread CPU time, so other
 // processes on a shared machine do not inflate it.
-#include "app/bench_timing.h"
 #include "app/command.h"
+#include "bench/lib/fixtures.h"
+#include "bench/lib/timing.h"
 #include "core/demo_performance.h"
 #include "core/sampler.h"
 
-#include <time.h>
-
-#include <algorithm>
-#include <random>
 #include <vector>
 
 namespace meihua::app {
@@ -31,7 +28,7 @@ double us_per_pose(const Performance& perf, const Skeleton& skeleton, const std:
   job.skeleton = &skeleton;
   job.output = &pose;
   float sink = 0.0f;
-  const double s = median_seconds(runs, [&] {
+  const double s = bench::median_seconds(runs, [&] {
     for (int p = 0; p < passes; ++p) {
       for (double t : times) {
         job.time = t;
@@ -45,31 +42,21 @@ double us_per_pose(const Performance& perf, const Skeleton& skeleton, const std:
   return s * 1e6 / (static_cast<double>(times.size()) * passes);
 }
 
-std::vector<double> random_times(double duration, size_t count, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, duration);
-  std::vector<double> t(count);
-  for (double& x : t) x = u(rng);
-  return t;
-}
-
 void bench_pose(nlohmann::json& report, const BenchOptions& options) {
   const Skeleton skeleton;
   const int runs = options.quick ? 3 : 7;
 
   // Playback: the demo, every frame.
   const Performance play = make_demo_performance();
-  std::vector<double> frames;
-  const int n = frame_count(play.timeline.duration(), play.fps);
-  for (int f = 0; f < n; ++f) frames.push_back(f / play.fps);
+  const std::vector<double> frames = bench::frame_times(play);
   report["pose_eval_us"] = us_per_pose(play, skeleton, frames, options.quick ? 1 : 10, runs);
 
   // Seeks: the same motion with 10 and 10 000 keys per track, at random times of each.
   const Performance few = make_stepping_performance(10);
   const Performance many = make_stepping_performance(10000);
   const size_t count = options.quick ? 2000 : 20000;
-  const double seek_few = us_per_pose(few, skeleton, random_times(few.timeline.duration(), count, 1), 1, runs);
-  const double seek_many = us_per_pose(many, skeleton, random_times(many.timeline.duration(), count, 2), 1, runs);
+  const double seek_few = us_per_pose(few, skeleton, bench::random_times(few.timeline.duration(), count, 1), 1, runs);
+  const double seek_many = us_per_pose(many, skeleton, bench::random_times(many.timeline.duration(), count, 2), 1, runs);
   report["pose_seek_10_us"] = seek_few;
   report["pose_seek_10k_us"] = seek_many;
   report["seek_10k_over_10"] = seek_many / seek_few;

@@ -13,11 +13,13 @@
 //                             much of the cores a frame takes; ~2x the wall time on 2 cores)
 //   render_png_fps            `meihua render` of demo frames at 640x360 to PNG files
 //                             (frame loop wall time, PNG encoding on worker threads)
-#include "app/bench_timing.h"
 #include "app/command.h"
 
 #if MEIHUA_HAS_RENDER
 #include "app/render_command.h"
+#include "bench/lib/fixtures.h"
+#include "bench/lib/gpu_timer.h"
+#include "bench/lib/timing.h"
 #include "render/performance_scene.h"
 #include "render/gpu_layout.h"
 #include "render/gpu_skinning.h"
@@ -49,31 +51,7 @@ double memcpy_bytes_per_s(int reps) {
     a[static_cast<size_t>(r)] = b[n - 1 - static_cast<size_t>(r)];  // keep the copies observable
     rates.push_back(static_cast<double>(n) / s);
   }
-  return median(rates);
-}
-
-// Seconds of one dispatch from GPU timestamps, median over `reps` after `warmup`.
-double time_skinning(const render::Device& device, VkCommandPool pool, render::SkinningPass& pass, int warmup, int reps) {
-  VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-  q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-  q.queryCount = 2;
-  VkQueryPool queries = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateQueryPool(device.device, &q, nullptr, &queries));
-  std::vector<double> seconds;
-  for (int r = 0; r < warmup + reps; ++r) {
-    render::submitAndWait(device, pool, [&](VkCommandBuffer cmd) {
-      vkCmdResetQueryPool(cmd, queries, 0, 2);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, 0);
-      render::recordSkinning(pass, cmd, SkinningMethod::lbs);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, 1);
-    });
-    uint64_t t[2] = {0, 0};
-    VK_CHECK(vkGetQueryPoolResults(device.device, queries, 0, 2, sizeof(t), t, sizeof(uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    if (r >= warmup) seconds.push_back(static_cast<double>(t[1] - t[0]) * device.properties.limits.timestampPeriod * 1e-9);
-  }
-  vkDestroyQueryPool(device.device, queries, nullptr);
-  return median(seconds);
+  return bench::median(rates);
 }
 
 void bench_render(nlohmann::json& report, const BenchOptions& options) {
@@ -96,16 +74,23 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
   // Skinning at ~1 M vertices.
   {
     const Skeleton skeleton;
-    const SkinnedMesh mesh = build_performer_mesh(skeleton, performer_detail_for_vertices(skeleton, 1000000));
-    VkCommandPool pool = render::createCommandPool(device);
-    render::SkinningPass pass;
-    render::createSkinningPass(pass, device, pool, render::GpuSkinLayout::packed, mesh);
-    const double packed_s = time_skinning(device, pool, pass, 3, reps);
-    render::destroySkinningPass(pass, device);
-    render::createSkinningPass(pass, device, pool, render::GpuSkinLayout::exact, mesh);
-    const double exact_s = time_skinning(device, pool, pass, 2, options.quick ? 2 : 5);
-    render::destroySkinningPass(pass, device);
-    vkDestroyCommandPool(device.device, pool, nullptr);
+    const SkinnedMesh mesh = bench::gpu_skinning_mesh(skeleton);
+    const std::vector<glm::mat4> palette = bench::demo_jump_palette(skeleton);
+    bench::GpuTimer timer;
+    bench::createGpuTimer(timer, device);
+    auto time_path = [&](render::GpuSkinLayout layout, int warmup, int runs) {
+      render::SkinningPass pass;
+      render::createSkinningPass(pass, device, timer.pool, layout, mesh);
+      render::setSkinningPalette(pass, palette);
+      const double s = bench::medianGpuSeconds(timer, device, warmup, runs, [&](VkCommandBuffer cmd) {
+        render::recordSkinning(pass, cmd, SkinningMethod::lbs);
+      });
+      render::destroySkinningPass(pass, device);
+      return s;
+    };
+    const double packed_s = time_path(render::GpuSkinLayout::packed, 3, reps);
+    const double exact_s = time_path(render::GpuSkinLayout::exact, 2, options.quick ? 2 : 5);
+    bench::destroyGpuTimer(timer, device);
 
     const double n = static_cast<double>(mesh.vertex_count());
     const double memcpy_rate = memcpy_bytes_per_s(options.quick ? 5 : 15);
@@ -131,15 +116,15 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
       std::vector<double> ms;
       double cpu_start = 0.0;
       for (int i = 0; i < frames + 5; ++i) {
-        if (i == 5) cpu_start = process_seconds();
+        if (i == 5) cpu_start = bench::process_seconds();
         const double t = std::fmod(i / 30.0, std::max(source.duration(), 1e-3));
         const render::SceneFrame frame = source.frame(t, 1280.0f / 720.0f);
         const auto t0 = std::chrono::steady_clock::now();
         render::renderFrame(offscreen, device, renderer, frame, nullptr);
         if (i >= 5) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       }
-      report["frame_cpu_ms"] = (process_seconds() - cpu_start) * 1e3 / frames;
-      report["frame_ms_median"] = median(ms);
+      report["frame_cpu_ms"] = (bench::process_seconds() - cpu_start) * 1e3 / frames;
+      report["frame_ms_median"] = bench::median(ms);
       report["frame_ms_p95"] = percentile(ms, 0.95);
       report["frame_triangles"] = static_cast<double>(renderer.performer_triangles + renderer.lion_triangles +
                                                       renderer.stage.index_count / 3);

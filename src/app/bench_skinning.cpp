@@ -8,36 +8,26 @@
 // thread's CPU clock: a rate per second of one core's work, which a busy shared machine
 // (other processes taking turns on the core) does not distort. Google Benchmark's
 // items_per_second (bench/bench_core_skinning.cc) is measured the same way.
-#include "app/bench_timing.h"
 #include "app/command.h"
-#include "app/skinning_bench_data.h"
-#include "core/mesh.h"
-#include "core/rig.h"
-#include "core/skinning.h"
-
-#include <glm/gtc/quaternion.hpp>
-
-#include <algorithm>
-#include <ctime>
-#include <random>
-#include <vector>
+#include "bench/lib/fixtures.h"
+#include "bench/lib/timing.h"
 
 namespace meihua::app {
 namespace {
 
-using SkinData = SkinBenchData;
+using bench::SkinBenchData;
 
-double skin_rate(SkinData& d, SkinningMethod method, int runs) {
-  SkinningJob job = skinning_job(d);
+double skin_rate(SkinBenchData& d, SkinningMethod method, int runs) {
+  SkinningJob job = bench::skinning_job(d);
   job.method = method;
   if (!job.validate()) throw CommandError(kExitFailure, "bench skin_cpu: the skinning job refused its own test data");
-  const double s = median_seconds(runs, [&] { job.run(); });
+  const double s = bench::median_seconds(runs, [&] { job.run(); });
   return static_cast<double>(d.positions.size()) / s;
 }
 
 const bool registered = register_bench("skin_cpu", [](nlohmann::json& report, const BenchOptions& options) {
   const int runs = options.quick ? 3 : 9;
-  SkinData data = make_skin_bench_data(size_t{1} << 20);
+  SkinBenchData data = bench::random_skin_data(size_t{1} << 20);
   report["cpu_skin_verts_per_s"] = skin_rate(data, SkinningMethod::lbs, runs);
   report["cpu_skin_dqs_verts_per_s"] = skin_rate(data, SkinningMethod::dqs, runs);
   report["cpu_skin_simd"] = skinning_has_simd() ? 1 : 0;
@@ -45,7 +35,7 @@ const bool registered = register_bench("skin_cpu", [](nlohmann::json& report, co
   MeshDetail detail;
   detail.segments = 104;
   size_t vertices = 0;
-  const double build = median_seconds(options.quick ? 1 : 3, [&] { vertices = build_performer_mesh(sk, detail).vertex_count(); });
+  const double build = bench::median_seconds(options.quick ? 1 : 3, [&] { vertices = build_performer_mesh(sk, detail).vertex_count(); });
   report["performer_mesh_build_ms"] = build * 1e3;
   report["performer_mesh_build_vertices"] = vertices;
 }, 40);

@@ -1,4 +1,5 @@
-// meihua app: timing helpers shared by the `meihua bench` sections.
+// meihua bench library: timing, shared by `meihua bench` and the Google Benchmark
+// binaries in bench/ (docs/design.md §9.1).
 #pragma once
 
 #include <time.h>
@@ -6,7 +7,7 @@
 #include <algorithm>
 #include <vector>
 
-namespace meihua::app {
+namespace meihua::bench {
 
 // CPU time of the calling thread, seconds: one core's work, which other processes taking
 // turns on a busy shared machine do not inflate.
@@ -16,7 +17,7 @@ inline double thread_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// CPU time of every thread of this process, seconds (lavapipe's rasteriser threads too).
+// CPU time of every thread of this process, seconds (lavapipe's worker threads too).
 inline double process_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -43,4 +44,4 @@ double median_seconds(int runs, F&& f) {
   return median(std::move(t));
 }
 
-}  // namespace meihua::app
+}  // namespace meihua::bench
