@@ -10,7 +10,7 @@ layout(location = 0) out vec4 out_color;
 // Whether this pipeline draws the stage part of the floor - the rectangle where shadows
 // can fall, which holds the whole mat - with shadow lookups and the mat, or the plain
 // floor around it: a specialisation constant, as a branch would cost both sides.
-layout(constant_id = 1) const bool kFloorShadows = true;
+layout(constant_id = kFloorShadowsConstant) const bool kFloorShadows = true;
 
 // Anti-aliased line mask for a grid of `spacing` metres, `width` in pixels.
 float grid_line(vec2 p, float spacing, float width) {

@@ -4,9 +4,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "scene.glsl"
 
-layout(location = 0) in vec3 in_position;
-layout(location = 1) in uint in_normal;
-layout(location = 2) in vec4 in_color;
+layout(location = kPositionLocation) in vec3 in_position;
+layout(location = kNormalLocation) in uint in_normal;
+layout(location = kColorLocation) in vec4 in_color;
 
 layout(location = 0) out vec3 out_world;
 layout(location = 1) out vec3 out_normal;

@@ -5,12 +5,12 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
 
-layout(std140, set = 0, binding = 0) uniform Scene { SceneUniforms scene; };
-layout(set = 0, binding = 1) uniform sampler2DShadow shadow_map;
+layout(std140, set = 0, binding = kSceneUniformsBinding) uniform Scene { SceneUniforms scene; };
+layout(set = 0, binding = kShadowMapBinding) uniform sampler2DShadow shadow_map;
 layout(push_constant) uniform Draw { DrawPush draw; };
 // Soft shadows (5 taps) or one tap: a specialisation constant, so each pipeline holds only
 // its own path. (A branch on a uniform would not do: lavapipe runs both sides of it.)
-layout(constant_id = 0) const bool kSoftShadows = false;
+layout(constant_id = kSoftShadowsConstant) const bool kSoftShadows = false;
 
 vec3 srgb_to_linear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c));

@@ -3,7 +3,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "scene.glsl"
 
-layout(location = 0) in vec3 in_position;
+layout(location = kPositionLocation) in vec3 in_position;
 
 void main() {
   gl_Position = scene.light_view_proj * (draw.model * vec4(in_position, 1.0));

@@ -23,6 +23,29 @@ using uint = uint32_t;
 MEIHUA_CONST kSkinLbs = 0u;  // SkinPush.mode: linear blend skinning
 MEIHUA_CONST kSkinDqs = 1u;  //                dual-quaternion skinning
 MEIHUA_CONST kSkinGroupSize = 256u;  // local_size_x of both skinning shaders
+
+// ---- binding numbers, vertex locations, specialisation constant ids ------------------
+// Written here once and used by the shaders' layout qualifiers and by the C++ that
+// creates the matching descriptor sets, vertex input state and specialisation entries.
+// Skinning passes, descriptor set 0 (skin_exact.comp, skin_packed.comp):
+MEIHUA_CONST kSkinInputBinding = 0u;         // bind-pose vertices, storage buffer
+MEIHUA_CONST kSkinOutputBinding = 1u;        // skinned vertices, storage buffer
+MEIHUA_CONST kSkinPaletteBinding = 2u;       // exact: mat4 storage buffer; packed: RGBA32F texel buffer
+MEIHUA_CONST kSkinDualQuatBinding = 3u;      // exact only: dual quaternions, storage buffer
+MEIHUA_CONST kSkinVertexTexelBinding = 3u;   // packed only: RGBA32UI texel view of the input
+MEIHUA_CONST kSkinMethodConstant = 0u;       // constant_id: kSkinLbs or kSkinDqs
+MEIHUA_CONST kSkinTexelInputConstant = 1u;   // constant_id (packed): read the input through the texel view
+// Scene drawing, descriptor set 0 (scene.glsl):
+MEIHUA_CONST kSceneUniformsBinding = 0u;     // SceneUniforms, uniform buffer
+MEIHUA_CONST kShadowMapBinding = 1u;         // the shadow map, combined image sampler
+MEIHUA_CONST kSoftShadowsConstant = 0u;      // constant_id (fragment): 5-tap PCF
+MEIHUA_CONST kFloorShadowsConstant = 1u;     // constant_id (floor.frag): shadows on the floor
+// Vertex input of mesh.vert and shadow.vert:
+MEIHUA_CONST kDrawVertexStream = 0u;         // vertex buffer binding: DrawVertex
+MEIHUA_CONST kColorStream = 1u;              // vertex buffer binding: rgba8 colour
+MEIHUA_CONST kPositionLocation = 0u;         // DrawVertex.position
+MEIHUA_CONST kNormalLocation = 1u;           // DrawVertex.normal (snorm 10:10:10)
+MEIHUA_CONST kColorLocation = 2u;            // the colour stream
 MEIHUA_CONST kSkyCells = 24u;    // the sky as kSkyCells^2 quads over the screen (sky.vert)
 
 // ---- exact skinning path (float in, float out; the 1e-5 reference check) ---------

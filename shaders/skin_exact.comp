@@ -6,15 +6,15 @@
 #include "shared.h"
 #include "dq.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = kSkinGroupSize) in;
 // The method is a specialisation constant (one pipeline each), so each pipeline holds
 // only its own path: measurably faster on lavapipe than a branch on a push constant.
-layout(constant_id = 0) const uint kMethod = kSkinLbs;
+layout(constant_id = kSkinMethodConstant) const uint kMethod = kSkinLbs;
 
-layout(std430, binding = 0) readonly buffer Input { SkinVertexExact vertices_in[]; };
-layout(std430, binding = 1) writeonly buffer Output { SkinnedVertexExact vertices_out[]; };
-layout(std430, binding = 2) readonly buffer Palette { mat4 palette[]; };
-layout(std430, binding = 3) readonly buffer DualQuats { vec4 dual_quats[]; };  // 2 per joint
+layout(std430, binding = kSkinInputBinding) readonly buffer Input { SkinVertexExact vertices_in[]; };
+layout(std430, binding = kSkinOutputBinding) writeonly buffer Output { SkinnedVertexExact vertices_out[]; };
+layout(std430, binding = kSkinPaletteBinding) readonly buffer Palette { mat4 palette[]; };
+layout(std430, binding = kSkinDualQuatBinding) readonly buffer DualQuats { vec4 dual_quats[]; };  // 2 per joint
 layout(push_constant) uniform Push { SkinPush push; };
 
 void main() {

@@ -1,6 +1,6 @@
 #version 450
 // Packed GPU skinning: what the renderer uses. The layout is the fast one on lavapipe
-// (PLATFORM.md): two 16-byte loads per vertex with the joints and weights packed in their
+// (docs/lavapipe.md): two 16-byte loads per vertex with the joints and weights packed in their
 // .w, the palette as 3x4 rows in a texel buffer, a 16-byte output with a 10-bit normal,
 // workgroups of 256. Weights are unorm8, so positions differ from the float path by the
 // weight quantisation only (the CPU reference with the same weights agrees to 1e-5).
@@ -16,18 +16,18 @@
 #include "shared.h"
 #include "dq.glsl"
 
-layout(local_size_x = 256) in;  // kSkinGroupSize
+layout(local_size_x = kSkinGroupSize) in;
 // The method is a specialisation constant (one pipeline each), so each pipeline holds
 // only its own path: measurably faster on lavapipe than a branch on a push constant.
-layout(constant_id = 0) const uint kMethod = kSkinLbs;
-// true: the vertices are read through binding 3 (a texel view of the same buffer), false:
-// through binding 0 (for meshes beyond the device's maxTexelBufferElements / 2).
-layout(constant_id = 1) const bool kTexelInput = true;
+layout(constant_id = kSkinMethodConstant) const uint kMethod = kSkinLbs;
+// true: the vertices are read through the texel view of the input buffer, false: as the
+// storage buffer (for meshes beyond the device's maxTexelBufferElements / 2).
+layout(constant_id = kSkinTexelInputConstant) const bool kTexelInput = true;
 
-layout(std430, binding = 0) readonly buffer Input { SkinVertexPacked vertices_in[]; };
-layout(std430, binding = 1) writeonly buffer Output { uvec4 vertices_out[]; };  // DrawVertex bits
-layout(binding = 2) uniform samplerBuffer palette;
-layout(binding = 3) uniform usamplerBuffer vertex_texels;  // RGBA32UI, 2 per vertex
+layout(std430, binding = kSkinInputBinding) readonly buffer Input { SkinVertexPacked vertices_in[]; };
+layout(std430, binding = kSkinOutputBinding) writeonly buffer Output { uvec4 vertices_out[]; };  // DrawVertex bits
+layout(binding = kSkinPaletteBinding) uniform samplerBuffer palette;
+layout(binding = kSkinVertexTexelBinding) uniform usamplerBuffer vertex_texels;  // RGBA32UI, 2 per vertex
 layout(push_constant) uniform Push { SkinPush push; };
 
 // |n| <= 1 (clamped otherwise), signed 10:10:10 with round to nearest.

@@ -56,4 +56,20 @@ inline glm::vec3 unpack_snorm10(uint v) {
   return {f(v), f(v >> 10), f(v >> 20)};
 }
 
+// The numbers of shared.h as the C++ side relies on them.
+static_assert(kSkinInputBinding != kSkinOutputBinding && kSkinPaletteBinding != kSkinInputBinding &&
+                  kSkinPaletteBinding != kSkinOutputBinding && kSkinDualQuatBinding != kSkinPaletteBinding &&
+                  kSkinVertexTexelBinding != kSkinPaletteBinding,
+              "skinning bindings must be distinct within each path");
+static_assert(kSkinInputBinding < 4 && kSkinOutputBinding < 4 && kSkinPaletteBinding < 4 && kSkinDualQuatBinding < 4 &&
+                  kSkinVertexTexelBinding < 4,
+              "createSkinningPass keeps one buffer info per binding in an array of 4");
+static_assert(kSkinMethodConstant != kSkinTexelInputConstant && kSoftShadowsConstant != kFloorShadowsConstant,
+              "specialisation constant ids must be distinct within a pipeline");
+static_assert(kColorStream == kDrawVertexStream + 1,
+              "the scene binds the DrawVertex and colour streams with one vkCmdBindVertexBuffers call");
+static_assert(kPositionLocation != kNormalLocation && kNormalLocation != kColorLocation &&
+                  kPositionLocation != kColorLocation,
+              "vertex locations must be distinct");
+
 }  // namespace meihua::gpu

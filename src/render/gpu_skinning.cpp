@@ -114,15 +114,16 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
   std::vector<glm::mat4> identity(joint_count, glm::mat4(1.0f));
   setSkinningPalette(result, identity);
 
+  // Indexed by binding number below (writes), so in binding order.
   std::vector<VkDescriptorSetLayoutBinding> bindings;
-  bindings.push_back(binding(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
-  bindings.push_back(binding(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
+  bindings.push_back(binding(gpu::kSkinInputBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
+  bindings.push_back(binding(gpu::kSkinOutputBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
   if (path == GpuSkinLayout::exact) {
-    bindings.push_back(binding(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
-    bindings.push_back(binding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
+    bindings.push_back(binding(gpu::kSkinPaletteBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
+    bindings.push_back(binding(gpu::kSkinDualQuatBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
   } else {
-    bindings.push_back(binding(2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
-    bindings.push_back(binding(3, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
+    bindings.push_back(binding(gpu::kSkinPaletteBinding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
+    bindings.push_back(binding(gpu::kSkinVertexTexelBinding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
   }
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = static_cast<uint32_t>(bindings.size());
@@ -142,9 +143,10 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
                                              : std::span<const uint32_t>(spv_skin_packed_comp);
   VkShaderModule module = createShaderModule(device, code);
   for (uint32_t method = 0; method < 2; ++method) {
-    // constant 0: the method; 1 (packed only): read the vertices through the texel view.
+    // The method; (packed only) whether to read the vertices through the texel view.
     const uint32_t constants[2] = {method, result.texel_input ? VK_TRUE : VK_FALSE};
-    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(uint32_t)}, {1, sizeof(uint32_t), sizeof(VkBool32)}};
+    const VkSpecializationMapEntry entries[2] = {{gpu::kSkinMethodConstant, 0, sizeof(uint32_t)},
+                                                 {gpu::kSkinTexelInputConstant, sizeof(uint32_t), sizeof(VkBool32)}};
     const VkSpecializationInfo spec{path == GpuSkinLayout::exact ? 1u : 2u, entries, sizeof(constants), constants};
     VkComputePipelineCreateInfo pipe{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     pipe.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -160,22 +162,23 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
   const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
   createSingleDescriptorSet(device, result.set_layout, sizes, result.descriptor_pool, result.set);
 
-  VkDescriptorBufferInfo infos[4] = {{result.input.buffer, 0, VK_WHOLE_SIZE},
-                                     {result.output.buffer, 0, VK_WHOLE_SIZE},
-                                     {result.palette.buffer, 0, VK_WHOLE_SIZE},
-                                     {result.dual_quats.buffer, 0, VK_WHOLE_SIZE}};
+  VkDescriptorBufferInfo infos[4] = {};
+  infos[gpu::kSkinInputBinding] = {result.input.buffer, 0, VK_WHOLE_SIZE};
+  infos[gpu::kSkinOutputBinding] = {result.output.buffer, 0, VK_WHOLE_SIZE};
+  infos[gpu::kSkinPaletteBinding] = {result.palette.buffer, 0, VK_WHOLE_SIZE};
+  infos[gpu::kSkinDualQuatBinding] = {result.dual_quats.buffer, 0, VK_WHOLE_SIZE};
   VkWriteDescriptorSet writes[4];
   uint32_t count = 0;
-  for (uint32_t b = 0; b < bindings.size(); ++b) {
+  for (const VkDescriptorSetLayoutBinding& lb : bindings) {
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = result.set;
-    w.dstBinding = b;
+    w.dstBinding = lb.binding;
     w.descriptorCount = 1;
-    w.descriptorType = bindings[b].descriptorType;
+    w.descriptorType = lb.descriptorType;
     if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
-      w.pTexelBufferView = b == 2 ? &result.palette_view : &result.input_view;
+      w.pTexelBufferView = lb.binding == gpu::kSkinPaletteBinding ? &result.palette_view : &result.input_view;
     } else {
-      w.pBufferInfo = &infos[b];
+      w.pBufferInfo = &infos[lb.binding];
     }
     writes[count++] = w;
   }

@@ -55,16 +55,17 @@ VkPipeline createPipeline(const Device& device, VkPipelineLayout layout, const P
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = frag;
   stages[1].pName = "main";
-  const VkSpecializationMapEntry entries[2] = {{0, offsetof(PipelineDesc, soft_shadows), sizeof(VkBool32)},
-                                                {1, offsetof(PipelineDesc, floor_shadows), sizeof(VkBool32)}};
+  const VkSpecializationMapEntry entries[2] = {{gpu::kSoftShadowsConstant, offsetof(PipelineDesc, soft_shadows), sizeof(VkBool32)},
+                                                {gpu::kFloorShadowsConstant, offsetof(PipelineDesc, floor_shadows), sizeof(VkBool32)}};
   VkSpecializationInfo specialization{2, entries, sizeof(PipelineDesc), &d};
   stages[1].pSpecializationInfo = &specialization;
 
-  VkVertexInputBindingDescription bindings[2] = {{0, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
-                                                 {1, sizeof(glm::u8vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
-  VkVertexInputAttributeDescription attributes[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                     {1, 0, VK_FORMAT_R32_UINT, offsetof(gpu::DrawVertex, normal)},
-                                                     {2, 1, VK_FORMAT_R8G8B8A8_UNORM, 0}};
+  VkVertexInputBindingDescription bindings[2] = {{gpu::kDrawVertexStream, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
+                                                 {gpu::kColorStream, sizeof(glm::u8vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
+  VkVertexInputAttributeDescription attributes[3] = {
+      {gpu::kPositionLocation, gpu::kDrawVertexStream, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::DrawVertex, position)},
+      {gpu::kNormalLocation, gpu::kDrawVertexStream, VK_FORMAT_R32_UINT, offsetof(gpu::DrawVertex, normal)},
+      {gpu::kColorLocation, gpu::kColorStream, VK_FORMAT_R8G8B8A8_UNORM, 0}};
   VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   if (d.input == VertexInput::mesh) {
     vertex_input.vertexBindingDescriptionCount = 2;
@@ -254,7 +255,7 @@ void pushDraw(const SceneRenderer& r, VkCommandBuffer cmd, const glm::mat4& mode
 void bindMesh(VkCommandBuffer cmd, VkBuffer vertices, VkBuffer colors, VkBuffer indices) {
   const VkBuffer buffers[2] = {vertices, colors};
   const VkDeviceSize offsets[2] = {0, 0};
-  vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+  vkCmdBindVertexBuffers(cmd, gpu::kDrawVertexStream, 2, buffers, offsets);  // and kColorStream
   vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);
 }
 
@@ -373,8 +374,8 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 
   // Descriptors: the scene uniforms and the shadow map, shared by every draw.
   VkDescriptorSetLayoutBinding bindings[2] = {
-      {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+      {gpu::kSceneUniformsBinding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {gpu::kShadowMapBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = 2;
   set_info.pBindings = bindings;
@@ -392,12 +393,12 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   VkDescriptorImageInfo shadow_info{r.shadow_sampler, r.shadow.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL};
   VkWriteDescriptorSet writes[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
   writes[0].dstSet = r.set;
-  writes[0].dstBinding = 0;
+  writes[0].dstBinding = gpu::kSceneUniformsBinding;
   writes[0].descriptorCount = 1;
   writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
   writes[0].pBufferInfo = &ubo;
   writes[1].dstSet = r.set;
-  writes[1].dstBinding = 1;
+  writes[1].dstBinding = gpu::kShadowMapBinding;
   writes[1].descriptorCount = 1;
   writes[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   writes[1].pImageInfo = &shadow_info;
