@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -421,19 +422,46 @@ TEST(PerformanceIo, HugeInputsAreRejected) {
   EXPECT_NE(find_error(n, "/poles/0/z"), nullptr) << all_errors(n);
 }
 
-TEST(PerformanceIo, GarbageNeverCrashes) {
+// Random edits of a valid file: every outcome is either a performance that survives a
+// save and reload unchanged, or errors that each point inside the text (a real line and
+// column, a JSON pointer) with a one-line message, never more than the report limit.
+TEST(PerformanceIo, GarbageGivesAPerformanceOrPositionedErrors) {
   std::mt19937 rng(3);
   const std::string text = read_text(data_path("perf_small.json"));
   const std::string alphabet = "{}[],:\"\\0123456789.eE-+truefalsn \n\t\x01\xff";
+  int loaded = 0, rejected = 0;
   for (int i = 0; i < 3000; ++i) {
     std::string t = text;
     const int edits = 1 + static_cast<int>(rng() % 4);
     for (int e = 0; e < edits; ++e) t[rng() % t.size()] = alphabet[rng() % alphabet.size()];
     const PerformanceLoadResult r = parse_performance(t, "fuzz.json");
-    if (!r.ok()) {
-      ASSERT_FALSE(r.errors.empty());
+    if (r.ok()) {
+      ++loaded;
+      const std::string saved = performance_to_json(*r.performance);
+      const PerformanceLoadResult again = parse_performance(saved, "saved.json");
+      ASSERT_TRUE(again.ok()) << "edit " << i << ": the saved form does not load\n" << all_errors(again);
+      ASSERT_EQ(performance_to_json(*again.performance), saved) << "edit " << i;
+      continue;
+    }
+    ++rejected;
+    ASSERT_FALSE(r.performance.has_value()) << "edit " << i;
+    ASSERT_FALSE(r.errors.empty()) << "edit " << i;
+    ASSERT_LE(r.errors.size(), kMaxReportedErrors + 1) << "edit " << i;  // + the "more errors" line
+    const int lines = 1 + static_cast<int>(std::count(t.begin(), t.end(), '\n'));
+    for (const PerformanceError& e : r.errors) {
+      ASSERT_EQ(e.file, "fuzz.json");
+      ASSERT_FALSE(e.message.empty()) << "edit " << i;
+      ASSERT_EQ(e.message.find('\n'), std::string::npos) << "edit " << i << ": " << e.message;
+      if (&e == &r.errors.back() && r.errors.size() == kMaxReportedErrors + 1) continue;  // "... and N more errors"
+      ASSERT_GE(e.position.line, 1) << "edit " << i << ": " << e.to_string();
+      ASSERT_LE(e.position.line, lines) << "edit " << i << ": " << e.to_string();
+      ASSERT_GE(e.position.col, 1) << "edit " << i << ": " << e.to_string();
+      ASSERT_TRUE(e.pointer.empty() || e.pointer[0] == '/') << "edit " << i << ": " << e.to_string();
     }
   }
+  // Both outcomes are exercised (a single edit often lands in a string or a number).
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(rejected, 0);
 }
 
 TEST(PositionIndex, PointersAndPositions) {

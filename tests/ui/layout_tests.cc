@@ -22,10 +22,33 @@ TEST(Layout, TilesTheWindowWithoutGapsOrOverlaps) {
   }
 }
 
-TEST(Layout, SameSizeSameLayout) {
-  const Layout a = compute_layout(1280, 720), b = compute_layout(1280, 720);
-  EXPECT_EQ(a.timeline.y, b.timeline.y);
-  EXPECT_EQ(a.viewport.w, b.viewport.w);
+// Every panel keeps a usable size from the smallest window up, and growing the window
+// only ever grows the viewport and the timeline (the panels beside them keep their size
+// or grow too): nothing jumps or collapses as the window is resized.
+TEST(Layout, PanelsGrowWithTheWindowAndNeverCollapse) {
+  const Layout* previous = nullptr;
+  Layout last{};
+  for (float w = 640.0f; w <= 2560.0f; w += 160.0f) {
+    const float h = w * 9.0f / 16.0f;
+    const Layout l = compute_layout(w, h);
+    for (const auto* r : {&l.viewport, &l.curves, &l.jump, &l.timeline, &l.status}) {
+      EXPECT_GT(r->w, 0.0f) << w;
+      EXPECT_GT(r->h, 0.0f) << w;
+      EXPECT_GE(r->x, 0.0f) << w;
+      EXPECT_GE(r->y, 0.0f) << w;
+      EXPECT_LE(r->x + r->w, w + 1e-3f) << w;
+      EXPECT_LE(r->y + r->h, h + 1e-3f) << w;
+    }
+    if (previous) {
+      EXPECT_GE(l.viewport.w, previous->viewport.w) << w;
+      EXPECT_GE(l.viewport.h, previous->viewport.h) << w;
+      EXPECT_GE(l.timeline.w, previous->timeline.w) << w;
+      EXPECT_GE(l.curves.w, previous->curves.w) << w;
+      EXPECT_GE(l.jump.h + l.curves.h, previous->jump.h + previous->curves.h) << w;
+    }
+    last = l;
+    previous = &last;
+  }
 }
 
 TEST(FrameStats, MedianAndP95) {
