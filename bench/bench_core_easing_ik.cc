@@ -37,13 +37,7 @@ void run_ik(benchmark::State& state, Limb limb, bool limits, bool wild) {
   const bench::IkGoals goals = bench::natural_ik_goals(skeleton, limb, 256, wild);
   std::vector<Transform> pose = bind_pose(skeleton);
   IkResult result;
-  LimbIkJob job;
-  job.skeleton = &skeleton;
-  job.limb = limb;
-  job.parent_model = goals.parent;
-  job.apply_limits = limits;
-  job.pose = pose;
-  job.result = &result;
+  LimbIkJob job = bench::ik_job(skeleton, goals, pose, limits, &result);
   size_t i = 0;
   int limited = 0;
   for (auto _ : state) {

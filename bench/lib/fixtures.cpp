@@ -40,13 +40,8 @@ IkGoals natural_ik_goals(const Skeleton& skeleton, Limb limb, int count, bool wi
     const glm::vec3 dir = glm::normalize(rest + 0.4f * glm::vec3(u(rng), u(rng), u(rng)));
     const glm::vec3 goal = root + dir * reach * (0.65f + 0.3f * (0.5f + 0.5f * u(rng)));
     // The end joint continuing the lower bone: solve without limits, read the mid joint.
-    LimbIkJob job;
-    job.skeleton = &skeleton;
-    job.limb = limb;
-    job.parent_model = goals.parent;
+    LimbIkJob job = ik_job(skeleton, goals, pose, false, nullptr);
     job.goal_position = goal;
-    job.apply_limits = false;
-    job.pose = pose;
     job.run();
     LocalToModelJob{skeleton.parents(), pose, glm::mat4(1.0f), model}.run();
     const glm::quat natural = glm::normalize(glm::quat_cast(glm::mat3(model[static_cast<size_t>(lj.mid)])));
@@ -54,6 +49,18 @@ IkGoals natural_ik_goals(const Skeleton& skeleton, Limb limb, int count, bool wi
     goals.rotations.push_back(wild ? natural * turn : natural);
   }
   return goals;
+}
+
+LimbIkJob ik_job(const Skeleton& skeleton, const IkGoals& goals, std::span<Transform> pose, bool limits,
+                 IkResult* result) {
+  LimbIkJob job;
+  job.skeleton = &skeleton;
+  job.limb = goals.limb;
+  job.parent_model = goals.parent;
+  job.apply_limits = limits;
+  job.pose = pose;
+  job.result = result;
+  return job;
 }
 
 std::vector<Transform> bent_pose(const Skeleton& skeleton, uint32_t seed) {

@@ -31,6 +31,10 @@ struct IkGoals {
   std::vector<glm::quat> rotations;
 };
 IkGoals natural_ik_goals(const Skeleton& skeleton, Limb limb, int count, bool wild = false);
+// A limb job for `goals` (limb and parent set, goal i left for the caller) over `pose`
+// (a bind pose of kJointCount), with or without the default limits, reporting to `result`.
+LimbIkJob ik_job(const Skeleton& skeleton, const IkGoals& goals, std::span<Transform> pose, bool limits,
+                 IkResult* result);
 
 // A bind pose with every joint turned a little (seeded): forward kinematics input.
 std::vector<Transform> bent_pose(const Skeleton& skeleton, uint32_t seed);

@@ -257,48 +257,37 @@ TrackId track_of_foot(Side sd) { return sd == Side::left ? TrackId::left_foot : 
 
 // PF1 ShiftFree: a foot directly to `target`, or the free foot to a clearance point.
 bool pose_pf1(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float L = c.L;
-  const float new_yaw = c.new_yaw;
-  const Side foot_side = c.foot_side;
-  const FootState& foot = c.foot;
-  const FootState& other = c.other;
-  const Pole* target_p = c.target_p;
-  const std::span<const Pole> poles = c.job.poles;
-  const std::optional<glm::vec3>& target = c.job.target;
-  const std::optional<float>& target_yaw = c.job.target_yaw;
-  track = track_of_foot(foot_side);
-  if (target) {
-    k.position = *target;
-    k.yaw = target_yaw.value_or(foot.yaw);
-    for (const Pole& pole : poles) {
-      if (on_pole_top(pole, *target)) k.pole = pole.id;
+  track = track_of_foot(c.foot_side);
+  if (c.job.target) {
+    k.position = *c.job.target;
+    k.yaw = c.job.target_yaw.value_or(c.foot.yaw);
+    for (const Pole& pole : c.job.poles) {
+      if (on_pole_top(pole, *c.job.target)) k.pole = pole.id;
     }
     return true;
   }
-  const glm::vec3 goal = target_p ? sole_on_pole(*target_p, foot_side, other, new_yaw, 0.13f) : foot.sole;
-  glm::vec2 mid = (xz(foot.sole) + xz(goal)) * 0.5f;
-  const glm::vec2 from_support = mid - xz(other.sole);
+  const glm::vec3 goal = c.target_p ? sole_on_pole(*c.target_p, c.foot_side, c.other, c.new_yaw, 0.13f) : c.foot.sole;
+  glm::vec2 mid = (xz(c.foot.sole) + xz(goal)) * 0.5f;
+  const glm::vec2 from_support = mid - xz(c.other.sole);
   const float clearance = c.param("clearance");
   if (glm::length(from_support) < clearance) {
     glm::vec2 dir = glm::length(from_support) > 1e-4f
                         ? glm::normalize(from_support)
-                        : xz(rotate_yaw(s.yaw, {foot_side == Side::left ? 1.0f : -1.0f, 0.0f, 0.0f}));
-    mid = xz(other.sole) + dir * clearance;
+                        : xz(rotate_yaw(c.s.yaw, {c.foot_side == Side::left ? 1.0f : -1.0f, 0.0f, 0.0f}));
+    mid = xz(c.other.sole) + dir * clearance;
   }
-  glm::vec3 sole(mid.x, std::max(foot.sole.y, goal.y + c.param("height")), mid.y);
-  k.yaw = lerp_yaw(foot.yaw, new_yaw, 0.5f);
+  glm::vec3 sole(mid.x, std::max(c.foot.sole.y, goal.y + c.param("height")), mid.y);
+  k.yaw = lerp_yaw(c.foot.yaw, c.new_yaw, 0.5f);
   // Draw the foot in along the hip->ankle line if the leg would over-reach.
-  const glm::vec3 hip = hip_position(sk, s.pelvis, s.yaw, foot_side);
-  glm::vec3 ankle = ankle_position(sk, sole, k.yaw);
+  const glm::vec3 hip = hip_position(c.sk, c.s.pelvis, c.s.yaw, c.foot_side);
+  glm::vec3 ankle = ankle_position(c.sk, sole, k.yaw);
   const float d = glm::length(ankle - hip);
-  const float dmax = c.param("max_extension") * L;
-  const float dmin = std::fabs(sk.bone_length(joint::left_knee) - sk.bone_length(joint::left_ankle)) + 0.25f * L;
+  const float dmax = c.param("max_extension") * c.L;
+  const float dmin = std::fabs(c.sk.bone_length(joint::left_knee) - c.sk.bone_length(joint::left_ankle)) + 0.25f * c.L;
   if (d > dmax || d < dmin) {
     const glm::vec3 dir = d > 1e-5f ? (ankle - hip) / d : glm::vec3(0.0f, -1.0f, 0.0f);
     ankle = hip + dir * std::clamp(d, dmin, dmax);
-    sole = ankle + rotate_yaw(k.yaw, sk.sole_offset());
+    sole = ankle + rotate_yaw(k.yaw, c.sk.sole_offset());
   }
   k.position = sole;
   return true;
@@ -306,30 +295,24 @@ bool pose_pf1(const PoserContext& c, Key& k, TrackId& track) {
 
 // PF2 LiftFoot: the free foot straight up, drawn in under its hip.
 bool pose_pf2(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float L = c.L;
-  const Side foot_side = c.foot_side;
-  const FootState& foot = c.foot;
-  const Pole* target_p = c.target_p;
-  track = track_of_foot(foot_side);
-  const glm::vec3 hip = hip_position(sk, s.pelvis, s.yaw, foot_side);
-  const glm::vec2 under = xz(hip) + xz(rotate_yaw(foot.yaw, sk.sole_offset()));
-  const float min_d = c.param("min_extension") * L;
+  track = track_of_foot(c.foot_side);
+  const glm::vec3 hip = hip_position(c.sk, c.s.pelvis, c.s.yaw, c.foot_side);
+  const glm::vec2 under = xz(hip) + xz(rotate_yaw(c.foot.yaw, c.sk.sole_offset()));
+  const float min_d = c.param("min_extension") * c.L;
   // Lifted above the higher of the foot and the target top, so the foot never
   // swings into the side of a taller target pole. If the leg would fold below
   // min_extension, first lift less (never below 5 cm over the target top), then draw
   // the foot in less.
-  const float base = target_p ? std::max(foot.sole.y, target_p->height) : foot.sole.y;
-  const float least_lift = target_p ? std::max(0.0f, base + 0.05f - foot.sole.y) : 0.0f;
-  float lift = base - foot.sole.y + c.param("lift");
+  const float base = c.target_p ? std::max(c.foot.sole.y, c.target_p->height) : c.foot.sole.y;
+  const float least_lift = c.target_p ? std::max(0.0f, base + 0.05f - c.foot.sole.y) : 0.0f;
+  float lift = base - c.foot.sole.y + c.param("lift");
   float tuck = c.param("tuck");
   auto sole_at = [&](float lf, float tk) {
-    const glm::vec2 pulled = xz(foot.sole) + (under - xz(foot.sole)) * tk;
-    return glm::vec3(pulled.x, foot.sole.y + lf, pulled.y);
+    const glm::vec2 pulled = xz(c.foot.sole) + (under - xz(c.foot.sole)) * tk;
+    return glm::vec3(pulled.x, c.foot.sole.y + lf, pulled.y);
   };
   for (int i = 0; i < 60; ++i) {
-    if (glm::length(hip - ankle_position(sk, sole_at(lift, tuck), foot.yaw)) >= min_d) break;
+    if (glm::length(hip - ankle_position(c.sk, sole_at(lift, tuck), c.foot.yaw)) >= min_d) break;
     if (lift > least_lift) {
       lift = std::max(least_lift, lift * 0.9f);
     } else if (tuck > 0.0f) {
@@ -339,40 +322,30 @@ bool pose_pf2(const PoserContext& c, Key& k, TrackId& track) {
     }
   }
   k.position = sole_at(lift, tuck);
-  k.yaw = foot.yaw;
+  k.yaw = c.foot.yaw;
   return true;
 }
 
 // PF3 PlaceFoot: the free foot onto the target pole top.
 bool pose_pf3(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float L = c.L;
-  const float new_yaw = c.new_yaw;
-  const Side foot_side = c.foot_side;
-  const FootState& other = c.other;
-  const Pole* target_p = c.target_p;
-  track = track_of_foot(foot_side);
-  k.yaw = new_yaw;
-  k.position = sole_on_pole(*target_p, foot_side, other, new_yaw, c.param("spacing"));
-  k.pole = target_p->id;
-  const float d = leg_distance(sk, s.pelvis, s.yaw, foot_side, k.position, k.yaw);
-  if (d > c.param("max_extension") * L) {
-    return c.fail(std::string("pole ") + std::to_string(target_p->id) + " is out of reach of the " +
-                side_name(foot_side) + fmt::format(" leg (hip to ankle {:.2f} m, the leg reaches {:.2f} m at extension {:.2f})", d,
-                                           c.param("max_extension") * L, c.param("max_extension")));
+  track = track_of_foot(c.foot_side);
+  k.yaw = c.new_yaw;
+  k.position = sole_on_pole(*c.target_p, c.foot_side, c.other, c.new_yaw, c.param("spacing"));
+  k.pole = c.target_p->id;
+  const float d = leg_distance(c.sk, c.s.pelvis, c.s.yaw, c.foot_side, k.position, k.yaw);
+  if (d > c.param("max_extension") * c.L) {
+    return c.fail(std::string("pole ") + std::to_string(c.target_p->id) + " is out of reach of the " +
+                side_name(c.foot_side) + fmt::format(" leg (hip to ankle {:.2f} m, the leg reaches {:.2f} m at extension {:.2f})", d,
+                                           c.param("max_extension") * c.L, c.param("max_extension")));
   }
   return true;
 }
 
 // PT1 ShiftWeight: the pelvis over towards the support foot.
 bool pose_pt1(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float new_yaw = c.new_yaw;
   track = TrackId::pelvis;
-  const FootState& sup = s.foot(s.support);
-  const FootState& fr = s.foot(s.free_side());
+  const FootState& sup = c.s.foot(c.s.support);
+  const FootState& fr = c.s.foot(c.s.free_side());
   const glm::vec2 mid = (xz(sup.sole) + xz(fr.sole)) * 0.5f;
   // Shift as far as asked, but not so far that the far leg pulls the pelvis down
   // until the support leg folds below `min_extension`.
@@ -380,11 +353,11 @@ bool pose_pt1(const PoserContext& c, Key& k, TrackId& track) {
   for (int i = 0; i <= 10 && !best; ++i) {
     const float shift = c.param("shift") * (1.0f - static_cast<float>(i) / 10.0f);
     const glm::vec2 at = mid + (xz(sup.sole) - mid) * shift;
-    const auto y1 = pelvis_height_for(sk, at, new_yaw, s.support, sup, c.param("extension"));
-    const auto y2 = pelvis_height_for(sk, at, new_yaw, s.free_side(), fr, c.param("free_extension"));
+    const auto y1 = pelvis_height_for(c.sk, at, c.new_yaw, c.s.support, sup, c.param("extension"));
+    const auto y2 = pelvis_height_for(c.sk, at, c.new_yaw, c.s.free_side(), fr, c.param("free_extension"));
     if (!y1 || !y2) continue;
     const float y = std::min(*y1, *y2);
-    if (i < 10 && y < pelvis_floor_for(sk, at, new_yaw, s.support, sup, c.param("min_extension"))) continue;
+    if (i < 10 && y < pelvis_floor_for(c.sk, at, c.new_yaw, c.s.support, sup, c.param("min_extension"))) continue;
     best = glm::vec3(at.x, y, at.y);
   }
   if (!best) {
@@ -393,38 +366,34 @@ bool pose_pt1(const PoserContext& c, Key& k, TrackId& track) {
                 " between pole " + std::to_string(sup.pole) + " and pole " + std::to_string(fr.pole));
   }
   k.position = *best;
-  k.yaw = new_yaw;
+  k.yaw = c.new_yaw;
   return true;
 }
 
 // PT2 Lower: the pelvis down, low enough for the free leg to reach the target.
 bool pose_pt2(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float new_yaw = c.new_yaw;
-  const Pole* target_p = c.target_p;
   track = TrackId::pelvis;
-  const float lowered = s.pelvis.y - c.param("depth");
+  const float lowered = c.s.pelvis.y - c.param("depth");
   auto floor_at = [&](const glm::vec2& at) {
     float f = -1e9f;
     for (Side sd : {Side::left, Side::right}) {
-      f = std::max(f, pelvis_floor_for(sk, at, s.yaw, sd, s.foot(sd), c.param("min_extension")));
+      f = std::max(f, pelvis_floor_for(c.sk, at, c.s.yaw, sd, c.s.foot(sd), c.param("min_extension")));
     }
     return f;
   };
-  glm::vec2 at = xz(s.pelvis);
+  glm::vec2 at = xz(c.s.pelvis);
   float y = std::max(lowered, floor_at(at));
-  if (target_p) {
+  if (c.target_p) {
     // Low enough for the free leg to reach the target pole, sliding the pelvis
     // towards it (at most to the middle of the support sole and the target) if the
     // support leg would fold too far.
-    const FootState goal{sole_on_pole(*target_p, s.free_side(), s.foot(s.support), new_yaw, 0.13f), new_yaw, -1};
-    const glm::vec2 mid = (xz(s.foot(s.support).sole) + xz(goal.sole)) * 0.5f;
+    const FootState goal{sole_on_pole(*c.target_p, c.s.free_side(), c.s.foot(c.s.support), c.new_yaw, 0.13f), c.new_yaw, -1};
+    const glm::vec2 mid = (xz(c.s.foot(c.s.support).sole) + xz(goal.sole)) * 0.5f;
     for (int i = 0; i <= 20; ++i) {
-      const glm::vec2 a = xz(s.pelvis) + (mid - xz(s.pelvis)) * (static_cast<float>(i) / 20.0f);
-      const auto reach_y = pelvis_height_for(sk, a, s.yaw, s.free_side(), goal, c.param("reach_extension"));
-      const auto support_y = pelvis_height_for(sk, a, s.yaw, s.support, s.foot(s.support), 0.95f);
-      const auto free_y = pelvis_height_for(sk, a, s.yaw, s.free_side(), s.foot(s.free_side()), 0.95f);
+      const glm::vec2 a = xz(c.s.pelvis) + (mid - xz(c.s.pelvis)) * (static_cast<float>(i) / 20.0f);
+      const auto reach_y = pelvis_height_for(c.sk, a, c.s.yaw, c.s.free_side(), goal, c.param("reach_extension"));
+      const auto support_y = pelvis_height_for(c.sk, a, c.s.yaw, c.s.support, c.s.foot(c.s.support), 0.95f);
+      const auto free_y = pelvis_height_for(c.sk, a, c.s.yaw, c.s.free_side(), c.s.foot(c.s.free_side()), 0.95f);
       if (!reach_y || !support_y || !free_y) continue;
       const float ya = std::min({lowered, *reach_y, *support_y, *free_y});
       if (ya >= floor_at(a)) {
@@ -435,32 +404,27 @@ bool pose_pt2(const PoserContext& c, Key& k, TrackId& track) {
     }
   }
   // Lowering never raises the pelvis (a leg already folded stays as it is).
-  k.position = glm::vec3(at.x, std::min(y, s.pelvis.y), at.y);
-  k.yaw = new_yaw;
+  k.position = glm::vec3(at.x, std::min(y, c.s.pelvis.y), at.y);
+  k.yaw = c.new_yaw;
   return true;
 }
 
 // PT3 LiftUp: the pelvis directly to `target`, or risen on the support leg.
 bool pose_pt3(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const PoseState& s = c.s;
-  const float new_yaw = c.new_yaw;
-  const Pole* target_p = c.target_p;
-  const std::optional<glm::vec3>& target = c.job.target;
   track = TrackId::pelvis;
-  if (target) {
-    k.position = *target;
-    k.yaw = new_yaw;
+  if (c.job.target) {
+    k.position = *c.job.target;
+    k.yaw = c.new_yaw;
     return true;
   }
-  k.yaw = lerp_yaw(s.yaw, new_yaw, c.param("turn"));
-  const Side sup_side = s.support;
-  const FootState& sup = s.foot(sup_side);
-  const FootState& fr = s.foot(s.free_side());
+  k.yaw = lerp_yaw(c.s.yaw, c.new_yaw, c.param("turn"));
+  const Side sup_side = c.s.support;
+  const FootState& sup = c.s.foot(sup_side);
+  const FootState& fr = c.s.foot(c.s.free_side());
   FootState goal = fr;
-  if (target_p) {
-    goal.sole = sole_on_pole(*target_p, s.free_side(), sup, new_yaw, 0.13f);
-    goal.yaw = new_yaw;
+  if (c.target_p) {
+    goal.sole = sole_on_pole(*c.target_p, c.s.free_side(), sup, c.new_yaw, 0.13f);
+    goal.yaw = c.new_yaw;
   }
   // Lean as far as asked towards the target while every leg stays in reach; try the
   // leans nearest the requested one first.
@@ -471,20 +435,20 @@ bool pose_pt3(const PoserContext& c, Key& k, TrackId& track) {
     const float f = lean + offset;
     if (f < 0.0f || f > 1.0f) continue;
     const glm::vec2 at = xz(sup.sole) + (xz(goal.sole) - xz(sup.sole)) * f;
-    const auto ys = pelvis_height_for(sk, at, k.yaw, sup_side, sup, c.param("extension"));
-    const auto yg = pelvis_height_for(sk, at, k.yaw, s.free_side(), goal, c.param("max_extension"));
-    const auto yf = pelvis_height_for(sk, at, k.yaw, s.free_side(), fr, c.param("max_extension"));
+    const auto ys = pelvis_height_for(c.sk, at, k.yaw, sup_side, sup, c.param("extension"));
+    const auto yg = pelvis_height_for(c.sk, at, k.yaw, c.s.free_side(), goal, c.param("max_extension"));
+    const auto yf = pelvis_height_for(c.sk, at, k.yaw, c.s.free_side(), fr, c.param("max_extension"));
     if (!ys || !yg || !yf) continue;
     const float y = std::min({*ys, *yg, *yf});
-    const float y_floor = std::max(pelvis_floor_for(sk, at, k.yaw, sup_side, sup, 0.5f),
-                                   pelvis_floor_for(sk, at, k.yaw, s.free_side(), fr, 0.3f));
+    const float y_floor = std::max(pelvis_floor_for(c.sk, at, k.yaw, sup_side, sup, 0.5f),
+                                   pelvis_floor_for(c.sk, at, k.yaw, c.s.free_side(), fr, 0.3f));
     if (y < y_floor) continue;
     best = glm::vec3(at.x, y, at.y);
   }
   if (!best) {
     return c.fail(fmt::format("cannot rise with the support foot and the target in reach ({:.2f} m apart)",
                     glm::length(xz(goal.sole) - xz(sup.sole))) +
-                (target_p ? " (target pole " + std::to_string(target_p->id) + ")" : std::string()));
+                (c.target_p ? " (target pole " + std::to_string(c.target_p->id) + ")" : std::string()));
   }
   k.position = *best;
   return true;
@@ -492,23 +456,20 @@ bool pose_pt3(const PoserContext& c, Key& k, TrackId& track) {
 
 // PH1-PH4 the hand posers: one palm centre in the heading frame.
 bool pose_ph(const PoserContext& c, Key& k, TrackId& track) {
-  const Skeleton& sk = c.sk;
-  const Poser poser = c.job.poser;
-  const std::optional<Side>& side = c.job.side;
-  const Side hs = *side;
+  const Side hs = *c.job.side;
   track = hs == Side::left ? TrackId::left_hand : TrackId::right_hand;
   const float sx = hs == Side::left ? 1.0f : -1.0f;
   glm::vec3 palm;
-  if (poser == Poser::PH1) palm = {sx * c.param("width"), c.param("height"), c.param("forward")};
-  if (poser == Poser::PH2) palm = {sx * c.param("width"), c.param("height") - c.param("drop"), c.param("forward")};
-  if (poser == Poser::PH3) {
+  if (c.job.poser == Poser::PH1) palm = {sx * c.param("width"), c.param("height"), c.param("forward")};
+  if (c.job.poser == Poser::PH2) palm = {sx * c.param("width"), c.param("height") - c.param("drop"), c.param("forward")};
+  if (c.job.poser == Poser::PH3) {
     palm = {sx * c.param("width") + c.param("direction") * c.param("swing"), c.param("height"), c.param("forward")};
   }
-  if (poser == Poser::PH4) palm = {sx * c.param("width"), c.param("height"), c.param("reach")};
-  const float d = glm::length(palm - shoulder_in_heading_frame(sk, hs));
-  const float grip = glm::length(sk.grip_offset(hs));
-  const float reach = 0.97f * arm_length(sk) - grip;
-  const float fold = std::fabs(sk.bone_length(joint::left_elbow) - sk.bone_length(joint::left_wrist)) + grip +
+  if (c.job.poser == Poser::PH4) palm = {sx * c.param("width"), c.param("height"), c.param("reach")};
+  const float d = glm::length(palm - shoulder_in_heading_frame(c.sk, hs));
+  const float grip = glm::length(c.sk.grip_offset(hs));
+  const float reach = 0.97f * arm_length(c.sk) - grip;
+  const float fold = std::fabs(c.sk.bone_length(joint::left_elbow) - c.sk.bone_length(joint::left_wrist)) + grip +
                      kMinLimbMargin;
   if (d > reach || d < fold) {
     return c.fail(std::string("the ") + side_name(hs) +

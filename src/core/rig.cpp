@@ -121,16 +121,7 @@ bool LocalToModelJob::run() const {
   if (!validate()) return false;
   for (size_t j = 0; j < local.size(); ++j) {
     const int p = parents[j];
-    const glm::mat4& pm = p < 0 ? root : model[static_cast<size_t>(p)];
-    // parent * local.matrix() without the products by the local matrix's constant last
-    // row (0, 0, 0, 1): the same sums, 36 multiplies instead of 64.
-    const glm::mat3 r = glm::mat3_cast(local[j].rotation);
-    const glm::vec3& t = local[j].translation;
-    glm::mat4& out = model[j];
-    out[0] = pm[0] * r[0].x + pm[1] * r[0].y + pm[2] * r[0].z;
-    out[1] = pm[0] * r[1].x + pm[1] * r[1].y + pm[2] * r[1].z;
-    out[2] = pm[0] * r[2].x + pm[1] * r[2].y + pm[2] * r[2].z;
-    out[3] = pm[0] * t.x + pm[1] * t.y + pm[2] * t.z + pm[3];
+    model[j] = child_model(p < 0 ? root : model[static_cast<size_t>(p)], local[j]);
   }
   return true;
 }

@@ -111,8 +111,8 @@ bool SamplePoseJob::run() const {
   const auto parents = skel.parents();
   for (int j : {joint::pelvis, joint::spine, joint::chest, joint::left_clavicle, joint::right_clavicle}) {
     const int p = parents[static_cast<size_t>(j)];
-    const glm::mat4 m = out.local[static_cast<size_t>(j)].matrix();
-    out.model[static_cast<size_t>(j)] = p < 0 ? m : out.model[static_cast<size_t>(p)] * m;
+    const Transform& local = out.local[static_cast<size_t>(j)];
+    out.model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : child_model(out.model[static_cast<size_t>(p)], local);
   }
 
   for (size_t li = 0; li < kLimbs.size(); ++li) {

@@ -1,4 +1,4 @@
-// meihua core: the performer's pose at any time of a performance (SPEC §4, §5).
+// meihua core: the performer's pose at any time of a performance (docs/design.md §5.6).
 //
 // One job turns the nine tracks at time t into a full pose: the pelvis key places the
 // root, each foot key is a sole point on the floor or a pole top, each hand key a palm

@@ -19,6 +19,20 @@ struct Transform {
   glm::mat4 matrix() const;
 };
 
+// parent * local.matrix() for an affine `parent`, without the products by the local
+// matrix's constant last row (0, 0, 0, 1): the same sums, 36 multiplies instead of 64.
+// The step of forward kinematics.
+inline glm::mat4 child_model(const glm::mat4& parent, const Transform& local) {
+  const glm::mat3 r = glm::mat3_cast(local.rotation);
+  const glm::vec3& t = local.translation;
+  glm::mat4 out;
+  out[0] = parent[0] * r[0].x + parent[1] * r[0].y + parent[2] * r[0].z;
+  out[1] = parent[0] * r[1].x + parent[1] * r[1].y + parent[2] * r[1].z;
+  out[2] = parent[0] * r[2].x + parent[1] * r[2].y + parent[2] * r[2].z;
+  out[3] = parent[0] * t.x + parent[1] * t.y + parent[2] * t.z + parent[3];
+  return out;
+}
+
 // A * B as transforms (apply B first).
 Transform compose(const Transform& a, const Transform& b);
 // The inverse transform.
