@@ -1,4 +1,4 @@
-// meihua core: closed-form 7-DOF limb IK (SPEC §5, seed eq. 5.1, after Tolani, Goswami
+// meihua core: closed-form 7-DOF limb IK (docs/design.md §5, after Tolani, Goswami
 // & Badler 2000, "IKAN"). Never iterative.
 //
 //   M_goal = R_root · T_root · R_mid · T_mid · R_end

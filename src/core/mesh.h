@@ -1,4 +1,4 @@
-// meihua core: procedural meshes, so the demo needs no asset files (SPEC §1): the
+// meihua core: procedural meshes, so the demo needs no asset files (docs/design.md §1.4): the
 // skinned performer built from the skeleton, the lion-head prop, and stage primitives
 // (poles, floor).
 //

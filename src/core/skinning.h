@@ -1,4 +1,4 @@
-// meihua core: CPU skinning, the reference of the GPU skinning pass (SPEC §1).
+// meihua core: CPU skinning, the reference of the GPU skinning pass (docs/design.md §8.2).
 //
 // The skinning matrix of joint j is palette[j] = model[j] * inverse_bind[j]: it takes
 // a bind-pose (model space) point to the animated pose's model space (which is world
