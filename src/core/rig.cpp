@@ -121,8 +121,7 @@ bool LocalToModelJob::run() const {
   if (!validate()) return false;
   for (size_t j = 0; j < local.size(); ++j) {
     const int p = parents[j];
-    const glm::mat4 m = local[j].matrix();
-    model[j] = (p < 0 ? root : model[static_cast<size_t>(p)]) * m;
+    model[j] = child_model(p < 0 ? root : model[static_cast<size_t>(p)], local[j]);
   }
   return true;
 }
