@@ -8,7 +8,7 @@
 //   export_demo_bvh_ms    the same for `--bvh demo.bvh`
 // Median of several runs after a warm-up, in thread CPU time (the fsync's wait for the
 // disk is not in it).
-#include "app/bench_timing.h"
+#include "bench/lib/timing.h"
 #include "app/command.h"
 #include "core/demo_performance.h"
 #include "export/export_bvh.h"
@@ -32,12 +32,12 @@ void bench_export(nlohmann::json& report, const BenchOptions& options) {
   g.bake.fps = demo.fps;
   GltfExportReport gr;
   std::string error;
-  const double gltf_s = median_seconds(runs, [&] {
+  const double gltf_s = bench::median_seconds(runs, [&] {
     if (auto err = export_gltf(demo, glb, g, &gr)) error = *err;
   });
   BvhExportOptions b;
   b.fps = demo.fps;
-  const double bvh_s = median_seconds(runs, [&] {
+  const double bvh_s = bench::median_seconds(runs, [&] {
     if (auto err = export_bvh(demo, bvh, b)) error = *err;
   });
   std::filesystem::remove(glb);

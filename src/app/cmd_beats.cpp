@@ -2,7 +2,7 @@
 // FLAC or OGG), with a confidence. The method is described in src/audio/beats.h.
 // Also the `beats` section of `meihua bench`: beats_60s_ms, decoding and tracking a 60 s
 // drum track.
-#include "app/bench_timing.h"
+#include "bench/lib/timing.h"
 #include "app/command.h"
 #include "audio/beats.h"
 #include "audio/decode.h"
@@ -80,7 +80,7 @@ void bench_beats(nlohmann::json& report, const BenchOptions& options) {
     return;
   }
   bool ok = true;
-  const double seconds = median_seconds(options.quick ? 1 : 5, [&] {
+  const double seconds = bench::median_seconds(options.quick ? 1 : 5, [&] {
     const audio::AudioResult a = audio::decode_audio_file(path);
     ok = ok && a.ok() && audio::track_beats(*a.audio).result.has_value();
   });

@@ -4,7 +4,7 @@
 // core/route.h. --write saves the stage with the planned routine and its keys. --json
 // prints {"feasible": true, "cost", "items": [{"kind", "name", "left_pole", "right_pole",
 // "duration"}...], "expanded"}. No route: exit 2 with the gap that could not be crossed.
-#include "app/bench_timing.h"
+#include "bench/lib/timing.h"
 #include "app/command.h"
 #include "core/demo_performance.h"
 #include "core/stage_layout.h"
@@ -152,7 +152,7 @@ void bench_route(nlohmann::json& report, const BenchOptions& options) {
     rq.from = from;
     rq.to = to;
     RouteResult r;
-    const double s = median_seconds(runs, [&] { r = plan_route(rq); });
+    const double s = bench::median_seconds(runs, [&] { r = plan_route(rq); });
     report[std::string(key) + "_ms"] = s * 1e3;
     report[std::string(key) + "_expanded"] = r.expanded;
     report[std::string(key) + "_generated"] = r.generated;
@@ -188,11 +188,11 @@ void bench_routine(nlohmann::json& report, const BenchOptions& options) {
     for (int r = 0; r < runs + 1; ++r) {
       Performance doc = edited;
       GeneratedRoutine g = generated;
-      const double t0 = thread_seconds();
+      const double t0 = bench::thread_seconds();
       ok = !change_routine(doc, g, routine) && ok;
-      if (r > 0) times.push_back(thread_seconds() - t0);
+      if (r > 0) times.push_back(bench::thread_seconds() - t0);
     }
-    report[key] = ok ? median(times) * 1e3 : -1.0;  // -1: the change did not generate
+    report[key] = ok ? bench::median(times) * 1e3 : -1.0;  // -1: the change did not generate
   }
 }
 
