@@ -168,6 +168,11 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   renderer_options.width = o.width;
   renderer_options.height = o.height;
   renderer_options.skinning = skinning == "dqs" ? SkinningMethod::dqs : SkinningMethod::lbs;
+  if (o.quality == "final") {
+    renderer_options.msaa = 4;
+    renderer_options.shadow_map_size = 4096;
+    renderer_options.soft_shadows = 1;
+  }
   render::SceneRenderer renderer;
   if (render::Status s = render::createSceneRenderer(renderer, device, renderer_options); !s) {
     render::destroyDevice(device);
@@ -183,6 +188,7 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   {
     PngWriter writer(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+    render::CameraFollow follow;  // --camera follow
     std::vector<uint8_t> rgba;
     for (int frame = first; frame <= last; ++frame) {
       render::SceneFrame scene = source->frame(frame / fps, aspect);
@@ -190,6 +196,10 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
       if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
       if (o.camera_distance) scene.camera.distance = *o.camera_distance;
       if (o.camera_target) scene.camera.target = *o.camera_target;
+      if (o.camera_follow) {
+        follow.step(scene.camera, render::frame_performer(scene.joint_model, scene.lion_head, scene.camera, aspect),
+                    static_cast<float>(1.0 / fps), true);
+      }
       render::renderFrame(offscreen, device, renderer, scene, &rgba);
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
@@ -248,7 +258,11 @@ const bool registered = register_command({"render", "Render the performance head
       sub.add_option("--size", p->size, "Image size WxH (default 1280x720)");
       sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
       sub.add_option("--camera", p->camera,
-                     "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres");
+                     "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres; "
+                     "or follow: the camera follows the performer (smoothed), framing it to about half the image");
+      sub.add_option("--quality", p->options.quality,
+                     "draft (default: fast) or final (4096 shadow map with filtered edges, 4x MSAA)")
+          ->check(CLI::IsMember({"draft", "final"}));
       sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg");
       sub.add_flag("--validate", p->options.validate, "Enable the Vulkan validation layers");
       sub.add_option("--device", p->options.device, "Vulkan device index or name substring (see meihua devices)");
@@ -273,7 +287,9 @@ const bool registered = register_command({"render", "Render the performance head
           o.width = w;
           o.height = h;
         }
-        if (!p->camera.empty()) {
+        if (p->camera == "follow") {
+          o.camera_follow = true;
+        } else if (!p->camera.empty()) {
           float y = 0, pt = 0, d = 0, tx = 0, ty = 0, tz = 0;
           char extra = 0;
           const int n = std::sscanf(p->camera.c_str(), "%f,%f,%f,%f,%f,%f%c", &y, &pt, &d, &tx, &ty, &tz, &extra);

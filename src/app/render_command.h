@@ -21,6 +21,12 @@ struct RenderOptions {
   // (pan), world metres (unset = frame the stage).
   std::optional<float> camera_yaw_deg, camera_pitch_deg, camera_distance;
   std::optional<glm::vec3> camera_target;
+  // The camera follows the performer (smoothed from frame to frame) at the default angle,
+  // framing it to about half the image (--camera follow).
+  bool camera_follow = false;
+  // "draft" (the device's defaults: fast on lavapipe) or "final": a 4096 shadow map with
+  // filtered (5-tap PCF) edges and 4x MSAA, whatever it costs.
+  std::string quality = "draft";
   std::string video;                // if set: also encode out.mp4 with ffmpeg (when installed)
   bool validate = false;            // Vulkan validation layers (also env MEIHUA_VALIDATE=1)
   std::string device;               // --device N|NAME ("" = best)

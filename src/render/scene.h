@@ -81,7 +81,7 @@ void keep_above_floor(OrbitCamera& cam);
 // the joints' box (lion head included), at the distance that makes the box `fill` of the
 // view's height (or width, whichever is tighter). `from` unchanged when there are no joints.
 OrbitCamera frame_performer(std::span<const glm::mat4> joint_model, const glm::mat4& lion_head, const OrbitCamera& from,
-                            float aspect, float fill = 0.55f);
+                            float aspect, float fill = 0.7f);
 
 // A camera that follows the performer smoothly: each step moves the orbited point (and
 // the distance, when `follow_distance`) toward the framed one by 1 - exp(-dt / tau).

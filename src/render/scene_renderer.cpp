@@ -315,7 +315,7 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   while (samples > 1 && !(device.color_depth_samples & samples)) samples >>= 1;
   r.samples = static_cast<VkSampleCountFlagBits>(samples);
   r.shadow_size = options.shadow_map_size ? options.shadow_map_size : (device.is_cpu ? 1024u : 2048u);
-  r.soft_shadows = !device.is_cpu;
+  r.soft_shadows = options.soft_shadows < 0 ? !device.is_cpu : options.soft_shadows != 0;
 
   // Shadow map: D16 is enough for a stage a few metres deep; filter it if we can.
   VkFormat shadow_format = VK_FORMAT_D16_UNORM;

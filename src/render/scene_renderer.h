@@ -27,6 +27,7 @@ struct RendererOptions {
   uint32_t width = 1280, height = 720;   // colour target size, pixels, >= 1
   uint32_t msaa = 0;             // samples (1, 2, 4, 8); 0 = auto: 1 on CPU devices, 4 on GPUs
   uint32_t shadow_map_size = 0;  // texels per side; 0 = auto: 1024 on CPU devices, 2048 on GPUs
+  int soft_shadows = -1;         // filtered shadow edges (5-tap PCF): -1 auto (on GPUs), 0 off, 1 on
   // The result's format: R8G8B8A8_SRGB (headless, PNG order) or B8G8R8A8_SRGB (a window
   // whose swapchain is B8G8R8A8: the editor copies the result in without a blit).
   VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;

@@ -12,6 +12,7 @@
 #include "core/performance_io.h"
 #include "ui_fixture.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -336,6 +337,49 @@ TEST(FirstUse, AtTheSmallestWindowEveryPanelHasRoom) {
   EXPECT_GE(l.jump.h, 118.0f);     // five lines
   EXPECT_GE(l.viewport.h, 100.0f);
   EXPECT_GE(l.timeline.h, 150.0f);
+}
+
+}  // namespace
+}  // namespace meihua::ui
+
+namespace meihua::ui {
+namespace {
+
+// The performer framed (shift+F, the follow camera, render --camera follow) fills a
+// sensible part of the view: between a third and nine tenths of its height, centred.
+TEST(FirstUse, FramingThePerformerFillsTheView) {
+  std::vector<glm::mat4> joints;
+  for (int i = 0; i <= 10; ++i) joints.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(3.0f, 1.8f + 0.2f * i, -2.0f)));
+  const glm::mat4 head = glm::translate(glm::mat4(1.0f), glm::vec3(3.3f, 3.6f, -2.0f));
+  render::OrbitCamera from;
+  const render::OrbitCamera cam = render::frame_performer(joints, head, from, 16.0f / 9.0f);
+  EXPECT_EQ(cam.yaw, from.yaw);
+  EXPECT_EQ(cam.pitch, from.pitch);
+  const glm::mat4 vp = cam.projection(16.0f / 9.0f) * cam.view();
+  float lo = 1e9f, hi = -1e9f;
+  for (const glm::mat4& j : joints) {
+    const glm::vec4 c = vp * j[3];
+    lo = std::min(lo, c.y / c.w);
+    hi = std::max(hi, c.y / c.w);
+  }
+  const float fraction = 0.5f * (hi - lo);  // NDC spans 2
+  EXPECT_GT(fraction, 0.33f);
+  EXPECT_LT(fraction, 0.9f);
+  EXPECT_LT(std::abs(0.5f * (hi + lo)), 0.25f);  // about the middle
+}
+
+TEST(FirstUse, CameraFollowEasesTowardThePerformer) {
+  render::OrbitCamera cam, framed;
+  framed.target = {4.0f, 2.0f, 0.0f};
+  render::CameraFollow follow;
+  follow.step(cam, framed, 1.0f / 30.0f, false);
+  EXPECT_EQ(cam.target, framed.target);  // the first step jumps there
+  framed.target = {5.0f, 2.0f, 0.0f};
+  follow.step(cam, framed, 1.0f / 30.0f, false);
+  EXPECT_GT(cam.target.x, 4.0f);
+  EXPECT_LT(cam.target.x, 4.5f);  // smoothed, not a jump
+  for (int i = 0; i < 90; ++i) follow.step(cam, framed, 1.0f / 30.0f, false);
+  EXPECT_NEAR(cam.target.x, 5.0f, 1e-3f);
 }
 
 }  // namespace

@@ -1,0 +1,12 @@
+# `meihua render --quality draft|final` and `--camera follow` (lavapipe, validation on).
+set(rq_dir ${CMAKE_BINARY_DIR}/test-scratch/render-quality)
+add_test(NAME cli.render.quality_final COMMAND sh -c
+  "rm -rf ${rq_dir}/final ${rq_dir}/draft && $<TARGET_FILE:meihua> render --out ${rq_dir}/final --quality final --frames 450:450 --size 320x180 --camera 30,10,2.2,-0.58,2.2,2.6 && $<TARGET_FILE:meihua> render --out ${rq_dir}/draft --quality draft --frames 450:450 --size 320x180 --camera 30,10,2.2,-0.58,2.2,2.6 && test -s ${rq_dir}/final/frame_00450.png && ! cmp -s ${rq_dir}/final/frame_00450.png ${rq_dir}/draft/frame_00450.png")
+set_tests_properties(cli.render.quality_final PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+add_test(NAME cli.render.quality_bad COMMAND sh -c
+  "$<TARGET_FILE:meihua> render --out ${rq_dir}/bad --quality best 2>&1 | grep -- '--quality' && { $<TARGET_FILE:meihua> render --out ${rq_dir}/bad --quality best; test $? -eq 2; }")
+set_tests_properties(cli.render.quality_bad PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+# The followed frames differ from the stage framing (the camera moved to the performer).
+add_test(NAME cli.render.camera_follow COMMAND sh -c
+  "rm -rf ${rq_dir}/follow ${rq_dir}/stage && $<TARGET_FILE:meihua> render --out ${rq_dir}/follow --camera follow --frames 300:301 --size 320x180 && $<TARGET_FILE:meihua> render --out ${rq_dir}/stage --frames 300:300 --size 320x180 && test -s ${rq_dir}/follow/frame_00301.png && ! cmp -s ${rq_dir}/follow/frame_00300.png ${rq_dir}/stage/frame_00300.png")
+set_tests_properties(cli.render.camera_follow PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
