@@ -197,6 +197,11 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
   rect("all_button", ui.all_button);
   rect("v0_slider", ui.v0_slider);
   for (const auto& [name, r] : ui.menu_labels) rect(("menu_" + name).c_str(), r);
+  std::snprintf(line, sizeof line, "geometry state keys %zu range %.6f %.6f speed %g keys_overlay %d onion %d trails %d\n",
+                model.doc.timeline.key_count(), model.view.has_range() ? model.view.range_in : -1.0,
+                model.view.has_range() ? model.view.range_out : -1.0, model.view.speed, ui.show_keys ? 1 : 0, ui.onion_skin ? 1 : 0,
+                ui.motion_trails ? 1 : 0);
+  text += line;
   std::snprintf(line, sizeof line, "geometry rows_scroll_max %.1f\ngeometry menu %s\ngeometry marker_line %d follow %d\n", ui.rows_scroll_max * k,
                 ui.open_menu.empty() ? "-" : ui.open_menu.c_str(), ui.marker_line ? 1 : 0, ui.follow ? 1 : 0);
   text += line;

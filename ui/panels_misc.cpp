@@ -578,7 +578,7 @@ constexpr ShortcutLine kShortcuts[] = {
     {"Ctrl+C / Ctrl+V", "copy the selected keys / paste them at the playhead"},
     {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "undo / redo"},
     {"Ctrl+S / Ctrl+Q", "save / quit (asks when there are unsaved edits)"},
-    {"Home", "timeline: frame the whole routine; over the curve plot: frame the track"},
+    {"Home", "frame the whole routine in the timeline and the track in the curve plot"},
     {"F / Shift+F", "frame the stage / the performer"},
     {"C", "camera follows the performer (smoothed)"},
     {"O / T", "onion skin (ghosts at the neighbouring keys) / motion trails (feet, lion head)"},

@@ -180,6 +180,60 @@ elif [ "$MODE" = input ]; then
   echo "a click on Edit with File open opens Edit"
   press Escape
   wait_field menu - "Esc"
+  # The basics from the keyboard: previous / next key, the preview range, speed, camera
+  # follow, onion skin, trails, the Keys overlay.
+  state() { grep '^geometry state ' "$WORK/editor.log" | tail -n 1; }
+  time_now() { grep '^geometry playhead ' "$WORK/editor.log" | tail -n 1 | awk '{ print $6 }'; }
+  T0=$(time_now)
+  press Down
+  settle
+  T1=$(time_now)
+  awk -v a="$T0" -v b="$T1" 'BEGIN { exit !(b > a) }' || broken "Down did not move to the next key ($T0 -> $T1)"
+  press Up
+  settle
+  T2=$(time_now)
+  awk -v a="$T1" -v b="$T2" 'BEGIN { exit !(b < a) }' || broken "Up did not move to the previous key ($T1 -> $T2)"
+  echo "Down / Up: next key at $T1 s, previous key at $T2 s"
+  for _ in 1 2 3; do press Right; done
+  press bracketleft
+  for _ in 1 2 3 4 5 6; do press Right; done
+  press bracketright
+  read -r IN OUT < <(state | awk '{ print $6, $7 }')
+  awk -v a="$IN" -v b="$OUT" 'BEGIN { exit !(a >= 0 && b > a) }' || broken "[ and ] set no preview range (in $IN, out $OUT)"
+  press comma
+  state | grep -q ' speed 0.75 ' || broken "comma did not slow playback to 0.75x: $(state)"
+  press space
+  settle 2.5
+  press space
+  settle
+  TP=$(time_now)
+  awk -v t="$TP" -v a="$IN" -v b="$OUT" 'BEGIN { exit !(t >= a - 1e-6 && t <= b + 1e-6) }' || broken "playback left the preview range [$IN, $OUT]: $TP"
+  echo "preview range [$IN, $OUT] s at 0.75x: playback stayed inside ($TP s)"
+  press c
+  grep '^geometry marker_line' "$WORK/editor.log" | tail -n 1 | grep -q ' follow 1' || { settle; grep '^geometry marker_line' "$WORK/editor.log" | tail -n 1 | grep -q ' follow 1'; } ||
+    broken "C did not turn camera follow on"
+  press o
+  press t
+  state | grep -q ' onion 1 trails 1' || broken "O and T did not turn on the onion skin and the trails: $(state)"
+  press F1
+  state | grep -q ' keys_overlay 1 ' || broken "F1 did not open the Keys overlay: $(state)"
+  command -v import >/dev/null 2>&1 && import -window root "$WORK/basics.png" 2>/dev/null || true
+  press Escape
+  settle
+  state | grep -q ' keys_overlay 0 ' || broken "Esc did not close the Keys overlay"
+  # ctrl+click on the curve plot adds a key there (the demo's pelvis keys are dense: a
+  # click on a frame that already has one is refused, so try a few places).
+  K0=$(state | awk '{ print $4 }')
+  read -r PX PY < <(centre curve_plot)
+  K1=$K0
+  for dx in 0 9 18 27 36 45; do
+    xdotool mousemove $((PX + dx)) "$PY"; settle 0.4
+    xdotool keydown ctrl; settle 0.3; xdotool click 1; settle 0.3; xdotool keyup ctrl; settle
+    K1=$(state | awk '{ print $4 }')
+    [ "$K1" -ne "$K0" ] && break
+  done
+  [ "$K1" -eq $((K0 + 1)) ] || broken "ctrl+click on the curve plot did not add a key ($K0 -> $K1)"
+  echo "follow, onion skin, trails, the Keys overlay, ctrl+click adds a key: all there"
 else
   fail "mode must be layout or input"
 fi
