@@ -612,6 +612,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       if (frame > warmup) {
         result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
         result.phase_ms.push_back(phase);
+        result.ui_geometry.push_back({static_cast<double>(ImGui::GetIO().MetricsRenderVertices),
+                                      static_cast<double>(ImGui::GetIO().MetricsRenderIndices)});
         if (w->timestamps) {
           uint64_t t[4] = {};
           VK_CHECK(vkGetQueryPoolResults(device.device, w->timestamps, 0, 4, sizeof(t), t, sizeof(uint64_t),

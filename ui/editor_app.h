@@ -36,6 +36,8 @@ struct EditorResult {
   // bench: per timed frame, GPU ms (timestamps) of: 0 the 3D scene, 1 clearing and copying
   // it into the swapchain image, 2 ImGui's pass. Empty when the device has no timestamps.
   std::vector<std::array<double, 3>> gpu_ms;
+  // bench: per timed frame, the vertices and indices ImGui drew (what its pass costs).
+  std::vector<std::array<double, 2>> ui_geometry;
   uint64_t validation_errors = 0;
 };
 

@@ -16,12 +16,12 @@ bool modifier_free() { return ImGui::GetIO().KeyCtrl; }  // ctrl: no snapping
 
 // A tick step (seconds) that puts labels at least `min_px` apart.
 double tick_step(double pixels_per_second, double fps, double min_px) {
-  static constexpr double kSteps[] = {1.0 / 30, 1.0 / 15, 1.0 / 6, 0.25, 0.5, 1, 2, 5, 10, 20, 30, 60, 120};
+  static constexpr double kSteps[] = {1.0 / 30, 1.0 / 15, 1.0 / 6, 0.25, 0.5, 1, 2, 5, 10, 20, 30, 60, 120, 300, 600};
   for (double s : kSteps) {
     if (s < 1.0 / fps - 1e-9) continue;
     if (s * pixels_per_second >= min_px) return s;
   }
-  return 300.0;
+  return 1200.0;
 }
 
 // Key under the mouse: nearest diamond within the row, or nullopt.
@@ -317,9 +317,10 @@ void draw_timeline(EditorUi& ui) {
       if (x < g.keys_x - kDiamond - 1) continue;
       const KeyRef ref{t, index};
       const bool sel = !m.selection.keys.empty() && m.selection.contains(ref);
-      // Keys within 2 px of the last one drawn are hidden under it: drawn once (a thousand
-      // keys zoomed out stay cheap). Selected keys are always drawn.
-      if (!sel && x - last_x < 2.0f) continue;
+      // Keys within 4 px of the last one drawn are all but hidden under it (a diamond is
+      // 2 * kDiamond wide): drawn once, so ten thousand keys zoomed out stay cheap.
+      // Selected keys are always drawn.
+      if (!sel && x - last_x < 4.0f) continue;
       last_x = x;
       // A sprite (ui/sprites.h): one quad with its outline, instead of 10 triangles.
       if (sel) draw_marker(dl, Marker::diamond_selected, ImVec2(x, y), IM_COL32(255, 255, 255, 255));

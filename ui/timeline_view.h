@@ -9,7 +9,7 @@
 namespace meihua::ui {
 
 struct TimelineView {
-  static constexpr double kMinPixelsPerSecond = 4.0;
+  static constexpr double kMinPixelsPerSecond = 0.25;  // a 75-minute routine fits 1150 px
   static constexpr double kMaxPixelsPerSecond = 4000.0;
 
   double fps = 30.0;                 // frames per second of the document, > 0

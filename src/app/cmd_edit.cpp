@@ -70,6 +70,7 @@ int run_edit(const EditArgs& a) {
     print_medians("median ms by phase", {"events+ui", "gpu wait", "pose+scene", "acquire", "record+submit", "present"},
                   result.phase_ms);
     if (!result.gpu_ms.empty()) print_medians("median GPU ms by pass", {"scene", "clear+copy", "imgui"}, result.gpu_ms);
+    if (!result.ui_geometry.empty()) print_medians("median ImGui geometry", {"vertices", "indices"}, result.ui_geometry);
   }
   if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());
   return kExitOk;

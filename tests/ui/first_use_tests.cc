@@ -384,3 +384,17 @@ TEST(FirstUse, CameraFollowEasesTowardThePerformer) {
 
 }  // namespace
 }  // namespace meihua::ui
+
+namespace meihua::ui {
+namespace {
+
+// Frame all (Home) shows the whole of a long routine: the 10 000-key demo lasts 1332 s.
+TEST(FirstUse, FrameAllShowsALongRoutine) {
+  TimelineView v;
+  v.frame_range(0.0, 1332.4, 1148.0);
+  EXPECT_GE(v.x_of(0.0), 0.0);
+  EXPECT_LE(v.x_of(1332.4), 1148.0);
+}
+
+}  // namespace
+}  // namespace meihua::ui
