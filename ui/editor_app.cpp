@@ -195,12 +195,22 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
   rect("status_frame_time", ui.status_frame_time);
   rect("rows_visible", ui.rows_visible);
   rect("all_button", ui.all_button);
+  rect("active_point", ui.active_point);
   rect("v0_slider", ui.v0_slider);
   for (const auto& [name, r] : ui.menu_labels) rect(("menu_" + name).c_str(), r);
   std::snprintf(line, sizeof line, "geometry state keys %zu range %.6f %.6f speed %g keys_overlay %d onion %d trails %d\n",
                 model.doc.timeline.key_count(), model.view.has_range() ? model.view.range_in : -1.0,
                 model.view.has_range() ? model.view.range_out : -1.0, model.view.speed, ui.show_keys ? 1 : 0, ui.onion_skin ? 1 : 0,
                 ui.motion_trails ? 1 : 0);
+  text += line;
+  text += "geometry status " + (model.status.empty() ? std::string("-") : model.status) + "\n";
+  if (model.selection.active && static_cast<size_t>(model.selection.active->index) < model.doc.timeline.track(model.selection.active->track).keys.size()) {
+    const Key& a = model.doc.timeline.track(model.selection.active->track).keys[static_cast<size_t>(model.selection.active->index)];
+    std::snprintf(line, sizeof line, "geometry active %d %d t %.6f p %.6f %.6f %.6f\n", static_cast<int>(model.selection.active->track),
+                  model.selection.active->index, a.time, a.position.x, a.position.y, a.position.z);
+  } else {
+    std::snprintf(line, sizeof line, "geometry active none\n");
+  }
   text += line;
   std::snprintf(line, sizeof line, "geometry rows_scroll_max %.1f\ngeometry menu %s\ngeometry marker_line %d follow %d\n", ui.rows_scroll_max * k,
                 ui.open_menu.empty() ? "-" : ui.open_menu.c_str(), ui.marker_line ? 1 : 0, ui.follow ? 1 : 0);

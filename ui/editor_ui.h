@@ -119,6 +119,7 @@ struct EditorUi {
   std::vector<std::pair<std::string, Rect>> menu_labels;  // the menu bar's titles this frame
   std::string menu_hover_opened;    // the open menu was opened by hovering its title
   Rect all_button, v0_slider;
+  Rect active_point;               // the active key's dot in the curve plot (w = 0: not shown)
 
   // jump panel
   uint64_t jump_merge = 0;

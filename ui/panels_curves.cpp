@@ -214,6 +214,7 @@ void draw_curves(EditorUi& ui) {
     int channel = 0;
     float d2 = 50.0f;  // within ~7 px
   } point_hit;
+  ui.active_point = {};
   for (int c = 0; c < kChannelCount; ++c) {
     if (!(mask & channel_bit(c))) continue;
     ImVec2 last_dot(-1e9f, -1e9f);
@@ -224,6 +225,7 @@ void draw_curves(EditorUi& ui) {
       const ImVec2 at(X(it->time), Y(channel_value(track, it->position, it->yaw, c)));
       const float dx = mouse.x - at.x, dy = mouse.y - at.y;
       if (dx * dx + dy * dy < point_hit.d2) point_hit = {static_cast<int>(i), c, dx * dx + dy * dy};
+      if (c == primary && m.selection.active && *m.selection.active == ref) ui.active_point = {at.x, at.y, 1.0f, 1.0f};
       // A dot within 2 px of the last one drawn is hidden under it: skip it (zoomed out on a
       // long routine that is most of them). Selected keys are always drawn.
       if (!sel && std::abs(at.x - last_dot.x) < 2.0f && std::abs(at.y - last_dot.y) < 2.0f) continue;
@@ -252,14 +254,19 @@ void draw_curves(EditorUi& ui) {
       spots.push_back({{track, seg}, 2, screen(h.anchor2), screen(h.handle2), units});
     }
   }
-  std::optional<size_t> hovered_spot;
+  // The handle under the mouse (zoomed out, a handle can sit on its key).
+  int spot = -1;
+  float spot_d2 = 49.0f;
   for (size_t i = 0; i < spots.size(); ++i) {
     const float dx = mouse.x - spots[i].at.x, dy = mouse.y - spots[i].at.y;
-    if (dx * dx + dy * dy < 49.0f) hovered_spot = i;
+    if (dx * dx + dy * dy < spot_d2) spot = static_cast<int>(i), spot_d2 = dx * dx + dy * dy;
   }
+  // A handle within a few pixels of a key point is taken for the point: to grab it,
+  // zoom in until it stands clear.
+  if (point_hit.index >= 0 && std::sqrt(point_hit.d2) <= std::sqrt(spot_d2) + 3.0f) spot = -1;
   for (size_t i = 0; i < spots.size(); ++i) {
     const HandleSpot& s = spots[i];
-    const bool hot = (hovered_spot && *hovered_spot == i) ||
+    const bool hot = spot == static_cast<int>(i) ||
                      (ui.handle_dragging && ui.handle_drag.key == s.key && ui.handle_drag.handle == s.handle);
     dl->AddLine(s.anchor, s.at, IM_COL32(230, 230, 230, 200), 1.5f);
     dl->AddRectFilled(ImVec2(s.at.x - 4, s.at.y - 4), ImVec2(s.at.x + 4, s.at.y + 4),
@@ -284,8 +291,8 @@ void draw_curves(EditorUi& ui) {
   ui.curve_plot_hovered = hovered;
   const ImGuiIO& io = ImGui::GetIO();
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ui.grab) {
-    if (hovered_spot) {
-      const HandleSpot& s = spots[*hovered_spot];
+    if (spot >= 0) {
+      const HandleSpot& s = spots[static_cast<size_t>(spot)];
       if (begin_handle_drag(m, ui.handle_drag, s.key, s.handle)) {
         ui.handle_dragging = true;
         ui.handle_press = mouse;

@@ -223,6 +223,10 @@ elif [ "$MODE" = input ]; then
   state | grep -q ' keys_overlay 0 ' || broken "Esc did not close the Keys overlay"
   # ctrl+click on the curve plot adds a key there (the demo's pelvis keys are dense: a
   # click on a frame that already has one is refused, so try a few places).
+  # On the left foot (its keys have room between them): click its name in the timeline.
+  read -r ROWS_Y ROW_H < <(grep '^geometry timeline' "$WORK/editor.log" | tail -n 1 | awk '{ print $6, $8 }')
+  xdotool mousemove 30 "$(awk -v y="$ROWS_Y" -v h="$ROW_H" 'BEGIN { printf "%d", y + 2.5 * h }')"; settle 0.4
+  xdotool click 1; settle
   K0=$(state | awk '{ print $4 }')
   read -r PX PY < <(centre curve_plot)
   K1=$K0
@@ -233,6 +237,38 @@ elif [ "$MODE" = input ]; then
     [ "$K1" -ne "$K0" ] && break
   done
   [ "$K1" -eq $((K0 + 1)) ] || broken "ctrl+click on the curve plot did not add a key ($K0 -> $K1)"
+  # Drag the new key's point in the plot (the plot has framed it): down 12 px (its value
+  # changes), then sideways (a retime).
+  active() { grep '^geometry active ' "$WORK/editor.log" | tail -n 1; }
+  settle 1.5
+  A0=$(active)
+  read -r CX PY _ < <(rect active_point | awk '{ printf "%d %d %s\n", $1 + 0.5, $2 + 0.5, $3 }')
+  xdotool mousemove "$CX" "$PY"; settle 0.4
+  xdotool mousedown 1; settle 0.4
+  xdotool mousemove "$CX" $((PY + 4)); settle 0.3
+  xdotool mousemove "$CX" $((PY + 12)); settle
+  xdotool mouseup 1; settle
+  A1=$(active)
+  awk -v a="$A0" -v b="$A1" 'BEGIN { split(a, p, " "); split(b, q, " "); d = 0
+    for (i = 8; i <= 10; i++) d += (q[i] - p[i]) * (q[i] - p[i])
+    exit !(p[3] == q[3] && p[4] == q[4] && d > 1e-4 && (q[6] - p[6]) * (q[6] - p[6]) < 1e-6) }' ||
+    broken "dragging the key point down did not change its value alone ($A0 -> $A1)"
+  # Then sideways: later (or earlier, when the next key is a frame away): a retime.
+  A2=$A1
+  for side in 120 -120; do
+    read -r CX PY _ < <(rect active_point | awk '{ printf "%d %d %s\n", $1 + 0.5, $2 + 0.5, $3 }')
+    xdotool mousemove "$CX" "$PY"; settle 0.4
+    xdotool mousedown 1; settle 0.4
+    xdotool mousemove $((CX + side / 10)) "$PY"; settle 0.3
+    xdotool mousemove $((CX + side)) "$PY"; settle
+    command -v import >/dev/null 2>&1 && import -window root "$WORK/point_drag.png" 2>/dev/null || true
+    xdotool mouseup 1; settle
+    A2=$(active)
+    [ "$A2" != "$A1" ] && break
+  done
+  awk -v a="$A1" -v b="$A2" 'BEGIN { split(a, p, " "); split(b, q, " "); d = q[6] - p[6]; exit !(d * d > 1e-8) }' ||
+    broken "dragging the key point sideways did not retime it ($A1 -> $A2)"
+  echo "curve plot: key point dragged in value and in time ($A0 -> $A1 -> $A2)"
   echo "follow, onion skin, trails, the Keys overlay, ctrl+click adds a key: all there"
 else
   fail "mode must be layout or input"
