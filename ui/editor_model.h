@@ -43,7 +43,7 @@ struct Selection {
   void prune(const Performance& doc);
 };
 
-// Where and how a jump of the document flies (SPEC §6), recomputed after every edit.
+// Where and how a jump of the document flies (docs/design.md §6), recomputed after every edit.
 struct JumpStatus {
   bool reachable = false;
   double distance = 0.0;     // R, horizontal takeoff -> landing pole, metres

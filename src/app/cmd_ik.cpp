@@ -1,5 +1,5 @@
 // `meihua ik --limb L --goal X,Y,Z [--swivel DEG] [--no-limits] [--json]`: solve one
-// limb of the bind-pose performer for a model-space goal (SPEC 5). The goal keeps the
+// limb of the bind-pose performer for a model-space goal (docs/design.md §5). The goal keeps the
 // end joint's bind orientation; an unreachable goal is reported, not an error.
 #include "app/command.h"
 #include "core/ik.h"

@@ -34,7 +34,7 @@ void print_json(const nlohmann::json& j, bool compact) {
 int main(int argc, char** argv) {
   using namespace meihua::app;
   // llvmpipe allocates and frees large blocks every frame; without this glibc hands
-  // them back to the kernel and faults them in again (see PLATFORM.md).
+  // them back to the kernel and faults them in again (see docs/lavapipe.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 

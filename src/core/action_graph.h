@@ -1,5 +1,5 @@
-// meihua core: the Stance Action Graph and the hand graph (SPEC §3, seed 5.1 figs
-// 5.2-5.3) as data, and their traversal.
+// meihua core: the Stance Action Graph and the hand graph (docs/design.md §3) as data,
+// and their traversal.
 //
 // A graph is a cyclic directed graph whose nodes are posers (or groups of posers that
 // act at one time, e.g. {PF1(L), PF1(R), PT3} in a jump). An action is a configuration
@@ -100,7 +100,7 @@ struct PlanJob {
 };
 
 // The jump proper of a jump kind (graph "jumps", e.g. "standing"): the plan of (A, A)
-// for its action A without the start node at either end, i.e. seed 5.3's
+// for its action A without the start node at either end, i.e. docs/design.md §6.3's
 // PT2 {PF1(L) PF1(R) PT3} x3 PT3. Returns the error (unknown kind) or nullopt.
 std::optional<std::string> plan_jump(const ActionGraph& graph, std::string_view kind, std::vector<int>* nodes);
 

@@ -1,4 +1,4 @@
-// meihua core: the routine -> keys generator (SPEC §2, §3, §6). A performance's
+// meihua core: the routine -> keys generator (docs/design.md §2, §3, §6). A performance's
 // routine (actions, jumps and lion-head gestures, in order) is planned through the
 // shipped Stance Action Graph and hand graph, and every planned poser yields its key.
 //

@@ -1,4 +1,4 @@
-// meihua core: the built-in demo performance (SPEC §8: with no file given, every
+// meihua core: the built-in demo performance (docs/design.md §9: with no file given, every
 // command uses it). A 21-pole competition stage - tops 1.2-2.5 m high, 0.6-1.8 m
 // apart - and a routine of more than 30 s: stance and forward steps, side steps,
 // continuous triangle steps (AS4, AS4), a turn, standing two-foot jumps, jumps between

@@ -1,4 +1,4 @@
-// meihua core: projectile jumps between poles (SPEC §6, seed 5.3).
+// meihua core: projectile jumps between poles (docs/design.md §6).
 //
 // The centre of mass (the pelvis joint, ours) flies as a projectile from the take-off
 // point to the landing point. R is the horizontal distance between those two points and

@@ -1,4 +1,4 @@
-// meihua core: a whole performance (SPEC §7): the stage, the routine and the keys.
+// meihua core: a whole performance (docs/design.md §7): the stage, the routine and the keys.
 // The routine is what the choreographer writes; generating it yields the keys; the
 // editor's edits change keys only; a performance file stores all three.
 #pragma once
@@ -26,7 +26,7 @@ struct Pole {
   glm::vec3 top() const { return {ground.x, height, ground.y}; }
 };
 
-// Jump parameters (SPEC §6): launch speed of the centre of mass and the arc to take.
+// Jump parameters (docs/design.md §6): launch speed of the centre of mass and the arc to take.
 struct JumpParams {
   float v0 = 4.5f;        // m/s, > 0
   bool high_arc = false;  // false: the low root of R = V0² sin 2θ / g; true: the high one

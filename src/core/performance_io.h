@@ -1,4 +1,4 @@
-// meihua core: the performance file (SPEC §7), its loader, checker and atomic saver.
+// meihua core: the performance file (docs/design.md §7), its loader, checker and atomic saver.
 // The format is documented field by field in docs/performance_format.md.
 //
 // Text: UTF-8 JSON. Units in the file: seconds, metres, m/s, m/s²; angles in degrees

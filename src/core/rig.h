@@ -1,5 +1,5 @@
 // meihua core: the performer's skeleton, its bind pose, forward kinematics and the
-// lion-head prop (SPEC §1).
+// lion-head prop (docs/design.md §1).
 //
 // Spaces: a joint's *local* transform is relative to its parent; *model* space is the
 // skeleton's own space (the root joint's parent space). When the performer is animated
@@ -109,7 +109,7 @@ struct LocalToModelJob {
   bool run() const;
 };
 
-// The lion-head prop's frame, from the hands and the chest (SPEC §1, ours): origin
+// The lion-head prop's frame, from the hands and the chest (docs/design.md §1, ours): origin
 // midway between the two palms; +X along right palm -> left palm, +Z the chest's
 // forward (+Z) made perpendicular to +X, +Y = Z x X. All matrices in the same space.
 Transform lion_head_frame(const Skeleton& skeleton, const glm::mat4& left_wrist,

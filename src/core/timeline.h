@@ -1,4 +1,4 @@
-// meihua core: keys and tracks (SPEC §2, §4, §6, §7). The routine generates keys; the
+// meihua core: keys and tracks (docs/design.md §2, §4, §6, §7). The routine generates keys; the
 // editor edits keys; sampling a time eases between keys and solves the limbs.
 //
 // Spaces and units: seconds; metres; radians. Pelvis and foot keys are in world space;
@@ -32,7 +32,7 @@ std::string_view track_name(TrackId track);
 std::optional<TrackId> parse_track(std::string_view name);
 bool is_swivel_track(TrackId track);
 
-// The ten posers of the seed (SPEC §2) plus `manual` for keys an animator inserted.
+// The ten posers (docs/design.md §2) plus `manual` for keys an animator inserted.
 enum class Poser : uint8_t { PF1, PF2, PF3, PT1, PT2, PT3, PH1, PH2, PH3, PH4, manual };
 constexpr int kPoserCount = 11;
 // "PF1" ... "PH4", "manual".
@@ -43,7 +43,7 @@ std::optional<Poser> parse_poser(std::string_view name);
 enum class Interp : uint8_t {
   bezier,     // along the key's Ease timing curve
   hold,       // stays at this key's value until the next key (a step key)
-  ballistic,  // projectile flight under gravity g from this key to the next (jumps, SPEC §6)
+  ballistic,  // projectile flight under gravity g from this key to the next (jumps, docs/design.md §6)
 };
 std::string_view interp_name(Interp interp);
 std::optional<Interp> parse_interp(std::string_view name);
@@ -67,7 +67,7 @@ struct Track {
   std::vector<Key> keys;  // strictly increasing time
 };
 
-// A jump as the timeline shows it: three phases between four times (SPEC §6).
+// A jump as the timeline shows it: three phases between four times (docs/design.md §6).
 struct JumpSpan {
   double anticipate_start = 0.0;  // pelvis starts lowering
   double takeoff = 0.0;           // feet leave the pole

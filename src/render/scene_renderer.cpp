@@ -346,7 +346,7 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   createBuffer(r.uniforms, device, sizeof(gpu::SceneUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT);
 
-  // Meshes: the level of detail follows the device (lavapipe's raster budget, PLATFORM.md).
+  // Meshes: the level of detail follows the device (lavapipe's raster budget, docs/lavapipe.md).
   MeshDetail performer_detail = options.performer_detail;
   if (performer_detail.segments == 0) {
     performer_detail.segments = device.is_cpu ? 16 : 48;

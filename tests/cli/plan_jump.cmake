@@ -29,7 +29,7 @@ meihua_plan_jump_cli(plan_unknown_action 2 "^meihua: plan: unknown action \"AS99
 meihua_plan_jump_cli(plan_unknown_jump 2 "unknown jump kind \"somersault\"" plan --jump somersault)
 meihua_plan_jump_cli(plan_one_action 2 "give two actions FROM TO" plan AS4)
 
-# Jumps (SPEC §6): R = 2, V0 = 5, g = 9.81: low 25.85 deg, high 64.15 deg.
+# Jumps (docs/design.md §6): R = 2, V0 = 5, g = 9.81: low 25.85 deg, high 64.15 deg.
 meihua_plan_jump_cli(jump_text 0 "low +theta +25\\.85 deg.*high +theta +64\\.15 deg" jump --distance 2 --v0 5)
 meihua_plan_jump_cli(jump_json 0
   "^{\n  \"distance\": 2\\.0,\n  \"g\": 9\\.81,\n  \"high\": {\n    \"apex\": 1\\.03[0-9]*,\n    \"flight_time\": 0\\.91[0-9]*,\n    \"theta_deg\": 64\\.14[0-9]*\n  },\n  \"low\": {\n    \"apex\": 0\\.24[0-9]*,\n    \"flight_time\": 0\\.44[0-9]*,\n    \"theta_deg\": 25\\.85[0-9]*\n  },\n  \"rise\": 0\\.0,\n  \"v0\": 5\\.0\n}\n$"

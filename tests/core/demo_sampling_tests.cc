@@ -1,4 +1,4 @@
-// The built-in demo sampled at its fps over its whole length (issue 3): planted feet stay
+// The built-in demo sampled at its fps over its whole length (docs/design.md §5.6): planted feet stay
 // on their pole tops, bones never stretch, nothing is NaN, nothing jumps between frames;
 // and the demo survives the performance file unchanged.
 #include "core/demo_performance.h"

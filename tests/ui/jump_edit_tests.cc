@@ -1,4 +1,4 @@
-// ui/commands.h jumps: status numbers (SPEC §6), V0/arc/g edits retime the flight,
+// ui/commands.h jumps: status numbers (docs/design.md §6), V0/arc/g edits retime the flight,
 // unreachable jumps are flagged with the least V0, undo/redo.
 #include "ui/commands.h"
 
