@@ -50,7 +50,8 @@ TEST(Layout, PanelsGrowWithTheWindowAndNeverCollapse) {
       EXPECT_GE(l.viewport.h, previous->viewport.h) << w;
       EXPECT_GE(l.timeline.w, previous->timeline.w) << w;
       EXPECT_GE(l.curves.w, previous->curves.w) << w;
-      EXPECT_GE(l.jump.h + l.curves.h, previous->jump.h + previous->curves.h) << w;
+      // (The jump panel moves from the side column to under the viewport on short windows,
+      // so the side panels need not grow with the window; each still fits, as checked above.)
     }
     last = l;
     previous = &last;
