@@ -29,8 +29,9 @@ target_compile_definitions(meihua_warnings INTERFACE GLM_FORCE_XYZW_ONLY
   GLM_ENABLE_EXPERIMENTAL GLM_FORCE_DEPTH_ZERO_TO_ONE)
 if(MEIHUA_SANITIZE)
   # Any report stops the program (and fails its test): no UBSan report is only printed.
+  # -O1 (last, so it wins over core's -O3): the usual level for ASan, and a quicker build.
   target_compile_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-    -fno-omit-frame-pointer)
+    -fno-omit-frame-pointer -O1)
   target_link_options(meihua_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 # libFuzzer harnesses (tests/fuzz): clang only; core is instrumented for coverage too.

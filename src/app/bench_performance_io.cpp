@@ -1,9 +1,11 @@
 // `meihua bench` section "load": how fast and how lean the performance-file loader is.
 //
 //   load_file_mb          size of the test file (the demo repeated to ~20 MB, 1 MB quick)
-//   load_mb_per_s         load_performance() of it from disk: parse, locate, check (best of 3)
-//   load_peak_memory_ratio  peak resident memory the load adds, over the file's size
-//                           (measured in a child process: its peak RSS minus its RSS before)
+//   load_mb_per_s         load_performance() of it from disk: parse, locate, check (best of
+//                         3), over the CPU time of the loading thread (the machine may be
+//                         shared; load_wall_mb_per_s is the same over wall time)
+//   load_peak_memory_ratio  peak resident memory the load adds, over the file's size: the
+//                           peak RSS of `meihua validate FILE` minus that of a tiny file
 //   save_mb_per_s         save_performance() of it (canonical text, check, safe write)
 // Goals: load_mb_per_s >= 30 and load_peak_memory_ratio <= 10.
 #include "app/command.h"
@@ -11,7 +13,9 @@
 #include "core/demo_performance.h"
 #include "core/performance_io.h"
 
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -57,37 +61,31 @@ Performance long_performance(size_t target_bytes) {
   return p;
 }
 
-long rss_kb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return resident * (sysconf(_SC_PAGESIZE) / 1024);
-}
-
-// Peak RSS the load of `path` adds, in bytes, measured in a child so nothing the bench
-// did before counts; -1 if it could not be measured.
-double load_peak_bytes(const std::string& path) {
-  int fds[2];
-  if (pipe(fds) != 0) return -1.0;
+// Peak RSS of a fresh `meihua validate path` (this executable), in bytes; -1 on failure.
+// A new process, because this one's heap keeps what earlier sections freed (main() tells
+// glibc not to trim it), which would hide the load's own peak.
+double validate_peak_bytes(const std::string& path) {
   const pid_t pid = fork();
   if (pid < 0) return -1.0;
   if (pid == 0) {
-    close(fds[0]);
-    const long before = rss_kb();
-    const PerformanceLoadResult r = load_performance(path);
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    const double added = r.ok() ? static_cast<double>(ru.ru_maxrss - before) * 1024.0 : -1.0;
-    if (write(fds[1], &added, sizeof added) != sizeof added) _exit(1);
-    _exit(0);
+    const int devnull = open("/dev/null", O_WRONLY);
+    if (devnull >= 0) {
+      dup2(devnull, STDOUT_FILENO);
+      dup2(devnull, STDERR_FILENO);
+    }
+    execl("/proc/self/exe", "meihua", "validate", path.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
   }
-  close(fds[1]);
-  double added = -1.0;
-  if (read(fds[0], &added, sizeof added) != sizeof added) added = -1.0;
-  close(fds[0]);
   int status = 0;
-  waitpid(pid, &status, 0);
-  return added;
+  rusage ru{};
+  if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1.0;
+  return static_cast<double>(ru.ru_maxrss) * 1024.0;
+}
+
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
 }
 
 void bench_load(nlohmann::json& report, const BenchOptions& options) {
@@ -105,19 +103,27 @@ void bench_load(nlohmann::json& report, const BenchOptions& options) {
   }
   const double mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
 
-  double best_load = 1e30;
+  double best_load = 1e30, best_load_cpu = 1e30;
   for (int i = 0; i < (options.quick ? 1 : 3); ++i) {
     const auto t0 = clock::now();
+    const double c0 = thread_seconds();
     const PerformanceLoadResult r = load_performance(path);
+    best_load_cpu = std::min(best_load_cpu, thread_seconds() - c0);
     best_load = std::min(best_load, std::chrono::duration<double>(clock::now() - t0).count());
     if (!r.ok()) throw CommandError(kExitFailure, "bench load: the long file does not load: " + r.errors[0].to_string());
   }
-  const double peak = load_peak_bytes(path);
+  // The load's own peak: a validate of the long file minus a validate of a tiny one.
+  const std::string tiny = (dir / "tiny.json").string();
+  if (auto e = save_performance(Performance{}, tiny)) throw CommandError(kExitFailure, "bench load: " + *e);
+  const double peak_long = validate_peak_bytes(path);
+  const double peak_tiny = validate_peak_bytes(tiny);
+  const double peak = peak_long > 0.0 && peak_tiny > 0.0 ? peak_long - peak_tiny : -1.0;
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
 
   report["load_file_mb"] = mb;
-  report["load_mb_per_s"] = mb / best_load;
+  report["load_mb_per_s"] = mb / best_load_cpu;
+  report["load_wall_mb_per_s"] = mb / best_load;
   report["load_peak_memory_ratio"] = peak > 0.0 ? peak / (mb * 1e6) : -1.0;
   report["save_mb_per_s"] = mb / best_save;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <iterator>
 #include <unordered_map>
 #include <unordered_set>
@@ -88,55 +89,13 @@ std::string describe(char c) {
 bool is_structural(char c) { return c == '{' || c == '}' || c == '[' || c == ']' || c == ',' || c == ':'; }
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
-// What the position-tracking iterator saw of the text so far: where the last tokens of
-// each kind started and where the lines start. The lexer reads every character exactly
-// once, in order, through the iterator (at most one character beyond the token it has
-// just finished), so at each SAX event these point at that event's token.
+// Where the lexer is: the offset of the last character it read. The lexer reads every
+// character once, in order, through the iterator, and has read at most one character
+// beyond the token of each SAX event, so the event's token is found by looking back from
+// here (the Builder does, only as far as the token's own length).
 struct Tracker {
   const char* base = nullptr;
-  std::vector<uint32_t>* line_starts = nullptr;
-  uint32_t string_start = 0;  // the last opening quote
-  uint32_t word_start = 0;    // the first character of the last number or literal
-  uint32_t open_start = 0;    // the last '{' or '['
-  uint32_t token_starts[2] = {0, 0};  // the last two tokens of any kind, newest last
-  bool in_string = false;
-  bool escaped = false;
-  bool in_word = false;
-
-  void token(uint32_t o) {
-    token_starts[0] = token_starts[1];
-    token_starts[1] = o;
-  }
-
-  void see(uint32_t o, char c) {
-    if (c == '\n') line_starts->push_back(o + 1);
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-      return;
-    }
-    if (c == '"') {
-      in_string = true;
-      in_word = false;
-      string_start = o;
-      token(o);
-    } else if (is_space(c)) {
-      in_word = false;
-    } else if (is_structural(c)) {
-      in_word = false;
-      if (c == '{' || c == '[') open_start = o;
-      token(o);
-    } else if (!in_word) {
-      in_word = true;
-      word_start = o;
-      token(o);
-    }
-  }
+  uint32_t pos = 0;
 };
 
 class TrackingIterator {
@@ -149,7 +108,7 @@ class TrackingIterator {
 
   TrackingIterator(const char* p, Tracker* t) : p_(p), t_(t) {}
   const char& operator*() const {
-    t_->see(static_cast<uint32_t>(p_ - t_->base), *p_);
+    t_->pos = static_cast<uint32_t>(p_ - t_->base);
     return *p_;
   }
   TrackingIterator& operator++() {
@@ -189,18 +148,18 @@ class Builder {
 
   std::optional<JsonSyntaxError> error;
 
-  bool null() { return scalar(Type::null, Payload{.u = 0}, t_.word_start); }
-  bool boolean(bool v) { return scalar(Type::boolean, Payload{.b = v}, t_.word_start); }
-  bool number_integer(int64_t v) { return number_ok() && scalar(Type::integer, Payload{.i = v}, t_.word_start); }
+  bool null() { return scalar(Type::null, Payload{.u = 0}, word_start()); }
+  bool boolean(bool v) { return scalar(Type::boolean, Payload{.b = v}, word_start()); }
+  bool number_integer(int64_t v) { return number_ok() && scalar(Type::integer, Payload{.i = v}, word_start()); }
   bool number_unsigned(uint64_t v) {
-    return number_ok() && scalar(Type::unsigned_integer, Payload{.u = v}, t_.word_start);
+    return number_ok() && scalar(Type::unsigned_integer, Payload{.u = v}, word_start());
   }
-  bool number_float(double v, const std::string&) { return number_ok() && scalar(Type::real, Payload{.d = v}, t_.word_start); }
+  bool number_float(double v, const std::string&) { return number_ok() && scalar(Type::real, Payload{.d = v}, word_start()); }
   bool string(std::string& v) {
     if (!short_enough(v, true)) return false;
-    return scalar(Type::string, Payload{.str = store(v, false)}, t_.string_start);
+    return scalar(Type::string, Payload{.str = store(v, false)}, string_start());
   }
-  bool binary(json::binary_t&) { return fail(t_.token_starts[1], child_pointer(), "binary values are not JSON"); }
+  bool binary(json::binary_t&) { return fail(t_.pos, child_pointer(), "binary values are not JSON"); }
 
   bool start_object(std::size_t) { return open(Type::object); }
   bool start_array(std::size_t) { return open(Type::array); }
@@ -226,10 +185,10 @@ class Builder {
       }
       if (!f.keys->insert(k).second) return duplicate(k);
     }
-    Node n{t_.string_start, Type::string, Payload{.str = store(k, true)}};
+    Node n{string_start(), Type::string, Payload{.str = store(k, true)}};
     pending_.push_back(static_cast<uint32_t>(s_.nodes.size()));
     s_.nodes.push_back(n);
-    f.last_key = k;
+    f.last_key = static_cast<uint32_t>(s_.nodes.size() - 1);
     return true;
   }
 
@@ -237,9 +196,9 @@ class Builder {
     if (error) return false;
     const std::string what = ex.what();
     if (ex.id == 406) {  // number overflow
-      const std::string token = number_text(t_.word_start);
+      const std::string token = number_text(word_start());
       const std::string shown = token.size() > 24 ? token.substr(0, 24) + "..." : token;
-      return fail(t_.word_start, child_pointer(), "number " + shown + " is not finite (too large for a double)");
+      return fail(word_start(), child_pointer(), "number " + shown + " is not finite (too large for a double)");
     }
     // "... syntax error while parsing CONTEXT - DETAIL[; last read: '...'][; expected ...]"
     std::string context, detail;
@@ -252,7 +211,7 @@ class Builder {
     const uint32_t last = end > 0 ? end - 1 : 0;  // the character the lexer stopped at
     const bool eof = position > text_.size() || detail.find("end of input;") != std::string::npos;
     const bool value_context = context == "value";
-    const std::string where = value_context ? child_pointer() : pointer_;
+    const std::string where = value_context ? child_pointer() : container_pointer();
 
     if (detail.rfind("unexpected ", 0) == 0) {
       if (value_context && detail.find("; expected end of input") != std::string::npos) {
@@ -277,7 +236,9 @@ class Builder {
     // The lexer refused a token.
     auto has = [&](const char* s) { return detail.find(s) != std::string::npos; };
     if (has("invalid string")) {
-      if (has("missing closing quote")) return fail(t_.string_start, where, "unterminated string");
+      if (has("missing closing quote")) {
+        return fail(opening_quote_before(static_cast<uint32_t>(text_.size())), where, "unterminated string");
+      }
       if (position > text_.size()) {
         return fail(static_cast<uint32_t>(text_.size()), where,
                     has("'\\u'") ? "unterminated \\u escape" : "unterminated string");
@@ -313,16 +274,16 @@ class Builder {
     }
     if (has("invalid literal")) {
       // A number run into letters ("1x") is a number and then an unexpected character.
-      const uint32_t w = t_.word_start;
+      const uint32_t w = word_start();
       const char c = w < text_.size() ? text_[w] : '\0';
       if (c == '-' || (c >= '0' && c <= '9')) {
         const uint32_t after = w + static_cast<uint32_t>(number_text(w).size());
         const std::string got = "unexpected " + describe(after < text_.size() ? text_[after] : ' ');
         if (frames_.empty()) return fail(after, "", "unexpected text after the end of the JSON document");
         if (frames_.back().type == Type::array) {
-          return fail(after, pointer_, got + ": expected ',' or ']' after an array element");
+          return fail(after, container_pointer(), got + ": expected ',' or ']' after an array element");
         }
-        return fail(after, pointer_, got + ": expected ',' or '}' after an object member");
+        return fail(after, container_pointer(), got + ": expected ',' or '}' after an object member");
       }
       if (c == 't') return fail(w, where, "invalid literal (expected 'true')");
       if (c == 'f') return fail(w, where, "invalid literal (expected 'false')");
@@ -338,8 +299,8 @@ class Builder {
     uint32_t pending_start;
     uint32_t count = 0;  // elements or members so far
     Type type;
-    size_t pointer_size;  // pointer_ length of the parent
-    std::string last_key;
+    uint32_t token = 0;                 // where it sits in its parent: an index or a key node
+    uint32_t last_key = UINT32_MAX;     // node of the last key read (objects)
     std::unique_ptr<std::unordered_set<std::string>> keys;  // objects with many members
   };
 
@@ -355,15 +316,53 @@ class Builder {
   }
 
   TextPosition position(uint32_t offset) const {
-    const auto it = std::upper_bound(s_.line_starts.begin(), s_.line_starts.end(), offset);
-    const size_t line = static_cast<size_t>(it - s_.line_starts.begin());
-    return {static_cast<int>(line), static_cast<int>(offset - s_.line_starts[line - 1]) + 1};
+    int line = 1;
+    size_t line_start = 0;
+    for (size_t i = 0; i < offset && i < text_.size(); ++i) {
+      if (text_[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+    }
+    return {line, static_cast<int>(offset - line_start) + 1};
   }
 
-  // The start of the token that ends at `end` (the lexer may have read one beyond it).
+  static bool is_word(char c) { return !is_space(c) && !is_structural(c) && c != '"'; }
+
+  // The opening quote of the string whose text runs up to `end` (exclusive): the last
+  // quote before it that is not escaped (preceded by an even number of backslashes).
+  uint32_t opening_quote_before(uint32_t end) const {
+    for (uint32_t i = end; i-- > 0;) {
+      if (text_[i] != '"') continue;
+      uint32_t slashes = 0;
+      while (slashes < i && text_[i - 1 - slashes] == '\\') ++slashes;
+      if (slashes % 2 == 0) return i;
+    }
+    return 0;
+  }
+
+  // The first character of the run of word characters (a number or a literal) that ends
+  // at or before `at`.
+  uint32_t word_start_before(uint32_t at) const {
+    if (text_.empty()) return 0;
+    uint32_t i = std::min<uint32_t>(at, static_cast<uint32_t>(text_.size() - 1));
+    while (i > 0 && !is_word(text_[i])) --i;
+    while (i > 0 && is_word(text_[i - 1])) --i;
+    return i;
+  }
+
+  // At a string or key event the lexer has just read the closing quote.
+  uint32_t string_start() const { return opening_quote_before(t_.pos); }
+  // At a number or literal event the lexer is on its last character or one beyond.
+  uint32_t word_start() const { return word_start_before(t_.pos); }
+
+  // The start of the token that ends at `end` (exclusive).
   uint32_t token_start_before(uint32_t end) const {
-    if (t_.token_starts[1] < end) return t_.token_starts[1];
-    return t_.token_starts[0];
+    if (end == 0) return 0;
+    const char c = text_[end - 1];
+    if (is_structural(c)) return end - 1;
+    if (c == '"') return opening_quote_before(end - 1);
+    return word_start_before(end - 1);
   }
 
   std::string number_text(uint32_t at) const {
@@ -376,34 +375,52 @@ class Builder {
   }
 
   std::string separator_message() const {
-    return "expected ':' after the key \"" + (frames_.empty() ? std::string() : frames_.back().last_key) + "\"";
+    return "expected ':' after the key \"" + (frames_.empty() ? std::string() : key_text(frames_.back().last_key)) + "\"";
   }
 
   // The pointer of the value about to be read in the innermost container.
   std::string child_pointer() const {
-    if (frames_.empty()) return pointer_;
-    std::string p = pointer_;
+    std::string p = container_pointer();
+    if (frames_.empty()) return p;
     const Frame& f = frames_.back();
-    append_pointer_token(p, f.type == Type::array ? std::to_string(f.count) : f.last_key);
+    append_pointer_token(p, f.type == Type::array ? std::to_string(f.count) : key_text(f.last_key));
     return p;
   }
 
+  // The pointer of the innermost open container, built only when an error needs it.
+  std::string container_pointer() const {
+    std::string p;
+    for (size_t i = 1; i < frames_.size(); ++i) {
+      const Frame& parent = frames_[i - 1];
+      append_pointer_token(p, parent.type == Type::array ? std::to_string(frames_[i].token) : key_text(frames_[i].token));
+    }
+    return p;
+  }
+
+  std::string key_text(uint32_t node) const {
+    if (node == UINT32_MAX) return {};
+    const StringRef r = s_.nodes[node].p.str;
+    return std::string(std::string_view(s_.arena).substr(r.offset, r.size));
+  }
+
   bool number_ok() {
-    size_t s = t_.word_start;
+    size_t s = word_start();
     if (s < text_.size() && text_[s] == '-') ++s;
     if (s + 1 < text_.size() && text_[s] == '0' && text_[s + 1] >= '0' && text_[s + 1] <= '9') {
-      return fail(t_.word_start, child_pointer(), "invalid number: leading zero");
+      return fail(word_start(), child_pointer(), "invalid number: leading zero");
     }
     return true;
   }
 
   bool short_enough(const std::string& s, bool value) {
     if (s.size() <= kMaxJsonStringBytes) return true;
-    return fail(t_.string_start, value ? child_pointer() : pointer_,
+    return fail(string_start(), value ? child_pointer() : container_pointer(),
                 "string longer than " + std::to_string(kMaxJsonStringBytes) + " bytes");
   }
 
-  bool duplicate(const std::string& k) { return fail(t_.string_start, pointer_, "duplicate key \"" + k + "\""); }
+  bool duplicate(const std::string& k) {
+    return fail(string_start(), container_pointer(), "duplicate key \"" + k + "\"");
+  }
 
   StringRef store(const std::string& s, bool intern) {
     if (intern && interned_.size() < 4096) {
@@ -432,18 +449,18 @@ class Builder {
 
   bool open(Type type) {
     if (frames_.size() >= static_cast<size_t>(kMaxJsonDepth)) {
-      return fail(t_.open_start, child_pointer(),
+      return fail(t_.pos, child_pointer(),
                   "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     }
-    const size_t parent_size = pointer_.size();
-    if (!frames_.empty()) pointer_ = child_pointer();
+    uint32_t token = 0;
+    if (!frames_.empty()) token = frames_.back().type == Type::array ? frames_.back().count : frames_.back().last_key;
     const uint32_t index = static_cast<uint32_t>(s_.nodes.size());
-    add(Node{t_.open_start, type, Payload{.range = {0, 0}}});
+    add(Node{t_.pos, type, Payload{.range = {0, 0}}});
     Frame f;
     f.node = index;
     f.pending_start = static_cast<uint32_t>(pending_.size());
     f.type = type;
-    f.pointer_size = parent_size;
+    f.token = token;
     frames_.push_back(std::move(f));
     return true;
   }
@@ -455,7 +472,6 @@ class Builder {
     n.p.range.count = f.count;
     for (size_t i = f.pending_start; i < pending_.size(); ++i) s_.children.push_back(pending_[i]);
     pending_.resize(f.pending_start);
-    pointer_.resize(f.pointer_size);
     frames_.pop_back();
     return true;
   }
@@ -465,7 +481,6 @@ class Builder {
   Tracker& t_;
   std::vector<Frame> frames_;
   std::vector<uint32_t> pending_;  // children of the open containers, innermost last
-  std::string pointer_;            // pointer of the innermost open container
   std::unordered_map<std::string, StringRef> interned_;
 };
 
@@ -631,7 +646,6 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
   if (text.size() >= UINT32_MAX) return failed({{}, "", "the text is 4 GiB or more"});
   Tracker t;
   t.base = text.data();
-  t.line_starts = &s.line_starts;
   Builder b(text, s, t);
   const TrackingIterator first(text.data(), &t);
   const TrackingIterator last(text.data() + text.size(), &t);
@@ -645,6 +659,10 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
   }
   if (b.error) return failed(std::move(*b.error));
   if (!ok) return failed({{1, 1}, "", "malformed JSON"});
+  for (const char* p = text.data(), *end = text.data() + text.size();
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)))) != nullptr; ++p) {
+    s.line_starts.push_back(static_cast<uint32_t>(p - text.data()) + 1);
+  }
   return std::nullopt;
 }
 
