@@ -150,11 +150,9 @@ class Builder {
 
   bool null() { return scalar(Type::null, Payload{.u = 0}, word_start()); }
   bool boolean(bool v) { return scalar(Type::boolean, Payload{.b = v}, word_start()); }
-  bool number_integer(int64_t v) { return number_ok() && scalar(Type::integer, Payload{.i = v}, word_start()); }
-  bool number_unsigned(uint64_t v) {
-    return number_ok() && scalar(Type::unsigned_integer, Payload{.u = v}, word_start());
-  }
-  bool number_float(double v, const std::string&) { return number_ok() && scalar(Type::real, Payload{.d = v}, word_start()); }
+  bool number_integer(int64_t v) { return number(Type::integer, Payload{.i = v}); }
+  bool number_unsigned(uint64_t v) { return number(Type::unsigned_integer, Payload{.u = v}); }
+  bool number_float(double v, const std::string&) { return number(Type::real, Payload{.d = v}); }
   bool string(std::string& v) {
     if (!short_enough(v, true)) return false;
     return scalar(Type::string, Payload{.str = store(v, false)}, string_start());
@@ -403,13 +401,15 @@ class Builder {
     return std::string(std::string_view(s_.arena).substr(r.offset, r.size));
   }
 
-  bool number_ok() {
-    size_t s = word_start();
-    if (s < text_.size() && text_[s] == '-') ++s;
-    if (s + 1 < text_.size() && text_[s] == '0' && text_[s + 1] >= '0' && text_[s + 1] <= '9') {
-      return fail(word_start(), child_pointer(), "invalid number: leading zero");
+  // A number, refused when written with a leading zero (nlohmann reads "01" as 0, 1).
+  bool number(Type type, Payload p) {
+    const uint32_t start = word_start();
+    size_t d = start;
+    if (d < text_.size() && text_[d] == '-') ++d;
+    if (d + 1 < text_.size() && text_[d] == '0' && text_[d + 1] >= '0' && text_[d + 1] <= '9') {
+      return fail(start, child_pointer(), "invalid number: leading zero");
     }
-    return true;
+    return scalar(type, p, start);
   }
 
   bool short_enough(const std::string& s, bool value) {
