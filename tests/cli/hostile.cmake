@@ -61,3 +61,12 @@ add_test(NAME cli.hostile.out_of_memory COMMAND bash -c "
     esac
   done")
 set_tests_properties(cli.hostile.out_of_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
+
+# `sample --fps N --json` streams its frames: the demo at 1000 fps (44 000 frames, ~1 GB
+# when they were all kept) under a 600 MB address-space limit, output checked at its ends.
+add_test(NAME cli.hostile.sample_streams COMMAND bash -c "
+  set -o pipefail
+  ends=$( (ulimit -v 600000; $<TARGET_FILE:meihua> sample --fps 1000 --json) | { head -c 12; tail -c 3; } ) || exit 1
+  echo \"$ends\"
+  [ \"$ends\" = '{\"poles\":[{\"]}' ]")
+set_tests_properties(cli.hostile.sample_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
