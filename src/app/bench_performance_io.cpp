@@ -4,8 +4,8 @@
 //   load_mb_per_s         load_performance() of it from disk: parse, locate, check (best of
 //                         3), over the CPU time of the loading thread (the machine may be
 //                         shared; load_wall_mb_per_s is the same over wall time)
-//   load_peak_memory_ratio  peak resident memory the load adds, over the file's size: the
-//                           peak RSS of `meihua validate FILE` minus that of a tiny file
+//   load_peak_memory_ratio  peak resident memory a load adds (text read included), over
+//                           the file's size
 //   save_mb_per_s         save_performance() of it (canonical text, check, safe write)
 // Goals: load_mb_per_s >= 30 and load_peak_memory_ratio <= 10.
 #include "app/command.h"
@@ -13,7 +13,7 @@
 #include "core/demo_performance.h"
 #include "core/performance_io.h"
 
-#include <fcntl.h>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <time.h>
 #include <sys/wait.h>
@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -61,25 +63,29 @@ Performance long_performance(size_t target_bytes) {
   return p;
 }
 
-// Peak RSS of a fresh `meihua validate path` (this executable), in bytes; -1 on failure.
-// A new process, because this one's heap keeps what earlier sections freed (main() tells
-// glibc not to trim it), which would hide the load's own peak.
-double validate_peak_bytes(const std::string& path) {
-  const pid_t pid = fork();
-  if (pid < 0) return -1.0;
-  if (pid == 0) {
-    const int devnull = open("/dev/null", O_WRONLY);
-    if (devnull >= 0) {
-      dup2(devnull, STDOUT_FILENO);
-      dup2(devnull, STDERR_FILENO);
-    }
-    execl("/proc/self/exe", "meihua", "validate", path.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+long status_kb(const char* field) {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind(field, 0) == 0) return std::strtol(line.c_str() + std::strlen(field), nullptr, 10);
   }
-  int status = 0;
-  rusage ru{};
-  if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1.0;
-  return static_cast<double>(ru.ru_maxrss) * 1024.0;
+  return -1;
+}
+
+// Peak resident memory one load_performance(path) adds, in bytes (-1 if unknown): the
+// heap is trimmed (main() tells glibc to keep what is freed), the peak is reset to the
+// present (writing 5 to /proc/self/clear_refs), and VmHWM read after the load.
+double load_peak_bytes(const std::string& path) {
+  malloc_trim(0);
+  {
+    std::ofstream clear("/proc/self/clear_refs");
+    clear << "5";
+    if (!clear) return -1.0;
+  }
+  const long before = status_kb("VmRSS:");
+  const PerformanceLoadResult r = load_performance(path);
+  const long peak = status_kb("VmHWM:");
+  if (!r.ok() || before < 0 || peak <= before) return -1.0;
+  return static_cast<double>(peak - before) * 1024.0;
 }
 
 double thread_seconds() {
@@ -102,6 +108,7 @@ void bench_load(nlohmann::json& report, const BenchOptions& options) {
     best_save = std::min(best_save, std::chrono::duration<double>(clock::now() - t0).count());
   }
   const double mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+  const double peak = load_peak_bytes(path);  // first, before timed loads leave garbage
 
   double best_load = 1e30, best_load_cpu = 1e30;
   for (int i = 0; i < (options.quick ? 1 : 3); ++i) {
@@ -112,12 +119,6 @@ void bench_load(nlohmann::json& report, const BenchOptions& options) {
     best_load = std::min(best_load, std::chrono::duration<double>(clock::now() - t0).count());
     if (!r.ok()) throw CommandError(kExitFailure, "bench load: the long file does not load: " + r.errors[0].to_string());
   }
-  // The load's own peak: a validate of the long file minus a validate of a tiny one.
-  const std::string tiny = (dir / "tiny.json").string();
-  if (auto e = save_performance(Performance{}, tiny)) throw CommandError(kExitFailure, "bench load: " + *e);
-  const double peak_long = validate_peak_bytes(path);
-  const double peak_tiny = validate_peak_bytes(tiny);
-  const double peak = peak_long > 0.0 && peak_tiny > 0.0 ? peak_long - peak_tiny : -1.0;
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
 
