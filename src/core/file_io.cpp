@@ -184,7 +184,7 @@ std::optional<std::string> write_file_atomically(const std::string& path, std::s
     err = errno;
     if (fd < 0 && err != EEXIST) break;
   }
-  if (fd < 0) return "cannot create a temporary file in " + folder + ": " + errno_text(err);
+  if (fd < 0) return "cannot create a temporary file in " + folder + " for " + base + ": " + errno_text(err);
   // Held until close: tells a later save this temporary is being written, not stale.
   ::flock(fd, LOCK_EX);
 

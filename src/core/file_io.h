@@ -30,7 +30,7 @@ std::optional<std::string> read_regular_file(const std::string& path, size_t max
 std::optional<std::string> check_regular_file(const std::string& path);
 
 // Replaces the contents of `path` with `text` as described above. nullopt on success, else
-// what failed and where (e.g. "cannot create a temporary file in /x: Not a directory").
+// what failed and where (e.g. "cannot create a temporary file in /x for perf.json: Not a directory").
 std::optional<std::string> write_file_atomically(const std::string& path, std::string_view text);
 
 // The file a save of `path` writes: `path` itself, or where its chain of symlinks ends.

@@ -80,7 +80,7 @@ std::vector<PerformanceError> check_performance(const Performance& performance);
 // file's mode, fsync'ed, then renamed over `path` (over the final target when `path` is
 // a symlink, which stays a link). On any failure the old file is left untouched, the
 // temporary is removed and the returned message says what failed and where (e.g.
-// "cannot create a temporary file in /x: Not a directory"). A performance that
+// "cannot create a temporary file in /x for perf.json: Not a directory"). A performance that
 // check_performance() rejects is not written. nullopt on success.
 std::optional<std::string> save_performance(const Performance& performance, const std::string& path);
 
