@@ -25,6 +25,14 @@
 namespace meihua::ui {
 namespace {
 
+// The process exit code for a renderer failure: 3 no device, 2 a bad request (e.g. a
+// --device that names no device), 1 anything else.
+int exit_code_of(const render::Status& s) {
+  if (s.code == render::Status::no_device) return 3;
+  if (s.code == render::Status::bad_request) return 2;
+  return 1;
+}
+
 std::string g_glfw_error;
 
 void glfw_error(int code, const char* text) {
@@ -272,7 +280,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   io_opts.validate = render::validation_requested_by_env();
   for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
   if (render::Status s = render::createInstance(w->instance, io_opts); !s) {
-    return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+    return fail(exit_code_of(s), "edit: " + s.message);
   }
   if (glfwCreateWindowSurface(w->instance.instance, w->window, nullptr, &w->surface) != VK_SUCCESS) {
     return fail(3, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error);
@@ -281,7 +289,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   dev_opts.surface = w->surface;
   dev_opts.swapchain = true;
   if (render::Status s = render::createDevice(w->device, w->instance, dev_opts); !s) {
-    return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+    return fail(exit_code_of(s), "edit: " + s.message);
   }
   const render::Device& device = w->device;
 
@@ -468,7 +476,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       // In the swapchain's channel order, so that at scale 1 the result is copied in.
       if (w->swapchain.srgb_twin == VK_FORMAT_B8G8R8A8_SRGB) ro.color_format = VK_FORMAT_B8G8R8A8_SRGB;
       if (render::Status s = render::createSceneRenderer(w->renderer, device, ro); !s) {
-        return fail(s.code == render::Status::no_device ? 3 : 1, "edit: " + s.message);
+        return fail(exit_code_of(s), "edit: " + s.message);
       }
       w->renderer_made = true;
     } else if (w->renderer.width != rw || w->renderer.height != rh) {
