@@ -63,18 +63,19 @@ TEST_F(VulkanFixture, SelectByIndexAndByNameSubstring) {
   destroyDevice(by_name);
 }
 
-TEST_F(VulkanFixture, BadSelectionIsNoDeviceNotACrash) {
+// Naming a device that is not there is the caller's mistake (exit 2), not a missing device.
+TEST_F(VulkanFixture, BadSelectionIsABadRequestNotACrash) {
   Device d;
   DeviceOptions o;
   o.select = "99";
   Status s = createDevice(d, instance, o);
-  EXPECT_EQ(s.code, Status::no_device);
+  EXPECT_EQ(s.code, Status::bad_request);
   EXPECT_NE(s.message.find("99"), std::string::npos);
   EXPECT_EQ(d.device, VK_NULL_HANDLE);
   destroyDevice(d);  // no-op on an empty handle
   o.select = "no-such-gpu-anywhere";
   s = createDevice(d, instance, o);
-  EXPECT_EQ(s.code, Status::no_device);
+  EXPECT_EQ(s.code, Status::bad_request);
   EXPECT_NE(s.message.find("no-such-gpu-anywhere"), std::string::npos);
 }
 
