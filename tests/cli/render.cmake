@@ -55,7 +55,7 @@ if(TARGET meihua_render)
 
   add_test(NAME cli.devices_bad_select COMMAND ${CMAKE_COMMAND}
     -DEXE=$<TARGET_FILE:meihua> "-DARGS=render;--out;${CMAKE_BINARY_DIR}/cli-render-bad;--frames;0:0;--device;no-such-gpu"
-    -DEXPECT_CODE=3 "-DEXPECT_STDERR=no-such-gpu"
+    -DEXPECT_CODE=2 "-DEXPECT_STDERR=no-such-gpu"
     -P ${CMAKE_CURRENT_LIST_FILE})
   set_tests_properties(cli.devices_bad_select PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
 endif()
