@@ -18,11 +18,15 @@ add_test(NAME cli.hostile.kill_during_save
 set_tests_properties(cli.hostile.kill_during_save PROPERTIES TIMEOUT 300)
 
 # A FIFO as FILE is refused at once by every command that reads a file (a blocking open
-# would hang until `timeout` kills it, and the test fails).
+# would hang until `timeout` kills it, and the test fails). `edit` only where it is built.
+set(_hostile_fifo_commands "'validate' 'sample --t 0' 'render --out $d/out'")
+if(TARGET meihua_ui)
+  string(APPEND _hostile_fifo_commands " 'edit'")
+endif()
 add_test(NAME cli.hostile.fifo COMMAND bash -c "
   set -u; d='${_hostile_scratch}/fifo'; rm -rf \"$d\"; mkdir -p \"$d\"; mkfifo \"$d/f.json\"
   want=\"$d/f.json: is a FIFO (named pipe), not a regular file\"
-  for cmd in 'validate' 'sample --t 0' 'render --out $d/out' 'edit'; do
+  for cmd in ${_hostile_fifo_commands}; do
     got=$(timeout 10 $<TARGET_FILE:meihua> $cmd \"$d/f.json\" 2>&1 >/dev/null | head -n 1); rc=$?
     code=$(timeout 10 $<TARGET_FILE:meihua> $cmd \"$d/f.json\" >/dev/null 2>&1; echo $?)
     case \"$got\" in *\"$want\"*) ;; *) echo \"$cmd: got '$got'\"; exit 1 ;; esac
