@@ -162,7 +162,7 @@ std::optional<std::string> load_action_graph(std::string_view json_text, std::st
   json doc;
   try {
     doc = json::parse(json_text.begin(), json_text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number no double holds
     return f + ": malformed JSON: " + e.what();
   }
   if (!doc.is_object()) return f + ": the document must be a JSON object";

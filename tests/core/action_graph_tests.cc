@@ -49,6 +49,14 @@ TEST(ActionGraph, RejectsMalformedJson) {
   EXPECT_NE(load_error("[1, 2]").find("must be a JSON object"), std::string::npos);
 }
 
+// Found by the fuzzer: a number no double holds made nlohmann-json throw out_of_range,
+// which escaped as an uncaught exception (abort) instead of an error.
+TEST(ActionGraph, ANumberTooLargeForADoubleIsAnErrorNotAnAbort) {
+  const std::string err = load_error("\n 4444.444e444e\"4\"4");
+  EXPECT_NE(err.find("test_graph.json: malformed JSON"), std::string::npos) << err;
+  EXPECT_NE(load_error("{\"format\": 1e999}").find("malformed JSON"), std::string::npos);
+}
+
 TEST(ActionGraph, RejectsWrongFormatAndMissingFields) {
   std::string text = small_graph();
   text.replace(text.find("meihua-action-graph"), 19, "something-else");
