@@ -155,8 +155,9 @@ int ActionGraph::next_edge(int node, std::string_view a_from, std::string_view a
   return best;
 }
 
-std::optional<std::string> load_action_graph(std::string_view json_text, std::string_view file_name,
-                                             ActionGraph* out) {
+namespace {
+std::optional<std::string> load_action_graph_unguarded(std::string_view json_text, std::string_view file_name,
+                                                       ActionGraph* out) {
   const std::string f(file_name);
   if (out == nullptr) return f + ": no output graph given";
   json doc;
@@ -295,6 +296,18 @@ std::optional<std::string> load_action_graph(std::string_view json_text, std::st
   if (auto bad = check_traversals(g)) return bad;
   *out = std::move(g);
   return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::string> load_action_graph(std::string_view json_text, std::string_view file_name,
+                                             ActionGraph* out) {
+  // Every access above checks the type first; this guard keeps a case it missed an error
+  // (with the file's name) rather than an uncaught exception.
+  try {
+    return load_action_graph_unguarded(json_text, file_name, out);
+  } catch (const nlohmann::json::exception& e) {
+    return std::string(file_name) + ": " + e.what();
+  }
 }
 
 namespace {
