@@ -7,6 +7,7 @@
 #include "render/resources.h"
 #include "render/scene_renderer.h"
 #include "ui/commands.h"
+#include "ui/direct_state.h"
 #include "ui/editor_ui.h"
 #include "ui/scene_frame.h"
 #include "ui/swapchain.h"
@@ -213,6 +214,7 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
                 ui.motion_trails ? 1 : 0);
   text += line;
   text += "geometry status " + (model.status.empty() ? std::string("-") : model.status) + "\n";
+  text += direct_geometry(ui, k);
   if (model.selection.active && static_cast<size_t>(model.selection.active->index) < model.doc.timeline.track(model.selection.active->track).keys.size()) {
     const Key& a = model.doc.timeline.track(model.selection.active->track).keys[static_cast<size_t>(model.selection.active->index)];
     std::snprintf(line, sizeof line, "geometry active %d %d t %.6f p %.6f %.6f %.6f\n", static_cast<int>(model.selection.active->track),
@@ -498,6 +500,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     job.camera = ui.camera;
     job.output = &scene;
     job.pose = &ui.pose;
+    job.route_preview = &direct_state().plan_path;
     job.run();
     ui.pose_valid = !scene.joint_model.empty();
     render::updateSceneFrame(w->renderer, device, scene);

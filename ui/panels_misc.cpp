@@ -263,8 +263,10 @@ void draw_viewport(EditorUi& ui) {
   // Camera: left drag orbits, right/middle drag pans, wheel zooms; numpad 4/6/8/2 and +/-.
   ImGui::InvisibleButton("##view", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  // Stage mode and pole picking (ui/stage_viewport.cpp) may take the left button.
+  const bool stage_took = stage_viewport_input(ui, o, size);
   if (ImGui::IsItemActive()) {
-    if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ui.grab) ui.camera.orbit(-io.MouseDelta.x * 0.008f, io.MouseDelta.y * 0.008f);
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ui.grab && !stage_took) ui.camera.orbit(-io.MouseDelta.x * 0.008f, io.MouseDelta.y * 0.008f);
     if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
       ui.camera.pan(-io.MouseDelta.x / std::max(size.y, 1.0f), io.MouseDelta.y / std::max(size.y, 1.0f));
     }
@@ -314,6 +316,7 @@ void draw_viewport(EditorUi& ui) {
     dl->AddRectFilled(ImVec2(s.x - ts.x * 0.5f - 3, s.y + 2), ImVec2(s.x + ts.x * 0.5f + 3, s.y + ts.y + 4), IM_COL32(20, 20, 24, 170), 3.0f);
     dl->AddText(ImVec2(s.x - ts.x * 0.5f, s.y + 3), IM_COL32(255, 240, 200, 255), label);
   }
+  draw_stage_overlay(ui, dl, o, size);
   // Onion skin: stick figures of the poses at the neighbouring keys (earlier blue, later green).
   if (ui.onion_skin && ui.pose_valid) {
     const uint64_t rev = m.history.revision();
@@ -551,6 +554,7 @@ void draw_modals(EditorUi& ui) {
   if (ImGui::BeginPopupModal("Save as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("File name:");
     ImGui::SetNextItemWidth(420);
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();  // type the name, Enter saves
     const bool enter = ImGui::InputText("##path", ui.save_as_path, sizeof ui.save_as_path, ImGuiInputTextFlags_EnterReturnsTrue);
     if (ImGui::Button("Save", ImVec2(100, 0)) || enter) {
       if (save(m, ui.save_as_path)) {

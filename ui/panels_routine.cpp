@@ -1,22 +1,34 @@
 #include "ui/panels_routine.h"
 
+#include "core/performance_io.h"
 #include "core/stage_layout.h"
+#include "ui/direct_state.h"
 #include "ui/routine_commands.h"
 
+#include <GLFW/glfw3.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace meihua::ui {
 namespace {
 
 struct RoutinePanel {
-  int selected = -1;
   int goal[2] = {0, 0};
-  float max_v0 = 5.0f;
-  RouteResult plan;
-  bool has_plan = false;
   uint64_t merge = 0;
 };
+
+struct OpenDialog {
+  bool ask = false;
+  char path[512] = {};
+  std::string error;
+};
+OpenDialog& open_dialog() {
+  static OpenDialog d;
+  return d;
+}
 RoutinePanel& panel() {
   static RoutinePanel p;
   return p;
@@ -61,106 +73,201 @@ void draw_routine_view_menu_items(EditorUi&) {
 
 void draw_new_stage_menu_items(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  if (!ImGui::BeginMenu("New stage")) return;
-  const char* layouts[] = {"empty", "competition", "line:8", "grid:4x4", "random:30"};
-  for (const char* l : layouts) {
-    if (!ImGui::MenuItem(l)) continue;
-    if (m.dirty()) {
-      m.status = "new stage: save or undo the edits first";
-      continue;
+  const bool open = ImGui::BeginMenu("New stage");
+  note_direct_rect("menu_new_stage");
+  if (open) {
+    const char* layouts[] = {"empty", "competition", "line:8", "grid:4x4", "random:30"};
+    for (const char* l : layouts) {
+      const bool chosen = ImGui::MenuItem(l);
+      note_direct_rect(std::string("menu_new_") + l);
+      if (!chosen) continue;
+      if (m.dirty()) {
+        m.status = "new stage: save or undo the edits first";
+        continue;
+      }
+      Performance p;
+      if (std::string(l) == "empty") {
+        p.name = "new stage";
+      } else {
+        StageLayoutSpec spec;
+        if (parse_stage_layout(l, &spec)) continue;
+        p = make_new_performance(make_stage_layout(spec), std::string("new stage: ") + l);
+      }
+      m.reset(std::move(p), "");
+      DirectState& s = direct_state();
+      discard_plan(s);
+      s.pick = PolePick::none;
+      s.select_item(-1, false);
+      s.selected_pole = -1;
+      routine_panel_open() = stage_panel_open() = true;
+      if (std::string(l) == "empty") {
+        // An empty floor: look down on it from the front, so a click puts a pole where it shows.
+        ui.camera = render::OrbitCamera{};
+        ui.camera.target = {0.0f, 0.3f, 0.0f};
+        ui.camera.yaw = 0.0f;
+        ui.camera.pitch = 0.85f;
+        ui.camera.distance = 9.0f;
+        ui.camera_framed = true;
+        s.stage_mode = true;
+        m.status = "new stage: click the floor to add poles (stage mode); File > Save as... to keep it";
+      } else {
+        ui.camera_framed = false;
+        m.status = std::string("new stage (") + l + "): File > Save as... to keep it";
+      }
     }
-    Performance p;
-    if (std::string(l) == "empty") {
-      p.name = "new stage";
-    } else {
-      StageLayoutSpec spec;
-      if (parse_stage_layout(l, &spec)) continue;
-      p = make_new_performance(make_stage_layout(spec), std::string("new stage: ") + l);
-    }
-    m.reset(std::move(p), "");
-    ui.camera_framed = false;
-    routine_panel_open() = stage_panel_open() = true;
-    m.status = std::string("new stage (") + l + "): File > Save as... to keep it";
+    ImGui::EndMenu();
   }
-  ImGui::EndMenu();
+  if (ImGui::MenuItem("Open...")) {
+    if (m.dirty()) {
+      m.status = "open: save or undo the edits first";
+    } else {
+      open_dialog().ask = true;
+    }
+  }
+  note_direct_rect("menu_open");
+}
+
+void draw_open_dialog(EditorUi& ui) {
+  EditorModel& m = *ui.model;
+  OpenDialog& d = open_dialog();
+  if (d.ask) {
+    std::snprintf(d.path, sizeof d.path, "%s", m.path.c_str());
+    d.error.clear();
+    ImGui::OpenPopup("Open");
+    d.ask = false;
+  }
+  const ImVec2 centre(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f);
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (!ImGui::BeginPopupModal("Open", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::Text("Performance file:");
+  ImGui::SetNextItemWidth(420);
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  const bool enter = ImGui::InputText("##open_path", d.path, sizeof d.path, ImGuiInputTextFlags_EnterReturnsTrue);
+  note_direct_rect("open_path");
+  if (ImGui::Button("Open", ImVec2(100, 0)) || enter) {
+    PerformanceLoadResult r = load_performance(d.path);
+    if (r.ok()) {
+      m.reset(std::move(*r.performance), d.path);
+      DirectState& s = direct_state();
+      discard_plan(s);
+      s.pick = PolePick::none;
+      s.select_item(-1, false);
+      s.selected_pole = -1;
+      ui.camera_framed = false;
+      m.status = "opened " + std::string(d.path);
+      ImGui::CloseCurrentPopup();
+    } else {
+      d.error = r.errors.empty() ? std::string("cannot open ") + d.path : r.errors.front().message;
+    }
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel", ImVec2(100, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
+  if (!d.error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1.0f), "%s", d.error.c_str());
+  ImGui::EndPopup();
 }
 
 void draw_routine_panel(EditorUi& ui) {
+  draw_open_dialog(ui);
   if (!routine_panel_open()) return;
   EditorModel& m = *ui.model;
   RoutinePanel& p = panel();
+  DirectState& s = direct_state();
+  s.prune(m.doc);
   ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 20, ui.layout.curves.y + 30), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(430, 360), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(460, 420), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Routine", &routine_panel_open())) {
     ImGui::End();
     return;
   }
   auto& routine = m.doc.routine;
-  if (p.selected >= static_cast<int>(routine.size())) p.selected = static_cast<int>(routine.size()) - 1;
   // The first item that does not generate, recomputed when the document changes.
-  static uint64_t seen_revision = ~uint64_t{0};
-  static const Performance* seen_doc = nullptr;
+  static std::tuple<uint64_t, size_t, const Performance*, size_t, size_t> seen{~uint64_t{0}, 0, nullptr, 0, 0};
   static ItemProblem problem;
-  if (seen_revision != m.history.revision() || seen_doc != &m.doc || m.history.size() == 0) {
+  const auto key = std::make_tuple(m.history.revision(), m.history.size(), &m.doc, routine.size(), m.doc.poles.size());
+  if (key != seen) {
     problem = first_problem(m.doc, routine);
-    seen_revision = m.history.revision();
-    seen_doc = &m.doc;
+    seen = key;
   }
-  ImGui::BeginChild("items", ImVec2(0, 160), true);
+  ImGui::BeginChild("items", ImVec2(0, 150), true);
   for (size_t i = 0; i < routine.size(); ++i) {
-    const bool bad = problem.index == static_cast<int>(i);
+    const int ii = static_cast<int>(i);
+    // The first item that cannot be generated is red; the ones after it wait (no keys).
+    const bool bad = problem.index == ii;
+    const bool waiting = problem.index >= 0 && ii > problem.index;
     if (bad) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 80, 80, 255));
-    if (ImGui::Selectable(item_label(routine[i], i).c_str(), p.selected == static_cast<int>(i))) {
-      p.selected = static_cast<int>(i);
-    }
+    if (waiting) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(200, 130, 130, 255));
+    const bool selected = s.has_items() && ii >= s.item_first && ii <= s.item_last;
+    if (ImGui::Selectable(item_label(routine[i], i).c_str(), selected)) s.select_item(ii, ImGui::GetIO().KeyShift);
+    note_direct_rect("item_" + std::to_string(i));
     if (bad && ImGui::IsItemHovered()) ImGui::SetTooltip("%s\n%s", problem.reason.c_str(), problem.fix.c_str());
-    if (bad) ImGui::PopStyleColor();
+    if (waiting && ImGui::IsItemHovered()) ImGui::SetTooltip("no keys until routine[%d] is fixed", problem.index);
+    if (bad || waiting) ImGui::PopStyleColor();
     // Drag to reorder.
     if (ImGui::IsItemActive() && !ImGui::IsItemHovered()) {
       const float dy = ImGui::GetMouseDragDelta(0).y;
-      const int to = static_cast<int>(i) + (dy < 0 ? -1 : 1);
+      const int to = ii + (dy < 0 ? -1 : 1);
       if (to >= 0 && to < static_cast<int>(routine.size()) && std::abs(dy) > ImGui::GetTextLineHeight()) {
-        if (move_routine_item(m, i, static_cast<size_t>(to))) p.selected = to;
+        if (move_routine_item(m, i, static_cast<size_t>(to))) s.select_item(to, false);
         ImGui::ResetMouseDragDelta();
       }
     }
   }
   ImGui::EndChild();
-  const size_t at = p.selected < 0 ? routine.size() : static_cast<size_t>(p.selected) + 1;
+  if (problem.index >= 0) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
+    ImGui::TextWrapped("routine[%d]: %s", problem.index, problem.reason.c_str());
+    if (!problem.fix.empty()) ImGui::TextWrapped("fix: %s", problem.fix.c_str());
+    ImGui::PopStyleColor();
+  }
+  const size_t at = s.has_items() ? static_cast<size_t>(s.item_last) + 1 : routine.size();
+  auto insert = [&](RoutineItem it) {
+    if (insert_routine_item(m, at, it)) s.select_item(static_cast<int>(at), false);
+  };
   if (ImGui::Button("+ step")) {
     RoutineItem it;
     it.name = "AS1";
-    insert_routine_item(m, at, it);
+    insert(it);
   }
+  note_direct_rect("add_step");
   ImGui::SameLine();
   if (ImGui::Button("+ gesture")) {
     RoutineItem it;
     it.kind = RoutineItem::Kind::gesture;
     it.name = "HA2";
-    insert_routine_item(m, at, it);
+    insert(it);
   }
+  note_direct_rect("add_gesture");
   ImGui::SameLine();
   if (ImGui::Button("+ jump")) {
     RoutineItem it;
     it.kind = RoutineItem::Kind::jump;
     it.name = "standing";
-    insert_routine_item(m, at, it);
+    insert(it);
   }
-  if (p.selected >= 0) {
-    const size_t i = static_cast<size_t>(p.selected);
+  note_direct_rect("add_jump");
+  if (s.has_items()) {
+    const size_t i = static_cast<size_t>(s.item_first);
     ImGui::SameLine();
-    if (ImGui::Button("Duplicate")) duplicate_routine_item(m, i);
-    ImGui::SameLine();
-    if (ImGui::Button("Delete")) {
-      delete_routine_item(m, i);
+    if (ImGui::Button("Duplicate")) {
+      if (duplicate_routine_item(m, i)) s.select_item(static_cast<int>(i) + 1, false);
     }
     ImGui::SameLine();
-    if (ImGui::ArrowButton("up", ImGuiDir_Up) && i > 0 && move_routine_item(m, i, i - 1)) --p.selected;
+    if (ImGui::Button("Delete")) {
+      // The selected items, last first (one undoable edit: the routine without them).
+      std::vector<RoutineItem> r = routine;
+      r.erase(r.begin() + s.item_first, r.begin() + s.item_last + 1);
+      if (set_routine(m, std::move(r), "delete routine items")) s.select_item(std::min(s.item_first, static_cast<int>(routine.size()) - 1), false);
+    }
     ImGui::SameLine();
-    if (ImGui::ArrowButton("down", ImGuiDir_Down) && i + 1 < routine.size() && move_routine_item(m, i, i + 1)) ++p.selected;
+    if (ImGui::ArrowButton("up", ImGuiDir_Up) && i > 0 && move_routine_item(m, i, i - 1)) s.select_item(static_cast<int>(i) - 1, false);
+    ImGui::SameLine();
+    if (ImGui::ArrowButton("down", ImGuiDir_Down) && i + 1 < routine.size() && move_routine_item(m, i, i + 1)) {
+      s.select_item(static_cast<int>(i) + 1, false);
+    }
   }
-  if (p.selected >= 0 && p.selected < static_cast<int>(routine.size())) {
-    RoutineItem it = routine[static_cast<size_t>(p.selected)];
+  if (s.has_items() && static_cast<size_t>(s.item_first) < routine.size()) {
+    const size_t index = static_cast<size_t>(s.item_first);
+    RoutineItem it = routine[index];
     bool changed = false;
     if (it.kind == RoutineItem::Kind::action) {
       int kind = std::clamp(it.name.size() == 3 ? it.name[2] - '1' : 0, 0, 5);
@@ -182,15 +289,21 @@ void draw_routine_panel(EditorUi& ui) {
         changed = true;
       }
       changed |= ImGui::DragFloat("v0 m/s", &it.jump.v0, 0.02f, 0.5f, 12.0f, "%.2f");
+      if (ImGui::IsItemActivated()) p.merge = next_merge_id();
       changed |= ImGui::Checkbox("high arc", &it.jump.high_arc);
     }
     if (it.kind != RoutineItem::Kind::gesture) {
       int poles[2] = {it.left_pole, it.right_pole};
+      ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 230.0f));
       if (ImGui::InputInt2("left, right pole", poles, ImGuiInputTextFlags_EnterReturnsTrue)) {
         it.left_pole = poles[0];
         it.right_pole = poles[1];
         changed = true;
       }
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Pick in view")) start_pole_pick(m, s, PolePick::item_poles);
+      note_direct_rect("pick_poles");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the left foot's pole, then the right foot's, in the viewport");
     }
     float dur = static_cast<float>(it.duration);
     if (ImGui::DragFloat("length s (0: default)", &dur, 0.01f, 0.0f, 30.0f, "%.2f")) {
@@ -201,34 +314,47 @@ void draw_routine_panel(EditorUi& ui) {
     if (changed) {
       const std::string dropped = edits_dropped_by(m, [&] {
         auto r = routine;
-        r[static_cast<size_t>(p.selected)] = it;
+        r[index] = it;
         return r;
       }());
-      if (!set_routine_item(m, static_cast<size_t>(p.selected), it, p.merge) && !dropped.empty()) {
+      if (!set_routine_item(m, index, it, p.merge) && !dropped.empty()) {
         m.status += " (would drop: " + dropped + ")";
       }
     }
   }
   ImGui::Separator();
-  ImGui::TextUnformatted("Plan route from the routine's end to:");
-  ImGui::InputInt2("goal left, right", p.goal);
-  ImGui::DragFloat("max v0", &p.max_v0, 0.05f, 0.5f, 12.0f, "%.2f m/s");
+  // Plan route: click the goal pole(s) in the viewport, see the plan over the pole tops.
+  ImGui::Checkbox("replace the selected items", &s.plan_replace);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The plan starts where the first selected item starts and replaces the selected items; otherwise it is appended at the routine's end");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(120);
+  ImGui::DragFloat("max v0", &s.max_v0, 0.05f, 0.5f, 12.0f, "%.2f m/s");
   if (ImGui::Button("Plan route...")) {
-    p.plan = plan_route_from_end(m, {p.goal[0], p.goal[1]}, p.max_v0);
-    p.has_plan = true;
-    if (!p.plan.feasible) m.status = "route: " + p.plan.error;
+    discard_plan(s);
+    start_pole_pick(m, s, PolePick::route_goal);
   }
-  if (p.has_plan && p.plan.feasible) {
+  note_direct_rect("plan_route");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the goal poles in the viewport: the left foot's, then the right foot's (the same pole twice: both feet on it)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  if (ImGui::InputInt2("goal", p.goal, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    s.goal = {p.goal[0], p.goal[1]};
+    plan_to_goal(m, s);
+  }
+  if (s.has_plan && s.plan.feasible) {
+    if (ImGui::Button(s.plan_first == s.plan_end ? "Accept (append)" : "Accept (replace)")) accept_plan(m, s);
+    note_direct_rect("accept_plan_panel");
     ImGui::SameLine();
-    if (ImGui::Button("Accept")) {
-      if (append_route(m, p.plan)) p.has_plan = false;
-    }
+    if (ImGui::Button("Discard")) discard_plan(s);
     ImGui::SameLine();
-    if (ImGui::Button("Discard")) p.has_plan = false;
-    for (size_t i = 0; p.has_plan && i < p.plan.moves.size(); ++i) {
-      ImGui::Text("%s", item_label(p.plan.moves[i].item, i).c_str());
+    ImGui::Text("to %d, %d: %.2f s, %zu states expanded", s.goal.left, s.goal.right, s.plan.duration, s.plan.expanded);
+    for (size_t i = 0; s.has_plan && i < s.plan.moves.size(); ++i) {
+      ImGui::TextDisabled("%s", item_label(s.plan.moves[i].item, s.plan_first + i).c_str());
     }
-    if (p.has_plan) ImGui::Text("%.2f s, %zu states expanded", p.plan.duration, p.plan.expanded);
+  } else if (s.has_plan) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
+    ImGui::TextWrapped("no route: %s", s.plan.error.c_str());
+    ImGui::PopStyleColor();
   }
   ImGui::End();
 }

@@ -19,4 +19,22 @@ void draw_routine_view_menu_items(EditorUi& ui);
 bool& routine_panel_open();
 bool& stage_panel_open();
 
+// The viewport's stage mode and pole picking (ui/direct_state.h), called by
+// draw_viewport right after its full-size invisible button: a left click on the floor
+// adds a pole (stage mode), a left drag on a pole moves it, a click on a pole selects it
+// or, while picking, names it. Returns true when the left button's gesture is taken (the
+// camera does not orbit). o, size: the viewport's region (logical pixels).
+bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size);
+// Inside the viewport's clip rect: the selected and hovered poles, the pick's hint, the
+// planned route's stance marks.
+void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size);
+// The viewport's small tool window (top right): stage mode, delete pole, the plan's
+// Accept / Discard. Drawn after the viewport (on top of it).
+void draw_stage_toolbar(EditorUi& ui);
+// Window tests (--print-geometry): where the directing widgets and the poles are, as
+// "geometry direct ..." lines in window pixels (k: the UI scale).
+std::string direct_geometry(const EditorUi& ui, float k);
+// Remembers a widget's rectangle for direct_geometry (the last item when `r` is null).
+void note_direct_rect(const std::string& name);
+
 }  // namespace meihua::ui

@@ -1,5 +1,6 @@
 #include "ui/panels_routine.h"
 
+#include "ui/direct_state.h"
 #include "ui/routine_commands.h"
 
 #include <cstdio>
@@ -8,10 +9,8 @@ namespace meihua::ui {
 namespace {
 
 struct StagePanel {
-  int selected = -1;  // pole id
   float add_at[2] = {0.0f, 0.0f};
   float add_height = 1.5f;
-  bool confirm_delete = false;
   uint64_t merge = 0;
 };
 StagePanel& panel() {
@@ -22,23 +21,27 @@ StagePanel& panel() {
 }  // namespace
 
 void draw_stage_panel(EditorUi& ui) {
+  draw_stage_toolbar(ui);
   if (!stage_panel_open()) return;
   EditorModel& m = *ui.model;
   StagePanel& p = panel();
+  DirectState& s = direct_state();
+  s.prune(m.doc);
   ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 40, ui.layout.curves.y + 200), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(360, 300), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(380, 320), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Stage", &stage_panel_open())) {
     ImGui::End();
     return;
   }
+  ImGui::Checkbox("Stage mode (viewport: click the floor to add a pole, drag one to move it)", &s.stage_mode);
   ImGui::BeginChild("poles", ImVec2(0, 110), true);
   for (const Pole& pole : m.doc.poles) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "pole %3d  (%5.2f, %5.2f)  h %.2f  r %.2f", pole.id, pole.ground.x, pole.ground.y,
                   pole.height, pole.radius);
-    if (ImGui::Selectable(buf, p.selected == pole.id)) {
-      p.selected = pole.id;
-      p.confirm_delete = false;
+    if (ImGui::Selectable(buf, s.selected_pole == pole.id)) {
+      s.selected_pole = pole.id;
+      s.confirm_delete = -1;
     }
   }
   ImGui::EndChild();
@@ -46,16 +49,16 @@ void draw_stage_panel(EditorUi& ui) {
   ImGui::DragFloat("height", &p.add_height, 0.01f, 0.3f, 5.0f, "%.2f m");
   if (ImGui::Button("Add pole")) {
     int id = -1;
-    if (add_pole(m, {p.add_at[0], p.add_at[1]}, p.add_height, 0.15f, &id)) p.selected = id;
+    if (add_pole(m, {p.add_at[0], p.add_at[1]}, p.add_height, 0.15f, &id)) s.selected_pole = id;
   }
-  const Pole* sel = m.doc.find_pole(p.selected);
+  const Pole* sel = m.doc.find_pole(s.selected_pole);
   if (sel) {
     ImGui::Separator();
     ImGui::Text("pole %d", sel->id);
     float at[2] = {sel->ground.x, sel->ground.y};
     if (ImGui::DragFloat2("place", at, 0.01f, -100.0f, 100.0f, "%.2f")) move_pole(m, sel->id, {at[0], at[1]}, p.merge);
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();
-    sel = m.doc.find_pole(p.selected);
+    sel = m.doc.find_pole(s.selected_pole);
     if (!sel) {
       ImGui::End();
       return;
@@ -65,24 +68,39 @@ void draw_stage_panel(EditorUi& ui) {
       set_pole_size(m, sel->id, hr[0], hr[1], p.merge);
     }
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();
-    sel = m.doc.find_pole(p.selected);
+    sel = m.doc.find_pole(s.selected_pole);
     if (sel && ImGui::Button("Delete pole")) {
       const std::string users = pole_users(m.doc, sel->id);
       if (users.empty()) {
         delete_pole(m, sel->id);
       } else {
-        p.confirm_delete = true;
+        s.confirm_delete = sel->id;
         m.status = "pole " + std::to_string(sel->id) + " is used by " + users;
       }
     }
-    if (sel && p.confirm_delete) {
-      ImGui::TextWrapped("Used by %s.", pole_users(m.doc, sel->id).c_str());
-      if (ImGui::Button("Delete it and those items")) {
-        delete_pole(m, sel->id, true);
-        p.confirm_delete = false;
+    sel = m.doc.find_pole(s.selected_pole);
+    if (sel && s.confirm_delete == sel->id) {
+      const std::string users = pole_users(m.doc, sel->id);
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 170, 90, 255));
+      ImGui::TextWrapped("Pole %d is used by %s. Delete it?", sel->id, users.c_str());
+      ImGui::PopStyleColor();
+      if (users.rfind("start", 0) == 0) {
+        ImGui::TextWrapped("The performer starts on it: it cannot go.");
+      } else {
+        if (ImGui::Button("Delete it and those items")) {
+          delete_pole(m, sel->id, true);
+          s.confirm_delete = -1;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Delete it, keep the items")) {
+          // They turn red (a pole that no longer exists) until given other poles.
+          delete_pole_keep_items(m, sel->id);
+          s.confirm_delete = -1;
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("The items that stand on it show in red in the Routine panel until you pick other poles");
+        ImGui::SameLine();
       }
-      ImGui::SameLine();
-      if (ImGui::Button("Keep it")) p.confirm_delete = false;
+      if (ImGui::Button("Keep it")) s.confirm_delete = -1;
     }
   }
   ImGui::End();

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 
 namespace meihua::ui {
 namespace {
@@ -18,27 +20,72 @@ Result fail(EditorModel& model, std::string message) {
 constexpr PartMask kRoutineEdit = kAllTracks | kJumpsPart | kRoutinePart;
 constexpr PartMask kStageEdit = kAllTracks | kJumpsPart | kRoutinePart | kSettingsPart;
 
+// The longest prefix of doc's routine that generates, as a document of its own: doc
+// with the routine cut there (its timeline is that prefix's: an infeasible item and the
+// items after it have no keys), and its generation in *g. False when not even the start
+// generates (an empty stage): *g is then empty.
+bool feasible_prefix(const Performance& doc, Performance* prefix, GeneratedRoutine* g) {
+  *prefix = doc;
+  while (true) {
+    *g = {};
+    const auto e = generate_routine(*prefix, g);
+    if (!e) return true;
+    if (e->routine_index < 0 || static_cast<size_t>(e->routine_index) >= prefix->routine.size()) {
+      *g = {};
+      return false;
+    }
+    prefix->routine.resize(static_cast<size_t>(e->routine_index));
+  }
+}
+
+// Changes `cur` (a feasible prefix document, generation g) to the longest generating
+// prefix of `routine`, then gives it the whole of `routine`: the items from the first
+// one that does not generate on are kept, without keys (the routine panel shows them in
+// red). Error only when even the items before the change cannot be kept.
+std::optional<ChoreographyError> change_to_prefix(Performance& cur, GeneratedRoutine& g, const std::vector<RoutineItem>& routine,
+                                                  RoutineChange* report, bool* truncated) {
+  std::vector<RoutineItem> target = routine;
+  *truncated = false;
+  while (true) {
+    auto e = change_routine(cur, g, target, report);
+    if (!e) break;
+    if (e->routine_index < 0 || static_cast<size_t>(e->routine_index) >= target.size()) return e;
+    target.resize(static_cast<size_t>(e->routine_index));
+    *truncated = true;
+  }
+  cur.routine = routine;
+  return std::nullopt;
+}
+
 // Changes the routine keeping the hand edits; the status lists what was dropped.
 Result change(EditorModel& model, std::vector<RoutineItem> routine, std::string_view label, uint64_t merge = 0) {
   std::string error, dropped;
+  bool truncated = false;
   const bool done = model.history.perform(model.doc, label, kRoutineEdit, [&](Performance& doc) {
+    Performance cur;
     GeneratedRoutine g;
-    if (auto e = generate_routine(doc, &g)) {
-      // The current routine does not generate (a file edited elsewhere): start afresh.
+    if (!feasible_prefix(doc, &cur, &g)) {
+      // Not even the start generates (a stage with no poles yet): keys from scratch.
+      cur = doc;
       g = {};
     }
     RoutineChange report;
-    if (auto e = change_routine(doc, g, routine, &report)) {
+    if (auto e = change_to_prefix(cur, g, routine, &report, &truncated)) {
       const ItemProblem p = first_problem(doc, routine);
       error = e->message + (p.fix.empty() ? "" : " - " + p.fix);
       return false;
     }
     for (const std::string& d : report.dropped_text) dropped += (dropped.empty() ? "" : "; ") + d;
+    doc = std::move(cur);
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : error);
   model.refresh();
   model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
+  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
+    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
+                                                           (p.fix.empty() ? p.reason : p.fix));
+  }
   return {};
 }
 
@@ -46,20 +93,71 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
                     std::string_view label, uint64_t merge) {
   if (std::string o = overlap_problem(poles); !o.empty()) return fail(model, std::string(label) + ": " + o);
   std::string error, dropped_text;
+  bool truncated = false;
   const bool done = model.history.perform(model.doc, label, kStageEdit, [&](Performance& doc) {
-    GeneratedRoutine g;
-    if (generate_routine(doc, &g)) g = {};
-    std::vector<std::string> dropped;
-    if (auto e = change_stage(doc, g, poles, start_left, start_right, &dropped)) {
-      error = e->message;
+    const std::vector<RoutineItem> routine = doc.routine;
+    // How much of the routine generates on the new stage.
+    Performance next = doc;
+    next.poles = poles;
+    next.start_left_pole = start_left;
+    next.start_right_pole = start_right;
+    Performance next_prefix;
+    GeneratedRoutine ng;
+    if (!feasible_prefix(next, &next_prefix, &ng)) {
+      error = "the performer cannot start there";
       return false;
     }
+    const size_t k = next_prefix.routine.size();
+    truncated = k < routine.size();
+    Performance cur;
+    GeneratedRoutine g;
+    std::vector<std::string> dropped;
+    if (feasible_prefix(doc, &cur, &g)) {
+      const std::vector<RoutineItem> shorter(routine.begin(), routine.begin() + static_cast<std::ptrdiff_t>(std::min(k, cur.routine.size())));
+      RoutineChange cut;
+      if (shorter.size() < cur.routine.size()) {
+        if (auto e = change_routine(cur, g, shorter, &cut)) {
+          error = e->message;
+          return false;
+        }
+        dropped = cut.dropped_text;
+      }
+      if (auto e = change_stage(cur, g, poles, start_left, start_right, &dropped)) {
+        error = e->message;
+        return false;
+      }
+    } else {
+      // Nothing stood before (an empty stage): generate afresh.
+      cur = next;
+      cur.routine.clear();
+      cur.edits.clear();
+      if (auto e = generate_routine(cur, &g)) {
+        error = e->message;
+        return false;
+      }
+      cur.timeline = g.keys;
+    }
+    if (cur.routine.size() < k) {
+      // The new stage lets more items generate than before.
+      RoutineChange more;
+      if (auto e = change_routine(cur, g, std::vector<RoutineItem>(routine.begin(), routine.begin() + static_cast<std::ptrdiff_t>(k)), &more)) {
+        error = e->message;
+        return false;
+      }
+      dropped.insert(dropped.end(), more.dropped_text.begin(), more.dropped_text.end());
+    }
+    cur.routine = routine;
     for (const std::string& d : dropped) dropped_text += (dropped_text.empty() ? "" : "; ") + d;
+    doc = std::move(cur);
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : std::string(label) + ": " + error);
   model.refresh();
   model.status = dropped_text.empty() ? "" : "dropped hand edits: " + dropped_text;
+  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
+    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
+                                                           (p.fix.empty() ? p.reason : p.fix));
+  }
   return {};
 }
 
@@ -142,8 +240,22 @@ ItemProblem first_problem(const Performance& doc, const std::vector<RoutineItem>
     p.fix = "raise V0 to " + m.substr(at + 9, m.find(" m/s", at) - at - 9) + " m/s or pick a nearer pole";
   } else if (m.find("unknown pole") != std::string::npos) {
     p.fix = "the pole no longer exists: pick another target pole";
-  } else if (m.find("out of reach") != std::string::npos || m.find("too far apart") != std::string::npos) {
-    p.fix = "beyond the leg's reach: pick a nearer pole, move the pole closer, or jump instead";
+  } else if (m.find("out of reach") != std::string::npos || m.find("in reach") != std::string::npos ||
+             m.find("too far apart") != std::string::npos || m.find("of its length") != std::string::npos) {
+    // The pole named in the message, if any: "(target pole 7)" or "pole 7 is out of reach".
+    std::string pole;
+    for (const char* key : {"target pole ", "pole "}) {
+      if (const size_t k = m.find(key); k != std::string::npos) {
+        size_t end = k + std::strlen(key);
+        while (end < m.size() && std::isdigit(static_cast<unsigned char>(m[end]))) ++end;
+        if (end > k + std::strlen(key)) {
+          pole = m.substr(k + std::strlen(key), end - k - std::strlen(key));
+          break;
+        }
+      }
+    }
+    p.fix = "a step beyond the leg's reach: pick a nearer pole" + (pole.empty() ? std::string() : ", move pole " + pole + " closer") +
+            ", or jump there instead";
   } else if (m.find("moves both feet") != std::string::npos) {
     p.fix = "use a jump to change both poles";
   }
@@ -267,34 +379,78 @@ Result delete_pole(EditorModel& model, int id, bool remove_users) {
   return change_poles(model, std::move(poles), model.doc.start_left_pole, model.doc.start_right_pole, "delete pole", 0);
 }
 
-RouteResult plan_route_from_end(const EditorModel& model, RouteStance to, double max_v0) {
-  RouteRequest rq;
-  rq.stage = &model.doc;
+RouteResult plan_route_at(const EditorModel& model, size_t first, RouteStance to, double max_v0) {
+  RouteResult r;
+  r.bad_request = true;
+  Performance prefix;
   GeneratedRoutine g;
-  if (generate_routine(model.doc, &g) || g.states.empty()) {
-    RouteResult r;
-    r.bad_request = true;
-    r.error = "the routine does not generate: fix it before planning a route";
+  if (!feasible_prefix(model.doc, &prefix, &g) || g.states.empty()) {
+    r.error = "the performer cannot stand on the stage yet: add poles first";
     return r;
   }
-  const PoseState& end = g.states.back().pose;
-  rq.from = {end.feet[0].pole, end.feet[1].pole};
-  rq.start_yaw = end.yaw;
+  if (first > prefix.routine.size()) {
+    r.error = "routine[" + std::to_string(prefix.routine.size()) + "] cannot be generated: fix it before planning from later on";
+    return r;
+  }
+  const PoseState& at = g.states[first].pose;
+  RouteRequest rq;
+  rq.from = {at.feet[0].pole, at.feet[1].pole};
+  rq.start_yaw = at.yaw;
   rq.to = to;
   rq.max_v0 = max_v0;
-  // Plans on the stage as it stands at the routine's end: a stage whose start is there.
   Performance stage = model.doc;
   stage.routine.clear();
   rq.stage = &stage;
   return plan_route(rq);
 }
 
+RouteResult plan_route_from_end(const EditorModel& model, RouteStance to, double max_v0) {
+  Performance prefix;
+  GeneratedRoutine g;
+  const size_t end = feasible_prefix(model.doc, &prefix, &g) ? prefix.routine.size() : 0;
+  if (end < model.doc.routine.size()) {
+    RouteResult r;
+    r.bad_request = true;
+    r.error = "routine[" + std::to_string(end) + "] cannot be generated: fix it before planning a route";
+    return r;
+  }
+  return plan_route_at(model, end, to, max_v0);
+}
+
+RouteStance route_start_at(const EditorModel& model, size_t first) {
+  Performance prefix;
+  GeneratedRoutine g;
+  if (!feasible_prefix(model.doc, &prefix, &g) || first >= g.states.size()) return {};
+  const PoseState& at = g.states[first].pose;
+  return {at.feet[0].pole, at.feet[1].pole};
+}
+
 Result append_route(EditorModel& model, const RouteResult& plan) {
-  if (!plan.feasible) return fail(model, "route: " + plan.error);
+  return replace_with_route(model, model.doc.routine.size(), model.doc.routine.size(), plan);
+}
+
+Result replace_with_route(EditorModel& model, size_t first, size_t end, const RouteResult& plan) {
+  if (!plan.feasible) return fail(model, "route: " + (plan.error.empty() ? std::string("no plan") : plan.error));
   if (plan.moves.empty()) return fail(model, "route: already there");
+  if (first > end || end > model.doc.routine.size()) return fail(model, "route: no such routine items to replace");
   std::vector<RoutineItem> r = model.doc.routine;
-  for (const RouteMove& m : plan.moves) r.push_back(m.item);
-  return change(model, std::move(r), "append planned route");
+  r.erase(r.begin() + static_cast<std::ptrdiff_t>(first), r.begin() + static_cast<std::ptrdiff_t>(end));
+  std::vector<RoutineItem> planned;
+  for (const RouteMove& m : plan.moves) planned.push_back(m.item);
+  r.insert(r.begin() + static_cast<std::ptrdiff_t>(first), planned.begin(), planned.end());
+  return change(model, std::move(r), first == end ? "append planned route" : "replace items with planned route");
+}
+
+Result delete_pole_keep_items(EditorModel& model, int id) {
+  if (!find(model.doc.poles, id)) return fail(model, "delete pole: no pole " + std::to_string(id));
+  if (model.doc.start_left_pole == id || model.doc.start_right_pole == id) {
+    return fail(model, "delete pole " + std::to_string(id) + ": the performer starts on it (move the start first)");
+  }
+  std::vector<Pole> poles;
+  for (const Pole& q : model.doc.poles) {
+    if (q.id != id) poles.push_back(q);
+  }
+  return change_poles(model, std::move(poles), model.doc.start_left_pole, model.doc.start_right_pole, "delete pole", 0);
 }
 
 }  // namespace meihua::ui

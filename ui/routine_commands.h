@@ -6,6 +6,12 @@
 // the items they do not touch (core/routine_edits.h); model.status then lists the edits
 // a change dropped. Stage edits regenerate the routine with every edit kept relative to
 // its item.
+//
+// An item that cannot be generated (a step beyond the leg's reach, a jump its V0 cannot
+// make, a pole that no longer exists) is kept in the routine: the keys are those of the
+// items before it, and it and the items after it have none until it is fixed
+// (first_problem says which item and how; the status names it after the change). Only a
+// change that leaves not even the earlier items standing is refused.
 #pragma once
 
 #include "core/route.h"
@@ -52,13 +58,26 @@ std::string pole_users(const Performance& doc, int id);
 // Deletes pole `id`. Refused while the start stance or the routine uses it (the message
 // names the users) unless `remove_users`: then the items naming it go too.
 Result delete_pole(EditorModel& model, int id, bool remove_users = false);
+// Deletes pole `id` and keeps the routine as it is: the items that stand on it can no
+// longer be generated and show as such (red) until they are given other poles. Refused
+// while the performer starts on it.
+Result delete_pole_keep_items(EditorModel& model, int id);
 // The first pole whose top disc overlaps another's, as a message, or "".
 std::string overlap_problem(const std::vector<Pole>& poles);
 
 // ---- routes -----------------------------------------------------------------------------
 // Plans from where the routine ends to `to` (core/route.h) without changing anything.
 RouteResult plan_route_from_end(const EditorModel& model, RouteStance to, double max_v0 = 5.0);
+// Plans from the stance before routine item `first` (the stance the routine reaches
+// there; first = the routine's length: its end). Refused (bad_request, error) when an
+// item before `first` cannot be generated.
+RouteResult plan_route_at(const EditorModel& model, size_t first, RouteStance to, double max_v0 = 5.0);
+// The stance before item `first` (the poles under the feet), {-1, -1} when unknown.
+RouteStance route_start_at(const EditorModel& model, size_t first);
 // Appends the plan's moves to the routine (one undoable edit).
 Result append_route(EditorModel& model, const RouteResult& plan);
+// Replaces items [first, end) with the plan's moves (a plan from plan_route_at(first));
+// first == end inserts them there. One undoable edit.
+Result replace_with_route(EditorModel& model, size_t first, size_t end, const RouteResult& plan);
 
 }  // namespace meihua::ui

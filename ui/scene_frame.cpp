@@ -104,6 +104,7 @@ bool SceneFrameJob::run() const {
     arc.color = !reachable ? kArcUnreachable : static_cast<int>(j) == m.selection.jump ? kArcSelected : kArcOther;
     if (arc.points.size() >= 2) f.arcs.push_back(std::move(arc));
   }
+  if (route_preview && route_preview->size() >= 2) f.arcs.push_back({*route_preview, kRoutePreview});
   f.highlight.reset();
   if (m.selection.active) f.highlight = key_effector(m, *m.selection.active, sampled ? &p : nullptr);
   f.camera = camera;

@@ -12,6 +12,8 @@ namespace meihua::ui {
 constexpr glm::u8vec4 kArcSelected{255, 214, 64, 255};
 constexpr glm::u8vec4 kArcOther{230, 140, 60, 200};
 constexpr glm::u8vec4 kArcUnreachable{235, 60, 50, 255};
+// A planned route on show (not yet accepted): its path over the pole tops.
+constexpr glm::u8vec4 kRoutePreview{90, 230, 255, 255};
 
 // The flight of jump `jump` as the pelvis track moves through it: points from takeoff to
 // landing, world space (empty when the span has no time).
@@ -41,6 +43,7 @@ struct SceneFrameJob {
   render::OrbitCamera camera;
   render::SceneFrame* output = nullptr;    // required, caller-owned
   PoseSample* pose = nullptr;              // optional: receives the sampled pose
+  const std::vector<glm::vec3>* route_preview = nullptr;  // optional: a planned route's path
 
   bool validate() const { return model && skeleton && output; }
   // Samples the pose at model->view.playhead and fills the frame. False when invalid.

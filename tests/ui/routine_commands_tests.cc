@@ -72,13 +72,20 @@ TEST(RoutineCommands, EightPolesARouteAGestureAndAJumpSavedAndReopened) {
   hop.right_pole = 7;
   hop.jump.v0 = 3.0f;
   ASSERT_TRUE(insert_routine_item(m, m.doc.routine.size(), hop)) << m.status;
-  // A jump that cannot reach is refused with the least V0 as the fix.
+  // A jump that cannot reach is kept (drawn red) with the least V0 as the fix; the keys
+  // stay those of the items before it. Undo takes it out again.
   RoutineItem far = hop;
   far.left_pole = 0;
   far.right_pole = 1;
   far.jump.v0 = 1.0f;
-  EXPECT_FALSE(insert_routine_item(m, m.doc.routine.size(), far));
+  const std::string keys_before = performance_to_json(m.doc);
+  ASSERT_TRUE(insert_routine_item(m, m.doc.routine.size(), far)) << m.status;
   EXPECT_NE(m.status.find("raise V0 to"), std::string::npos) << m.status;
+  const ItemProblem problem = first_problem(m.doc, m.doc.routine);
+  EXPECT_EQ(problem.index, static_cast<int>(m.doc.routine.size()) - 1);
+  EXPECT_NE(problem.fix.find("raise V0 to"), std::string::npos) << problem.fix;
+  ASSERT_TRUE(undo(m));
+  EXPECT_EQ(performance_to_json(m.doc), keys_before);
   // Reorder, duplicate, delete, change a kind: all undoable.
   ASSERT_TRUE(duplicate_routine_item(m, 1));
   ASSERT_TRUE(delete_routine_item(m, 2));
