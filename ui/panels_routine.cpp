@@ -105,8 +105,8 @@ void draw_new_stage_menu_items(EditorUi& ui) {
         ui.camera = render::OrbitCamera{};
         ui.camera.target = {0.0f, 0.3f, 0.0f};
         ui.camera.yaw = 0.0f;
-        ui.camera.pitch = 0.85f;
-        ui.camera.distance = 9.0f;
+        ui.camera.pitch = 0.6f;
+        ui.camera.distance = 9.5f;
         ui.camera_framed = true;
         s.stage_mode = true;
         m.status = "new stage: click the floor to add poles (stage mode); File > Save as... to keep it";
@@ -173,8 +173,10 @@ void draw_routine_panel(EditorUi& ui) {
   RoutinePanel& p = panel();
   DirectState& s = direct_state();
   s.prune(m.doc);
-  ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 20, ui.layout.curves.y + 30), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(460, 420), ImGuiCond_FirstUseEver);
+  // Over the curve editor (the right column above the timeline); the Stage panel goes under it.
+  const Rect& c = ui.layout.curves;
+  ImGui::SetNextWindowPos(ImVec2(c.x + 4, c.y + 4), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(std::max(300.0f, c.w - 8), std::max(240.0f, ui.layout.timeline.y - c.y - 8)), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Routine", &routine_panel_open())) {
     ImGui::End();
     return;
@@ -188,7 +190,7 @@ void draw_routine_panel(EditorUi& ui) {
     problem = first_problem(m.doc, routine);
     seen = key;
   }
-  ImGui::BeginChild("items", ImVec2(0, 150), true);
+  ImGui::BeginChild("items", ImVec2(0, 120), true);
   for (size_t i = 0; i < routine.size(); ++i) {
     const int ii = static_cast<int>(i);
     // The first item that cannot be generated is red; the ones after it wait (no keys).

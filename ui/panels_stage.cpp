@@ -3,6 +3,7 @@
 #include "ui/direct_state.h"
 #include "ui/routine_commands.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace meihua::ui {
@@ -27,8 +28,11 @@ void draw_stage_panel(EditorUi& ui) {
   StagePanel& p = panel();
   DirectState& s = direct_state();
   s.prune(m.doc);
-  ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 40, ui.layout.curves.y + 200), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(380, 320), ImGuiCond_FirstUseEver);
+  // Under the Routine panel, over the right end of the timeline.
+  const Rect& c = ui.layout.curves;
+  const Rect& t = ui.layout.timeline;
+  ImGui::SetNextWindowPos(ImVec2(c.x + 4, t.y + 4), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(std::max(300.0f, c.w - 8), std::max(200.0f, t.h - 8)), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Stage", &stage_panel_open())) {
     ImGui::End();
     return;

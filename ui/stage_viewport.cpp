@@ -272,7 +272,7 @@ std::string direct_geometry(const EditorUi& ui, float k) {
     seen_key = key;
   }
   std::snprintf(line, sizeof line,
-                "geometry direct state poles %zu routine %zu stage_mode %d pick %d pick_left %d selected_pole %d items %d %d plan %d "
+                "geometry direct state poles %zu routine %zu stage_mode %d pick %d pick_left %d selected_pole %d items %d items_last %d plan %d "
                 "moves %zu problem %d path %s dirty %d playing %d playhead %.3f duration %.3f\n",
                 m.doc.poles.size(), m.doc.routine.size(), s.stage_mode ? 1 : 0, static_cast<int>(s.pick), s.pick_left, s.selected_pole,
                 s.item_first, s.item_last, s.has_plan && s.plan.feasible ? 1 : 0, s.has_plan ? s.plan.moves.size() : 0,
