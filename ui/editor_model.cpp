@@ -72,6 +72,7 @@ void EditorModel::reset(Performance performance, std::string file_path) {
   doc = std::move(performance);
   path = std::move(file_path);
   history.clear();
+  ++epoch;
   saved_revision = history.revision();
   autosaved_revision = saved_revision;
   selection = {};

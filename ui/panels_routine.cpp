@@ -187,7 +187,7 @@ void draw_routine_panel(EditorUi& ui) {
   static ItemProblem problem;
   const auto key = std::make_tuple(m.history.revision(), m.history.size(), &m.doc, routine.size(), m.doc.poles.size());
   if (key != seen) {
-    problem = first_problem(m.doc, routine);
+    problem = current_problem(m);
     seen = key;
   }
   ImGui::BeginChild("items", ImVec2(0, 120), true);

@@ -38,6 +38,44 @@ bool feasible_prefix(const Performance& doc, Performance* prefix, GeneratedRouti
   }
 }
 
+// The generation of the document as the last routine or stage command left it (each
+// command knows it already), so the next command does not generate the whole routine
+// again to learn it: keyed by the model, its epoch and the history revision.
+struct GenerationCache {
+  const EditorModel* model = nullptr;
+  uint64_t epoch = 0, revision = 0;
+  size_t prefix = 0;  // items that generate
+  GeneratedRoutine g;
+  bool valid = false;
+};
+GenerationCache& cache() {
+  static GenerationCache c;
+  return c;
+}
+// feasible_prefix of model.doc, from the cache when it knows the current state.
+bool current_prefix(const EditorModel& model, Performance* prefix, GeneratedRoutine* g) {
+  GenerationCache& c = cache();
+  if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
+      c.prefix <= model.doc.routine.size()) {
+    *prefix = model.doc;
+    prefix->routine.resize(c.prefix);
+    *g = std::move(c.g);
+    c.valid = false;
+    return true;
+  }
+  c.valid = false;
+  return feasible_prefix(model.doc, prefix, g);
+}
+void remember(const EditorModel& model, size_t prefix, GeneratedRoutine g) {
+  GenerationCache& c = cache();
+  c.model = &model;
+  c.epoch = model.epoch;
+  c.revision = model.history.revision();
+  c.prefix = prefix;
+  c.g = std::move(g);
+  c.valid = true;
+}
+
 // Changes `cur` (a feasible prefix document, generation g) to the longest generating
 // prefix of `routine`, then gives it the whole of `routine`: the items from the first
 // one that does not generate on are kept, without keys (the routine panel shows them in
@@ -61,10 +99,12 @@ std::optional<ChoreographyError> change_to_prefix(Performance& cur, GeneratedRou
 Result change(EditorModel& model, std::vector<RoutineItem> routine, std::string_view label, uint64_t merge = 0) {
   std::string error, dropped;
   bool truncated = false;
+  Performance cur;
+  GeneratedRoutine g;
+  const bool standing = current_prefix(model, &cur, &g);
+  size_t prefix = 0;
   const bool done = model.history.perform(model.doc, label, kRoutineEdit, [&](Performance& doc) {
-    Performance cur;
-    GeneratedRoutine g;
-    if (!feasible_prefix(doc, &cur, &g)) {
+    if (!standing) {
       // Not even the start generates (a stage with no poles yet): keys from scratch.
       cur = doc;
       g = {};
@@ -76,10 +116,12 @@ Result change(EditorModel& model, std::vector<RoutineItem> routine, std::string_
       return false;
     }
     for (const std::string& d : report.dropped_text) dropped += (dropped.empty() ? "" : "; ") + d;
+    prefix = g.states.empty() ? 0 : g.states.size() - 1;
     doc = std::move(cur);
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : error);
+  if (!g.states.empty()) remember(model, prefix, std::move(g));
   model.refresh();
   model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
   if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
@@ -94,8 +136,24 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
   if (std::string o = overlap_problem(poles); !o.empty()) return fail(model, std::string(label) + ": " + o);
   std::string error, dropped_text;
   bool truncated = false;
+  Performance known;
+  GeneratedRoutine known_g;
+  const bool standing = current_prefix(model, &known, &known_g);
+  GeneratedRoutine result_g;
   const bool done = model.history.perform(model.doc, label, kStageEdit, [&](Performance& doc) {
     const std::vector<RoutineItem> routine = doc.routine;
+    if (standing && known.routine.size() == routine.size()) {
+      // The whole routine stands now: try it on the new stage as it is (one generation).
+      Performance cur = known;
+      GeneratedRoutine g = known_g;
+      std::vector<std::string> dropped;
+      if (!change_stage(cur, g, poles, start_left, start_right, &dropped)) {
+        for (const std::string& d : dropped) dropped_text += (dropped_text.empty() ? "" : "; ") + d;
+        result_g = std::move(g);
+        doc = std::move(cur);
+        return true;
+      }
+    }
     // How much of the routine generates on the new stage.
     Performance next = doc;
     next.poles = poles;
@@ -109,10 +167,10 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
     }
     const size_t k = next_prefix.routine.size();
     truncated = k < routine.size();
-    Performance cur;
-    GeneratedRoutine g;
+    Performance cur = known;
+    GeneratedRoutine g = known_g;
     std::vector<std::string> dropped;
-    if (feasible_prefix(doc, &cur, &g)) {
+    if (standing) {
       const std::vector<RoutineItem> shorter(routine.begin(), routine.begin() + static_cast<std::ptrdiff_t>(std::min(k, cur.routine.size())));
       RoutineChange cut;
       if (shorter.size() < cur.routine.size()) {
@@ -148,10 +206,12 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
     }
     cur.routine = routine;
     for (const std::string& d : dropped) dropped_text += (dropped_text.empty() ? "" : "; ") + d;
+    result_g = std::move(g);
     doc = std::move(cur);
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : std::string(label) + ": " + error);
+  if (!result_g.states.empty()) remember(model, result_g.states.size() - 1, std::move(result_g));
   model.refresh();
   model.status = dropped_text.empty() ? "" : "dropped hand edits: " + dropped_text;
   if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
@@ -219,6 +279,15 @@ std::string edits_dropped_by(const EditorModel& model, const std::vector<Routine
   std::string out;
   for (const std::string& d : c.dropped_text) out += (out.empty() ? "" : "\n") + d;
   return out;
+}
+
+ItemProblem current_problem(const EditorModel& model) {
+  const GenerationCache& c = cache();
+  if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
+      c.prefix == model.doc.routine.size()) {
+    return {};  // the last command generated every item
+  }
+  return first_problem(model.doc, model.doc.routine);
 }
 
 ItemProblem first_problem(const Performance& doc, const std::vector<RoutineItem>& routine) {

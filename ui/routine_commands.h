@@ -45,6 +45,9 @@ struct ItemProblem {
 };
 // The first item of `routine` on doc's stage that does not generate, or index -1.
 ItemProblem first_problem(const Performance& doc, const std::vector<RoutineItem>& routine);
+// first_problem of the model's routine, without generating it again when the last
+// routine or stage command left every item generated.
+ItemProblem current_problem(const EditorModel& model);
 
 // ---- the stage ------------------------------------------------------------------------
 // Adds a pole at (x, z) on the floor (the next free id). Refused when its top disc would

@@ -179,7 +179,7 @@ void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size) {
   if (s.pick == PolePick::item_poles) hint = s.pick_left < 0 ? "click the left foot's pole" : "click the right foot's pole";
   else if (s.pick == PolePick::route_goal) hint = s.pick_left < 0 ? "click the goal pole (left foot)" : "click the goal pole for the right foot (Esc: both on the first)";
   else if (s.stage_mode) hint = "stage mode: click the floor to add a pole, drag a pole to move it";
-  if (hint) dl->AddText(ImVec2(o.x + 8, o.y + 24), IM_COL32(150, 240, 255, 255), hint);
+  if (hint) dl->AddText(ImVec2(o.x + 8, o.y + size.y - 40), IM_COL32(150, 240, 255, 255), hint);
 }
 
 void draw_stage_toolbar(EditorUi& ui) {
@@ -268,7 +268,7 @@ std::string direct_geometry(const EditorUi& ui, float k) {
   static std::tuple<uint64_t, size_t, size_t, size_t, std::string> seen_key;
   const auto key = std::make_tuple(m.history.revision(), m.history.size(), m.doc.routine.size(), m.doc.poles.size(), m.path);
   if (key != seen_key) {
-    problem = first_problem(m.doc, m.doc.routine);
+    problem = current_problem(m);
     seen_key = key;
   }
   std::snprintf(line, sizeof line,

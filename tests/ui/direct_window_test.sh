@@ -174,6 +174,8 @@ wait_state "pick_left == 7"
 wait_state "plan == 1"
 click_at "$GX" "$GY"
 wait_state "pick == 0 && plan == 1"
+# The plan on show over the pole tops (kept for a look: plan.png).
+command -v import >/dev/null 2>&1 && import -window root "$WORK/plan.png" 2>/dev/null || true
 MOVES=$(state_field moves)
 echo "planned $MOVES moves to pole 7"
 [ "$MOVES" -gt 0 ] || fail "the plan has no moves"

@@ -5,6 +5,7 @@
 // keep their keys, and fixing it brings the rest back.
 #include "ui/direct_state.h"
 
+#include "core/choreography.h"
 #include "core/performance_io.h"
 #include "core/routine_edits.h"
 
@@ -201,6 +202,46 @@ TEST(StageMode, MovingAPoleRegeneratesWhatStandsOnIt) {
   EXPECT_GE(first_problem(m.doc, m.doc.routine).index, 0);
   ASSERT_TRUE(move_pole(m, 2, place(2))) << m.status;
   EXPECT_EQ(first_problem(m.doc, m.doc.routine).index, -1);
+}
+
+// The commands reuse the generation the previous one left; after undo, redo and a new
+// document (whose revisions start again) every result is still the routine's own keys.
+TEST(StageMode, ReusedGenerationsMatchAFreshOne) {
+  auto fresh_keys = [](const Performance& doc) {
+    Performance copy = doc;
+    EXPECT_FALSE(generate_timeline(copy));
+    return performance_to_json(copy);
+  };
+  EditorModel m;
+  eight_poles(m);
+  DirectState s;
+  s.goal = {5, 5};
+  plan_to_goal(m, s);
+  ASSERT_TRUE(accept_plan(m, s)) << m.status;
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  RoutineItem g;
+  g.kind = RoutineItem::Kind::gesture;
+  g.name = "HA4";
+  ASSERT_TRUE(insert_routine_item(m, 1, g));
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  ASSERT_TRUE(undo(m));
+  g.name = "HA3";
+  ASSERT_TRUE(insert_routine_item(m, 0, g));
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  ASSERT_TRUE(move_pole(m, 5, place(5) + glm::vec2(0.05f, 0.0f), 77));
+  ASSERT_TRUE(move_pole(m, 5, place(5) + glm::vec2(0.1f, 0.0f), 77));  // one drag, merged
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  ASSERT_TRUE(undo(m));
+  ASSERT_TRUE(redo(m));
+  ASSERT_TRUE(delete_routine_item(m, 0));
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  // Another document, the same revision numbers.
+  eight_poles(m);
+  s.goal = {2, 2};
+  plan_to_goal(m, s);
+  ASSERT_TRUE(accept_plan(m, s)) << m.status;
+  EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
+  EXPECT_EQ(current_problem(m).index, -1);
 }
 
 }  // namespace
