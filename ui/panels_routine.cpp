@@ -68,7 +68,9 @@ bool& stage_panel_open() {
 void draw_routine_view_menu_items(EditorUi&) {
   ImGui::Separator();
   ImGui::MenuItem("Routine panel", nullptr, &routine_panel_open());
+  note_direct_rect("menu_routine_panel");
   ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
+  note_direct_rect("menu_stage_panel");
 }
 
 void draw_new_stage_menu_items(EditorUi& ui) {
@@ -217,7 +219,7 @@ void draw_routine_panel(EditorUi& ui) {
   ImGui::EndChild();
   if (problem.index >= 0) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
-    ImGui::TextWrapped("routine[%d]: %s", problem.index, problem.reason.c_str());
+    ImGui::TextWrapped("%s", problem.reason.c_str());
     if (!problem.fix.empty()) ImGui::TextWrapped("fix: %s", problem.fix.c_str());
     ImGui::PopStyleColor();
   }

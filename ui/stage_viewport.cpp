@@ -112,7 +112,7 @@ bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
   const bool click = !d.moved;
   d.pressed = false;
   d.pole = -1;
-  if (!was_pole && click && s.stage_mode && hovered) {
+  if (!was_pole && click && s.stage_mode && hovered && s.pick == PolePick::none) {
     // A click on the floor adds a pole there.
     if (const auto at = ray_plane(ray, 0.0f)) {
       if (const auto other = overlapping_pole(m.doc.poles, *at, kNewPoleRadius)) {
@@ -260,7 +260,8 @@ std::string direct_geometry(const EditorUi& ui, float k) {
   text += line;
   for (const Pole& p : m.doc.poles) {
     if (const auto px = viewport_point(v.camera, p.top(), sz)) {
-      std::snprintf(line, sizeof line, "geometry direct pole %d %.1f %.1f\n", p.id, (v.o.x + px->x) * k, (v.o.y + px->y) * k);
+      std::snprintf(line, sizeof line, "geometry direct pole %d %.1f %.1f at %.4f %.4f %.4f\n", p.id, (v.o.x + px->x) * k,
+                    (v.o.y + px->y) * k, p.ground.x, p.ground.y, p.height);
       text += line;
     }
   }

@@ -104,14 +104,15 @@ press() {
   for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
   settle
 }
-# The pixel of floor point (x, 0, z) from the viewport's view-projection.
+# The pixel of floor point (x, 0, z) (or (x, y, z) with a third argument) from the
+# viewport's view-projection.
 floor_px() {
-  last "direct viewport" | awk -v x="$1" -v z="$2" '{
+  last "direct viewport" | awk -v x="$1" -v z="$2" -v y="${3:-0}" '{
     ox = $4; oy = $5; w = $6; h = $7
     for (i = 0; i < 16; i++) m[i] = $(9 + i)
-    cx = m[0] * x + m[8] * z + m[12]
-    cy = m[1] * x + m[9] * z + m[13]
-    cw = m[3] * x + m[11] * z + m[15]
+    cx = m[0] * x + m[4] * y + m[8] * z + m[12]
+    cy = m[1] * x + m[5] * y + m[9] * z + m[13]
+    cw = m[3] * x + m[7] * y + m[11] * z + m[15]
     px = ox + (cx / cw * 0.5 + 0.5) * w
     py = oy + (cy / cw * 0.5 + 0.5) * h
     if (cw <= 0 || px < ox + 4 || py < oy + 40 || px > ox + w - 4 || py > oy + h - 24) { print "off"; exit }
@@ -163,6 +164,36 @@ for i in $(seq 0 7); do
 done
 echo "eight poles placed"
 wait_state "poles == 8 && routine == 0 && problem == -1"
+
+# 2b. Drag pole 3 by its top 0.3 m back (-Z), then undo the move (ctrl+Z).
+pole_at() { last "direct pole $1 " | awk '{ print $8, $9 }'; }
+read -r P3X P3Z < <(pole_at 3)
+read -r AX AY < <(pole_px 3)
+P=$(floor_px "$P3X" "$(awk -v z="$P3Z" 'BEGIN { print z - 0.3 }')" 1.5)
+[ "$P" != off ] || fail "the place to drag pole 3 to is not in the viewport"
+read -r BX BY <<< "$P"
+xdotool mousemove "$AX" "$AY"; settle 0.3
+xdotool mousedown 1; settle 0.3
+xdotool mousemove $(( (AX + BX) / 2 )) $(( (AY + BY) / 2 )); settle 0.3
+xdotool mousemove "$BX" "$BY"; settle 0.6
+xdotool mouseup 1; settle
+for _ in $(seq 1 100); do
+  read -r NX3 NZ3 < <(pole_at 3)
+  awk -v a="$NZ3" -v b="$P3Z" 'BEGIN { d = b - a - 0.3; exit (d * d < 0.03 * 0.03) ? 0 : 1 }' && break
+  sleep 0.2
+done
+awk -v a="$NZ3" -v b="$P3Z" -v xa="$NX3" -v xb="$P3X" 'BEGIN { d = b - a - 0.3; e = xa - xb; exit (d * d < 0.03 * 0.03 && e * e < 0.03 * 0.03) ? 0 : 1 }' ||
+  fail "pole 3 did not follow the drag: at ($NX3, $NZ3), from ($P3X, $P3Z)"
+echo "dragged pole 3 from z $P3Z to $NZ3"
+press ctrl+z
+for _ in $(seq 1 100); do
+  read -r NX3 NZ3 < <(pole_at 3)
+  [ "$NZ3" = "$P3Z" ] && [ "$NX3" = "$P3X" ] && break
+  sleep 0.2
+done
+[ "$NZ3" = "$P3Z" ] && [ "$NX3" = "$P3X" ] || fail "undo did not put pole 3 back: at ($NX3, $NZ3)"
+wait_state "poles == 8"
+echo "undone: pole 3 back at ($NX3, $NZ3)"
 
 # 3. Plan route... : click the last pole for the left foot and again for the right.
 click plan_route
