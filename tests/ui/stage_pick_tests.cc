@@ -3,6 +3,8 @@
 // another), misses between poles, and a route's path runs over the pole tops.
 #include "ui/stage_pick.h"
 
+#include "ui/scene_frame.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,6 +152,32 @@ TEST(StagePick, RoutePathRunsOverThePoleTops) {
   moves[1].item.left_pole = 42;
   EXPECT_TRUE(route_path(poles, {0, 1}, moves).empty());
   EXPECT_TRUE(route_path(poles, {0, 1}, {}).empty());
+}
+
+// The plan on show goes to the renderer as one more arc, in its own colour.
+TEST(StagePick, ThePlanIsDrawnAsAnArc) {
+  EditorModel m;
+  Performance p;
+  p.poles = {pole(0, 0.0f, 0.0f), pole(1, 1.0f, 0.0f)};
+  p.start_left_pole = p.start_right_pole = 0;
+  m.reset(p, "");
+  const Skeleton skeleton;
+  std::vector<RouteMove> moves(1);
+  moves[0].item.kind = RoutineItem::Kind::jump;
+  moves[0].item.left_pole = moves[0].item.right_pole = 1;
+  const std::vector<glm::vec3> path = route_path(m.doc.poles, {0, 0}, moves);
+  render::SceneFrame frame;
+  SceneFrameJob job;
+  job.model = &m;
+  job.skeleton = &skeleton;
+  job.output = &frame;
+  ASSERT_TRUE(job.run());
+  const size_t without = frame.arcs.size();
+  job.route_preview = &path;
+  ASSERT_TRUE(job.run());
+  ASSERT_EQ(frame.arcs.size(), without + 1);
+  EXPECT_EQ(frame.arcs.back().points.size(), path.size());
+  EXPECT_EQ(frame.arcs.back().color, kRoutePreview);
 }
 
 }  // namespace
