@@ -222,7 +222,7 @@ void draw_menu_bar(EditorUi& ui) {
     if (ImGui::MenuItem("Keys", "F1")) ui.show_keys = true;
     ImGui::EndMenu();
   }
-  ImGui::TextDisabled("   %s%s   %s", m.path.empty() ? "(demo, not saved)" : m.path.c_str(), m.dirty() ? " *" : "",
+  ImGui::TextDisabled("   %s%s   %s", m.path.empty() ? "(no file yet)" : m.path.c_str(), m.dirty() ? " *" : "",
                       m.doc.name.c_str());
   ImGui::EndMainMenuBar();
 }
@@ -511,7 +511,7 @@ void draw_modals(EditorUi& ui) {
   const ImVec2 centre(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("%s has changes that are not saved.", m.path.empty() ? "The demo" : m.path.c_str());
+    ImGui::Text("%s has changes that are not saved.", m.path.empty() ? "The document" : m.path.c_str());
     ImGui::Text("Save them before closing?");
     ImGui::Separator();
     if (ImGui::Button("Save and close", ImVec2(130, 0))) {
