@@ -274,7 +274,14 @@ Result set_routine(EditorModel& model, std::vector<RoutineItem> routine, std::st
 
 std::string edits_dropped_by(const EditorModel& model, const std::vector<RoutineItem>& routine) {
   GeneratedRoutine g;
-  if (generate_routine(model.doc, &g)) return "";
+  Performance prefix;
+  const GenerationCache& cached = cache();
+  if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
+      cached.prefix == model.doc.routine.size()) {
+    g = cached.g;  // what the last command generated (a copy: the cache stays)
+  } else if (!feasible_prefix(model.doc, &prefix, &g) || prefix.routine.size() != model.doc.routine.size()) {
+    return "";
+  }
   const RoutineChange c = plan_routine_change(model.doc, g, routine);
   std::string out;
   for (const std::string& d : c.dropped_text) out += (out.empty() ? "" : "\n") + d;

@@ -5,6 +5,8 @@
 // keep their keys, and fixing it brings the rest back.
 #include "ui/direct_state.h"
 
+#include "ui/commands.h"
+
 #include "core/choreography.h"
 #include "core/performance_io.h"
 #include "core/routine_edits.h"
@@ -242,6 +244,34 @@ TEST(StageMode, ReusedGenerationsMatchAFreshOne) {
   ASSERT_TRUE(accept_plan(m, s)) << m.status;
   EXPECT_EQ(performance_to_json(m.doc), fresh_keys(m.doc));
   EXPECT_EQ(current_problem(m).index, -1);
+}
+
+// Before a change the panel says which hand edits it would drop: those of the items it
+// changes, none of the others - also right after another change (the reused generation).
+TEST(StageMode, SaysWhichHandEditsAChangeDrops) {
+  EditorModel m;
+  eight_poles(m);
+  DirectState s;
+  s.goal = {7, 7};
+  plan_to_goal(m, s);
+  ASSERT_TRUE(accept_plan(m, s)) << m.status;
+  ASSERT_GE(m.doc.routine.size(), 2u);
+  GeneratedRoutine g;
+  ASSERT_FALSE(generate_routine(m.doc, &g));
+  const size_t k = g.states[1].keys[static_cast<size_t>(TrackId::pelvis)];  // item 1's first pelvis key
+  const Key before = m.doc.timeline.track(TrackId::pelvis).keys[k];
+  ASSERT_TRUE(set_key_value(m, {TrackId::pelvis, static_cast<int>(k)}, before.position + glm::vec3(0, -0.02f, 0), before.yaw));
+  RoutineItem gesture;
+  gesture.kind = RoutineItem::Kind::gesture;
+  gesture.name = "HA2";
+  ASSERT_TRUE(insert_routine_item(m, m.doc.routine.size(), gesture)) << m.status;
+  auto changed = [&](size_t i) {
+    auto r = m.doc.routine;
+    r[i].params["depth"] = 0.11f;
+    return r;
+  };
+  EXPECT_NE(edits_dropped_by(m, changed(1)).find("pelvis"), std::string::npos) << edits_dropped_by(m, changed(1));
+  EXPECT_EQ(edits_dropped_by(m, changed(m.doc.routine.size() - 1)), "");
 }
 
 }  // namespace
