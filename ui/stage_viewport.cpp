@@ -45,6 +45,20 @@ std::map<std::string, Rect>& rects() {
 constexpr float kPickSlack = 0.06f;  // metres: thin poles are easier to hit
 constexpr float kNewPoleRadius = 0.15f;
 
+// Deletes the selected pole, or (when the start or the routine stands on it) opens the
+// Stage panel's question: which items use it, delete them too or keep them red.
+void request_delete_pole(EditorModel& m, DirectState& s) {
+  const int id = s.selected_pole;
+  const std::string users = pole_users(m.doc, id);
+  if (users.empty()) {
+    if (delete_pole(m, id)) m.status = "deleted pole " + std::to_string(id);
+    return;
+  }
+  s.confirm_delete = id;
+  stage_panel_open() = true;
+  m.status = "pole " + std::to_string(id) + " is used by " + users + ": answer in the Stage panel";
+}
+
 }  // namespace
 
 void note_direct_rect(const std::string& name) { rects()[name] = item_rect(); }
@@ -71,6 +85,13 @@ bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
     return false;
   }
   if (!s.stage_mode && !picking && !d.pressed) return false;
+
+  // Delete over the viewport in stage mode, with no keys selected (those go first): the
+  // selected pole; when the routine stands on it, the Stage panel asks.
+  if (s.stage_mode && hovered && !io.WantTextInput && m.selection.keys.empty() && ImGui::IsKeyPressed(GLFW_KEY_DELETE, false) &&
+      m.doc.find_pole(s.selected_pole)) {
+    request_delete_pole(m, s);
+  }
 
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ui.grab) {
     d = {};
@@ -204,16 +225,8 @@ void draw_stage_toolbar(EditorUi& ui) {
     ImGui::SameLine();
     char label[48];
     std::snprintf(label, sizeof label, "Delete pole %d", s.selected_pole);
-    if (ImGui::SmallButton(label)) {
-      const std::string users = pole_users(m.doc, s.selected_pole);
-      if (users.empty()) {
-        delete_pole(m, s.selected_pole);
-      } else {
-        s.confirm_delete = s.selected_pole;
-        stage_panel_open() = true;
-        m.status = "pole " + std::to_string(s.selected_pole) + " is used by " + users + ": answer in the Stage panel";
-      }
-    }
+    if (ImGui::SmallButton(label)) request_delete_pole(m, s);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Delete the selected pole (or Delete over the viewport)");
     note_direct_rect("delete_pole");
   }
   if (s.pick != PolePick::none) {

@@ -195,6 +195,21 @@ done
 wait_state "poles == 8"
 echo "undone: pole 3 back at ($NX3, $NZ3)"
 
+# 2c. A ninth pole, deleted again with Delete over the viewport; a pole whose disc would
+#     overlap pole 0's is refused with a message.
+read -r PX PY < <(floor_px 0.0 -1.0)
+click_at "$PX" "$PY"
+wait_state "poles == 9 && selected_pole == 8"
+press Delete
+wait_state "poles == 8"
+echo "added pole 8 and deleted it"
+read -r PX PY < <(floor_px -2.55 0)
+click_at "$PX" "$PY"
+for _ in $(seq 1 50); do last status | grep -q "would overlap pole 0" && break; sleep 0.2; done
+last status | grep -q "would overlap pole 0" || fail "an overlapping pole was not refused"
+state_ok "poles == 8" || fail "an overlapping pole was added"
+echo "an overlapping pole is refused"
+
 # 3. Plan route... : click the last pole for the left foot and again for the right.
 click plan_route
 wait_state "pick == 2"
