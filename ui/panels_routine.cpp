@@ -309,6 +309,22 @@ void draw_routine_panel(EditorUi& ui) {
       note_direct_rect("pick_poles");
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the left foot's pole, then the right foot's, in the viewport");
     }
+    // Said before a change: the item's own hand edits go with it (the others are kept).
+    static std::tuple<uint64_t, size_t, const Performance*, size_t> edits_seen{~uint64_t{0}, 0, nullptr, 0};
+    static std::vector<std::string> item_edits;
+    const auto edits_key = std::make_tuple(m.history.revision(), m.history.size(), &m.doc, index);
+    if (edits_key != edits_seen) {
+      item_edits = hand_edits_of_item(m, index);
+      edits_seen = edits_key;
+    }
+    if (!item_edits.empty()) {
+      std::string list;
+      for (const std::string& e : item_edits) list += (list.empty() ? "" : "; ") + e;
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 190, 90, 255));
+      ImGui::TextWrapped("A change of this item drops its %zu hand edit%s: %s", item_edits.size(), item_edits.size() == 1 ? "" : "s",
+                         list.c_str());
+      ImGui::PopStyleColor();
+    }
     float dur = static_cast<float>(it.duration);
     if (ImGui::DragFloat("length s (0: default)", &dur, 0.01f, 0.0f, 30.0f, "%.2f")) {
       it.duration = dur;

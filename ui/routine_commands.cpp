@@ -288,6 +288,26 @@ std::string edits_dropped_by(const EditorModel& model, const std::vector<Routine
   return out;
 }
 
+std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t index) {
+  std::vector<std::string> out;
+  Performance prefix;
+  GeneratedRoutine g;
+  const GenerationCache& cached = cache();
+  if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
+      cached.prefix <= model.doc.routine.size()) {
+    prefix = model.doc;
+    prefix.routine.resize(cached.prefix);
+    g = cached.g;
+  } else if (!feasible_prefix(model.doc, &prefix, &g)) {
+    return out;
+  }
+  if (index >= prefix.routine.size()) return out;
+  for (const KeyEdit& e : diff_key_edits(prefix, g)) {
+    if (e.item == static_cast<int>(index)) out.push_back(describe_key_edit(prefix, e));
+  }
+  return out;
+}
+
 ItemProblem current_problem(const EditorModel& model) {
   const GenerationCache& c = cache();
   if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&

@@ -34,6 +34,8 @@ Result move_routine_item(EditorModel& model, size_t from, size_t to);
 Result set_routine_item(EditorModel& model, size_t index, const RoutineItem& item, uint64_t merge = 0);
 // Replaces the whole routine (e.g. an accepted route plan appended).
 Result set_routine(EditorModel& model, std::vector<RoutineItem> routine, std::string_view label);
+// The hand edits of item `index`'s keys, described: what any change of that item drops.
+std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t index);
 // The hand edits a change of the routine to `routine` would drop ("" when none), one per line.
 std::string edits_dropped_by(const EditorModel& model, const std::vector<RoutineItem>& routine);
 

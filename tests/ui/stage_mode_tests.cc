@@ -272,6 +272,12 @@ TEST(StageMode, SaysWhichHandEditsAChangeDrops) {
   };
   EXPECT_NE(edits_dropped_by(m, changed(1)).find("pelvis"), std::string::npos) << edits_dropped_by(m, changed(1));
   EXPECT_EQ(edits_dropped_by(m, changed(m.doc.routine.size() - 1)), "");
+  // The panel lists them with the item before any change.
+  const auto of1 = hand_edits_of_item(m, 1);
+  ASSERT_EQ(of1.size(), 1u);
+  EXPECT_NE(of1[0].find("routine[1]"), std::string::npos) << of1[0];
+  EXPECT_TRUE(hand_edits_of_item(m, 0).empty());
+  EXPECT_TRUE(hand_edits_of_item(m, 99).empty());
 }
 
 }  // namespace
