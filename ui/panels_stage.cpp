@@ -37,7 +37,8 @@ void draw_stage_panel(EditorUi& ui) {
     ImGui::End();
     return;
   }
-  ImGui::Checkbox("Stage mode (viewport: click the floor to add a pole, drag one to move it)", &s.stage_mode);
+  ImGui::Checkbox("Stage mode in the viewport", &s.stage_mode);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the floor to add a pole, drag a pole to move it, Delete deletes the selected one");
   ImGui::BeginChild("poles", ImVec2(0, 110), true);
   for (const Pole& pole : m.doc.poles) {
     char buf[96];

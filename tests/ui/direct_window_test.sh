@@ -242,6 +242,7 @@ wait_state "pick_left == 6"
 click_at "$GX" "$GY"
 wait_state "pick == 0 && problem == -1"
 echo "gesture and jump added"
+command -v import >/dev/null 2>&1 && import -window root "$WORK/routine.png" 2>/dev/null || true
 grep -q "^geometry status.*cannot be generated" <(last "status") && fail "the routine does not generate"
 
 # 5. Play: space starts it, the playhead runs, space stops it.
