@@ -121,7 +121,7 @@ endif()
 if(MEIHUA_UI_SOURCES)
   add_library(meihua_ui STATIC ${MEIHUA_UI_SOURCES})
   target_include_directories(meihua_ui PUBLIC ${CMAKE_SOURCE_DIR})
-  target_link_libraries(meihua_ui PUBLIC meihua_render meihua_imgui meihua_export PRIVATE meihua_warnings)
+  target_link_libraries(meihua_ui PUBLIC meihua_render meihua_imgui meihua_export meihua_audio PRIVATE meihua_warnings)
 endif()
 
 # ---- the meihua executable ---------------------------------------------------

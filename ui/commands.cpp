@@ -13,6 +13,11 @@
 
 namespace meihua::ui {
 
+Result command_failed(EditorModel& model, std::string message) {
+  model.status = message;
+  return {false, std::move(message)};
+}
+
 uint64_t next_merge_id() {
   static uint64_t id = 0;
   return ++id;
@@ -23,10 +28,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTimeEpsilon = 1e-6;  // times this close name the same instant
 constexpr double kFreeGap = 1e-3;      // least key spacing when not snapping, seconds
 
-Result fail(EditorModel& model, std::string message) {
-  model.status = message;
-  return {false, std::move(message)};
-}
+Result fail(EditorModel& model, std::string message) { return command_failed(model, std::move(message)); }
 
 Result ok(EditorModel& model) {
   model.status.clear();

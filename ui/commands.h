@@ -26,6 +26,8 @@ struct Result {
   std::string error;  // one line when !ok
   explicit operator bool() const { return ok; }
 };
+// A refused command: `message` goes to model.status and into the Result.
+Result command_failed(EditorModel& model, std::string message);
 
 // ---- undo / redo --------------------------------------------------------------------
 Result undo(EditorModel& model);

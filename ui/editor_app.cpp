@@ -42,7 +42,7 @@ void glfw_error(int code, const char* text) {
 // Key presses from GLFW's callback (ImGui's backend chains to it), so taps shorter than a
 // frame still count (ui/key_taps.h).
 KeyTaps g_taps;
-void key_callback(GLFWwindow*, int key, int, int action, int mods) { g_taps.push(key, action, mods); }
+void key_callback(GLFWwindow*, int key, int, int action, int mods) { g_taps.push(key, action, mods, glfwGetTime()); }
 
 void check_vk(VkResult r) {
   if (r != VK_SUCCESS) render::vk_check_failed(r, "ImGui Vulkan backend", __FILE__, __LINE__);
@@ -414,6 +414,10 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     const double dt = benching ? 1.0 / model.doc.fps : now - last;
     last = now;
     model.view.advance(dt, model.duration());
+    if (!benching) {
+      ui.audio.sync(model);
+      ui.audio.follow(model, now);
+    }
     autosave_tick(model, now);
 
     ImGui_ImplVulkan_NewFrame();
@@ -441,6 +445,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     draw_jump_panel(ui);
     draw_routine_panel(ui);
     draw_stage_panel(ui);
+    draw_rhythm_panel(ui);
     draw_status_bar(ui);
     draw_modals(ui);
     draw_keys_overlay(ui);

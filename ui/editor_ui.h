@@ -9,8 +9,10 @@
 #include "render/scene.h"
 #include "ui/commands.h"
 #include "ui/curve_view.h"
+#include "ui/editor_audio.h"
 #include "ui/key_taps.h"
 #include "ui/onion.h"
+#include "ui/rhythm.h"
 
 #include <imgui.h>
 
@@ -112,6 +114,12 @@ struct EditorUi {
   bool marker_line = false;         // the selected key's marker is tied to the body by a line
   bool curve_plot_hovered = false;
   bool show_keys = false;           // Help > Keys overlay
+  // rhythm: the drum, the beat grid, snapping, tap tempo
+  EditorAudio audio;
+  BeatSnap beat_snap = BeatSnap::beat;  // with a tempo map: keys and the playhead snap to it
+  TapTempo tap;
+  uint64_t tap_merge = 0;           // one undo entry per run of taps
+  bool show_waveform = true;
   std::vector<KeyTap> taps;         // key presses since the last frame (GLFW callback)
   Rect jump_text, status_message, status_frame_time;  // window tests: where the lines ended up
   float jump_content_bottom = 0.0f;
@@ -156,6 +164,21 @@ void draw_timeline(EditorUi& ui);
 void draw_curves(EditorUi& ui);
 void draw_jump_panel(EditorUi& ui);
 void draw_status_bar(EditorUi& ui);
+// The Rhythm panel (tempo map, tap tempo, the drum and its beats), its View menu item, and
+// what the timeline draws of the beat: the bar and beat lines and the waveform behind the
+// rows, and the snap selector in its toolbar.
+bool& rhythm_panel_open();
+void draw_rhythm_panel(EditorUi& ui);
+void draw_rhythm_rows(EditorUi& ui, ImDrawList* dl, float left, float right, float top, float bottom);
+void draw_snap_selector(EditorUi& ui);
+// T: one tap of tap tempo at `clock` (seconds of wall time).
+void tap_tempo(EditorUi& ui, double clock);
+// `t` snapped to the beat when snapping is on (and the document has a tempo map) and
+// `free` is not set (ctrl held).
+double beat_snapped(const EditorUi& ui, double t, bool free);
+// A key drag's offset that puts its anchor key on the beat (the same when not snapping).
+double beat_snapped_delta(const EditorUi& ui, const KeyDrag& drag, double delta, bool free);
+bool beat_snapping(const EditorUi& ui, bool free);
 void draw_modals(EditorUi& ui);
 void draw_keys_overlay(EditorUi& ui);  // Help > Keys (F1): every shortcut
 // Blender-style shortcuts (space, I, X/Delete, G, Home, arrows, ctrl+Z/ctrl+shift+Z, ctrl+S,

@@ -21,6 +21,8 @@ DocumentParts capture(const Performance& doc, PartMask parts) {
     out.fps = doc.fps;
     out.g = doc.g;
     out.poles = doc.poles;
+    out.tempo = doc.tempo;
+    out.audio = doc.audio;
   }
   return out;
 }
@@ -42,6 +44,8 @@ void restore(Performance& doc, const DocumentParts& copy) {
     doc.fps = copy.fps;
     doc.g = copy.g;
     doc.poles = copy.poles;
+    doc.tempo = copy.tempo;
+    doc.audio = copy.audio;
   }
 }
 

@@ -15,13 +15,14 @@ struct KeyTap {
   int key = 0;      // GLFW_KEY_*
   int mods = 0;     // GLFW_MOD_* bits at the press
   bool repeat = false;  // an auto-repeat of a held key
+  double time = 0.0;    // when it came (glfwGetTime seconds): tap tempo times the taps
 };
 
 class KeyTaps {
  public:
   // From the GLFW key callback: action GLFW_PRESS (1) or GLFW_REPEAT (2) is recorded,
   // GLFW_RELEASE (0) ignored.
-  void push(int key, int action, int mods);
+  void push(int key, int action, int mods, double time = 0.0);
   // Every tap since the last take(), oldest first; empties the queue.
   std::vector<KeyTap> take();
   size_t pending() const { return taps_.size(); }

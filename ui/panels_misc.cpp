@@ -195,7 +195,7 @@ void draw_menu_bar(EditorUi& ui) {
     ImGui::MenuItem("Camera follows performer", "C", &ui.follow);
     ImGui::Separator();
     ImGui::MenuItem("Onion skin", "O", &ui.onion_skin);
-    ImGui::MenuItem("Motion trails", "T", &ui.motion_trails);
+    ImGui::MenuItem("Motion trails", "Shift+T", &ui.motion_trails);
     draw_routine_view_menu_items(ui);
     ImGui::EndMenu();
   }
@@ -590,7 +590,8 @@ constexpr ShortcutLine kShortcuts[] = {
     {"Home", "frame the whole routine in the timeline and the track in the curve plot"},
     {"F / Shift+F", "frame the stage / the performer"},
     {"C", "camera follows the performer (smoothed)"},
-    {"O / T", "onion skin (ghosts at the neighbouring keys) / motion trails (feet, lion head)"},
+    {"O / Shift+T", "onion skin (ghosts at the neighbouring keys) / motion trails (feet, lion head)"},
+    {"T", "tap tempo: press on the beat (four taps or more; while playing at 1x it also places the first beat)"},
     {"F1", "this list"},
     {"Esc", "close a menu, a dialog or this list; cancel a grab"},
     {"Mouse: viewport", "drag orbit, right / middle drag pan, wheel zoom; numpad 4 6 8 2 orbit, +/- zoom, . frame performer"},
@@ -636,7 +637,8 @@ void handle_shortcuts(EditorUi& ui) {
   // G grab runs over frames: the keys follow the mouse until a click or Enter confirms
   // it, Esc or a right click cancels it.
   if (ui.grab) {
-    drag_keys(m, ui.key_drag, (io.MousePos.x - ui.grab_mouse_x) / m.view.pixels_per_second, io.KeyCtrl);
+    const double delta = (io.MousePos.x - ui.grab_mouse_x) / m.view.pixels_per_second;
+    drag_keys(m, ui.key_drag, beat_snapped_delta(ui, ui.key_drag, delta, io.KeyCtrl), io.KeyCtrl || beat_snapping(ui, io.KeyCtrl));
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) || tapped(GLFW_KEY_ENTER) || tapped(GLFW_KEY_KP_ENTER)) {
       end_drag(m);
       ui.grab = false;
@@ -705,7 +707,10 @@ void handle_shortcuts(EditorUi& ui) {
         break;
       case GLFW_KEY_C: ui.follow = !ui.follow; break;
       case GLFW_KEY_O: ui.onion_skin = !ui.onion_skin; break;
-      case GLFW_KEY_T: ui.motion_trails = !ui.motion_trails; break;
+      case GLFW_KEY_T:
+        if (shift) ui.motion_trails = !ui.motion_trails;
+        else tap_tempo(ui, t.time);
+        break;
       case GLFW_KEY_F1: ui.show_keys = !ui.show_keys; break;
       case GLFW_KEY_LEFT_BRACKET: m.view.set_in(m.view.playhead, duration); break;
       case GLFW_KEY_RIGHT_BRACKET: m.view.set_out(m.view.playhead, duration); break;

@@ -57,6 +57,7 @@ void draw_routine_view_menu_items(EditorUi&) {
   ImGui::Separator();
   ImGui::MenuItem("Routine panel", nullptr, &routine_panel_open());
   ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
+  ImGui::MenuItem("Rhythm panel", nullptr, &rhythm_panel_open());
 }
 
 void draw_new_stage_menu_items(EditorUi& ui) {

@@ -83,6 +83,10 @@ void draw_toolbar(EditorUi& ui) {
   }
   tip("Playback speed, 0.25x to 2x (, and . step it)");
   ImGui::SameLine();
+  if (m.doc.tempo) {
+    draw_snap_selector(ui);
+    ImGui::SameLine();
+  }
   if (ImGui::Button("[")) m.view.set_in(m.view.playhead, duration);
   tip("Preview range: the in point at the playhead ([ key)");
   ImGui::SameLine(0, 2);
@@ -208,7 +212,9 @@ void draw_timeline(EditorUi& ui) {
   ImGui::InvisibleButton("##ruler", ImVec2(g.width, TimelineGeometry::kRulerHeight));
   if (ImGui::IsItemActive()) {
     m.view.playing = false;
-    m.view.scrub_to(m.view.time_at(mouse.x - g.keys_x), duration, modifier_free());
+    const bool free = modifier_free();
+    if (beat_snapping(ui, free)) m.view.scrub_to(beat_snapped(ui, m.view.time_at(mouse.x - g.keys_x), free), duration, true);
+    else m.view.scrub_to(m.view.time_at(mouse.x - g.keys_x), duration, free);
   }
 
   // ---- the rows: a child window, so a short panel scrolls them (a scrollbar) ----
@@ -237,6 +243,10 @@ void draw_timeline(EditorUi& ui) {
   }
   const float end_x = X(duration);
   if (end_x < area_right) dl->AddRectFilled(ImVec2(std::max(end_x, g.keys_x), g.rows_y), ImVec2(area_right, rows_bottom), IM_COL32(0, 0, 0, 60));
+  // The beat (bar and beat lines) and the drum's waveform, behind the keys.
+  ImGui::PushClipRect(ImVec2(g.keys_x, g.rows_y), ImVec2(area_right, rows_bottom), true);
+  draw_rhythm_rows(ui, dl, g.keys_x, area_right, g.rows_y, rows_bottom);
+  ImGui::PopClipRect();
 
   // Track names (click selects the track new keys go on).
   ImGui::PushClipRect(ImVec2(origin.x, g.rows_y), ImVec2(g.keys_x, rows_bottom), true);
@@ -384,7 +394,9 @@ void draw_timeline(EditorUi& ui) {
     else ui.gesture = TimelineGesture::none;
   }
   if (ui.gesture == TimelineGesture::keys) {
-    drag_keys(m, ui.key_drag, (mouse.x - ui.press.x) / m.view.pixels_per_second, modifier_free());
+    const bool free = modifier_free();
+    const double delta = (mouse.x - ui.press.x) / m.view.pixels_per_second;
+    drag_keys(m, ui.key_drag, beat_snapped_delta(ui, ui.key_drag, delta, free), free || beat_snapping(ui, free));
   }
   if (ui.gesture == TimelineGesture::pan) {
     m.view.pan_pixels(-(mouse.x - ui.press.x));

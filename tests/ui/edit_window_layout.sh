@@ -213,7 +213,7 @@ elif [ "$MODE" = input ]; then
   grep '^geometry marker_line' "$WORK/editor.log" | tail -n 1 | grep -q ' follow 1' || { settle; grep '^geometry marker_line' "$WORK/editor.log" | tail -n 1 | grep -q ' follow 1'; } ||
     broken "C did not turn camera follow on"
   press o
-  press t
+  press shift t
   state | grep -q ' onion 1 trails 1' || broken "O and T did not turn on the onion skin and the trails: $(state)"
   press F1
   state | grep -q ' keys_overlay 1 ' || broken "F1 did not open the Keys overlay: $(state)"
