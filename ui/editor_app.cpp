@@ -212,6 +212,10 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
                 model.view.has_range() ? model.view.range_out : -1.0, model.view.speed, ui.show_keys ? 1 : 0, ui.onion_skin ? 1 : 0,
                 ui.motion_trails ? 1 : 0);
   text += line;
+  std::snprintf(line, sizeof line, "geometry rhythm bpm %.3f first_beat %.4f audio %d beats %.3f taps %zu snap %s\n",
+                model.doc.tempo ? model.doc.tempo->settings().bpm : 0.0, model.doc.tempo ? model.doc.tempo->settings().first_beat : 0.0,
+                ui.audio.loaded() ? 1 : 0, ui.audio.beats ? ui.audio.beats->bpm : 0.0, ui.tap.count(), beat_snap_name(ui.beat_snap));
+  text += line;
   text += "geometry status " + (model.status.empty() ? std::string("-") : model.status) + "\n";
   if (model.selection.active && static_cast<size_t>(model.selection.active->index) < model.doc.timeline.track(model.selection.active->track).keys.size()) {
     const Key& a = model.doc.timeline.track(model.selection.active->track).keys[static_cast<size_t>(model.selection.active->index)];

@@ -50,10 +50,10 @@ set_tests_properties(cli.edit.window PROPERTIES ENVIRONMENT
   SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 # Layout and keyboard window tests (tests/ui/edit_window_layout.sh): nothing cut off or
 # covered at 1280x720 and 800x500, no overlap below; key taps, Esc and arrows with menus.
-foreach(mode layout input)
+foreach(mode layout input rhythm)
   add_test(NAME cli.edit.window_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/edit_window_layout.sh
     $<TARGET_FILE:meihua> ${CMAKE_BINARY_DIR}/test-scratch/edit-window-${mode} ${mode})
   set_tests_properties(cli.edit.window_${mode} PROPERTIES ENVIRONMENT
-    "${MEIHUA_CLI_ENV};MEIHUA_XVFB_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
+    "${MEIHUA_CLI_ENV};MEIHUA_XVFB_TUNABLES=${MEIHUA_XVFB_TUNABLES};MEIHUA_MAKE_DRUM=$<TARGET_FILE:meihua_make_drum>"
     SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()

@@ -13,6 +13,9 @@
 #             readout, the timeline rows scroll when they do not fit; panels never overlap.
 #     input:  ten quick Right taps step ten frames; Esc closes an open menu; the arrows
 #             work while a menu is open; clicking another menu opens it.
+#     rhythm: a performance naming a 100 BPM drum recording (MEIHUA_MAKE_DRUM writes it):
+#             the editor loads it and offers its beats; T tapped on the beat while playing
+#             sets a tempo map of about 100 BPM, which Ctrl+S saves into the file.
 # Exit 0 pass, 1 fail, 77 skipped (no xvfb-run / xdotool).
 set -euo pipefail
 MEIHUA=$1
@@ -270,8 +273,38 @@ elif [ "$MODE" = input ]; then
     broken "dragging the key point sideways did not retime it ($A1 -> $A2)"
   echo "curve plot: key point dragged in value and in time ($A0 -> $A1 -> $A2)"
   echo "follow, onion skin, trails, the Keys overlay, ctrl+click adds a key: all there"
+elif [ "$MODE" = rhythm ]; then
+  [ -n "${MEIHUA_MAKE_DRUM:-}" ] || fail "MEIHUA_MAKE_DRUM (the drum writer) is not set"
+  "$MEIHUA_MAKE_DRUM" "$WORK/drum.wav" 100 40 drum >/dev/null || fail "cannot write the drum track"
+  # Name the drum in the performance (a top-level field; the reader takes any order).
+  sed -i '0,/^{/s//{\n  "audio": "drum.wav",/' "$WORK/perf.json"
+  "$MEIHUA" validate "$WORK/perf.json" >/dev/null || fail "the performance with audio does not validate"
+  SDL_AUDIODRIVER=dummy start_editor
+  wait_field "rhythm bpm" 0.000 "no tempo map yet"
+  for _ in $(seq 1 100); do [ "$(field "rhythm bpm 0.000 first_beat 0.0000 audio")" = 1 ] && break; sleep 0.2; done
+  [ "$(field "rhythm bpm 0.000 first_beat 0.0000 audio")" = 1 ] || broken "the editor did not load the drum: $(grep '^geometry status' "$WORK/editor.log" | tail -n 1)"
+  BEATS=$(grep '^geometry rhythm' "$WORK/editor.log" | tail -n 1 | awk '{ print $10 }')
+  awk -v b="$BEATS" 'BEGIN { exit !(b > 99 && b < 101) }' || broken "the drum's beats were found at $BEATS BPM, not 100"
+  grep '^geometry status' "$WORK/editor.log" | tail -n 1 | grep -q "Rhythm panel" || broken "the editor did not offer the drum's beats"
+  echo "the drum loaded; its beats offered at $BEATS BPM"
+  press space
+  # Seven taps about 0.6 s apart; the tempo they make is measured here, as xdotool lands them.
+  T0=$(date +%s.%N)
+  for _ in 1 2 3 4 5 6 7; do xdotool key t; T1=$(date +%s.%N); sleep 0.6; done
+  press space
+  settle
+  WANT=$(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.3f", 60 * 6 / (b - a) }')
+  BPM=$(grep '^geometry rhythm' "$WORK/editor.log" | tail -n 1 | awk '{ print $4 }')
+  awk -v b="$BPM" -v w="$WANT" 'BEGIN { exit !(b > 0.9 * w && b < 1.1 * w) }' || broken "seven taps at $WANT BPM set $BPM BPM"
+  command -v import >/dev/null 2>&1 && import -window root "$WORK/rhythm.png" 2>/dev/null || true
+  press ctrl s
+  for _ in $(seq 1 50); do grep -q '"tempo"' "$WORK/perf.json" && break; sleep 0.2; done
+  grep -q '"tempo"' "$WORK/perf.json" || broken "Ctrl+S did not save the tapped tempo map"
+  grep -q '"audio": "drum.wav"' "$WORK/perf.json" || broken "the save lost the audio reference"
+  "$MEIHUA" validate "$WORK/perf.json" >/dev/null || broken "the saved performance does not validate"
+  echo "tap tempo: $BPM BPM from seven taps at $WANT BPM, saved with the audio reference"
 else
-  fail "mode must be layout or input"
+  fail "mode must be layout, input or rhythm"
 fi
 kill "$PID" 2>/dev/null || true
 wait "$PID" 2>/dev/null || true
