@@ -17,6 +17,7 @@
 #include <imgui_impl_vulkan.h>
 
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -240,6 +241,333 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
   std::fflush(stdout);
 }
 
+// A start-up step that failed: the exit code and the one-line message.
+struct Failure {
+  int code = 0;
+  std::string message;
+};
+
+// Start-up: the window, the Vulkan instance, its surface, the device, the swapchain and
+// the per-frame objects (one command buffer, its fence, the acquire semaphore; timestamps
+// when benching).
+std::optional<Failure> open_window(Window& w, const std::string& title, const EditorOptions& options) {
+  glfwSetErrorCallback(glfw_error);
+  if (!glfwInit()) {
+    return Failure{3, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
+                          " (run under X11, or xvfb-run)"};
+  }
+  if (!glfwVulkanSupported()) return Failure{3, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)"};
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
+  w.window = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
+  if (!w.window) return Failure{3, "edit: cannot open a window: " + g_glfw_error};
+
+  uint32_t ext_count = 0;
+  const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
+  render::InstanceOptions io_opts;
+  io_opts.validate = render::validation_requested_by_env();
+  for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
+  if (render::Status s = render::createInstance(w.instance, io_opts); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+  if (glfwCreateWindowSurface(w.instance.instance, w.window, nullptr, &w.surface) != VK_SUCCESS) {
+    return Failure{3, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error};
+  }
+  render::DeviceOptions dev_opts;
+  dev_opts.surface = w.surface;
+  dev_opts.swapchain = true;
+  if (render::Status s = render::createDevice(w.device, w.instance, dev_opts); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+  const render::Device& device = w.device;
+
+  int fbw = 0, fbh = 0;
+  glfwGetFramebufferSize(w.window, &fbw, &fbh);
+  std::string sc_error;
+  const bool vsync = options.bench_frames <= 0;
+  if (!createSwapchain(w.swapchain, device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
+    return Failure{3, "edit: " + sc_error};
+  }
+  w.make_semaphores();
+  w.pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = w.pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(device.device, &ai, &w.cmd));
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+  VK_CHECK(vkCreateFence(device.device, &fi, nullptr, &w.fence));
+  VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &w.acquired));
+  if (options.bench_frames > 0 && device.properties.limits.timestampComputeAndGraphics) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = 4;
+    VK_CHECK(vkCreateQueryPool(device.device, &qi, nullptr, &w.timestamps));
+  }
+  return std::nullopt;
+}
+
+// Dear ImGui with its GLFW and Vulkan backends (1.86: the render pass is an argument),
+// drawn `scale` times larger (see monitor_scale).
+struct ImGuiBackends {
+  Window* w = nullptr;
+  ImGui_ImplVulkan_InitInfo init{};
+  float scale = 1.0f;
+
+  void start(Window& window, float ui_scale) {
+    w = &window;
+    scale = ui_scale;
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    style_editor();
+    build_fonts(scale);
+    glfwSetKeyCallback(w->window, key_callback);  // before the backend, which chains to it
+    glfwSetWindowSizeLimits(w->window, static_cast<int>(kMinWindowWidth * scale), static_cast<int>(kMinWindowHeight * scale),
+                            GLFW_DONT_CARE, GLFW_DONT_CARE);
+    w->imgui_glfw = ImGui_ImplGlfw_InitForVulkan(w->window, true);
+    const VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
+    VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    dpi.maxSets = 16;
+    dpi.poolSizeCount = 1;
+    dpi.pPoolSizes = &pool_size;
+    VK_CHECK(vkCreateDescriptorPool(w->device.device, &dpi, nullptr, &w->imgui_pool));
+    init.Instance = w->instance.instance;
+    init.PhysicalDevice = w->device.physical;
+    init.Device = w->device.device;
+    init.QueueFamily = w->device.queue_family;
+    init.Queue = w->device.queue;
+    init.DescriptorPool = w->imgui_pool;
+    init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+    init.CheckVkResultFn = check_vk;
+    start_vulkan();
+  }
+  // The Vulkan backend with the current fonts uploaded.
+  void start_vulkan() {
+    init.MinImageCount = w->swapchain.min_image_count;
+    init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
+    w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
+    render::submitAndWait(w->device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
+  }
+  // A new content scale (the window moved to a monitor of another DPI): new fonts. The
+  // 1.86 backend cannot replace its font texture, so it is shut down and set up again.
+  void rescale(float new_scale) {
+    vkDeviceWaitIdle(w->device.device);
+    ImGui_ImplVulkan_Shutdown();
+    w->imgui_vulkan = false;
+    VK_CHECK(vkResetDescriptorPool(w->device.device, w->imgui_pool, 0));
+    build_fonts(new_scale);
+    start_vulkan();
+    scale = new_scale;
+  }
+  // A new ImGui frame in logical units: the backends set pixels, this divides by the scale.
+  void new_frame(const EditorOptions& options) {
+    ImGui_ImplVulkan_NewFrame();
+    if (options.ui_scale <= 0.0) {
+      const float now_scale = monitor_scale(w->window);
+      if (std::abs(now_scale - scale) > 1e-3f) rescale(now_scale);
+    }
+    ImGui_ImplGlfw_NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(io.DisplaySize.x / scale, io.DisplaySize.y / scale);
+    io.DisplayFramebufferScale = ImVec2(io.DisplayFramebufferScale.x * scale, io.DisplayFramebufferScale.y * scale);
+    if (ImGui::IsMousePosValid(&io.MousePos)) io.MousePos = ImVec2(io.MousePos.x / scale, io.MousePos.y / scale);
+  }
+};
+
+// Every panel, in drawing order (the modals and the Keys overlay over the rest).
+void draw_panels(EditorUi& ui) {
+  handle_shortcuts(ui);
+  draw_menu_bar(ui);
+  draw_viewport(ui);
+  draw_timeline(ui);
+  draw_curves(ui);
+  draw_jump_panel(ui);
+  draw_routine_panel(ui);
+  draw_stage_panel(ui);
+  draw_rhythm_panel(ui);
+  draw_status_bar(ui);
+  draw_modals(ui);
+  draw_keys_overlay(ui);
+}
+
+// Where the 3D image goes this frame: the viewport region in framebuffer pixels inside
+// the swapchain image, and the size it is rendered at (smaller with --viewport-scale, then
+// scaled up by a blit).
+struct ViewportRegion {
+  int32_t x = 0, y = 0;
+  uint32_t w = 1, h = 1;    // in the swapchain image
+  uint32_t rw = 1, rh = 1;  // rendered
+};
+ViewportRegion viewport_region(const Rect& pixels, VkExtent2D extent, double scale) {
+  ViewportRegion v;
+  v.x = std::clamp(static_cast<int32_t>(std::lround(pixels.x)), 0, static_cast<int32_t>(extent.width) - 1);
+  v.y = std::clamp(static_cast<int32_t>(std::lround(pixels.y)), 0, static_cast<int32_t>(extent.height) - 1);
+  v.w = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(pixels.w)), int64_t{1}, static_cast<int64_t>(extent.width) - v.x));
+  v.h = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(pixels.h)), int64_t{1}, static_cast<int64_t>(extent.height) - v.y));
+  v.rw = std::max(1u, static_cast<uint32_t>(std::lround(v.w * scale)));
+  v.rh = std::max(1u, static_cast<uint32_t>(std::lround(v.h * scale)));
+  return v;
+}
+
+// The scene renderer at the region's render size (made on the first frame, resized after),
+// and the viewport image the result is blitted into when it is not copied straight in.
+// Returns whether the result is copied straight in (swapchain order, scale 1).
+std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, bool* direct) {
+  const render::Device& device = w.device;
+  if (!w.renderer_made) {
+    render::RendererOptions ro;
+    ro.width = v.rw;
+    ro.height = v.rh;
+    // In the swapchain's channel order, so that at scale 1 the result is copied in.
+    if (w.swapchain.srgb_twin == VK_FORMAT_B8G8R8A8_SRGB) ro.color_format = VK_FORMAT_B8G8R8A8_SRGB;
+    if (render::Status s = render::createSceneRenderer(w.renderer, device, ro); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+    w.renderer_made = true;
+  } else if (w.renderer.width != v.rw || w.renderer.height != v.rh) {
+    vkDeviceWaitIdle(device.device);
+    render::resizeSceneRenderer(w.renderer, device, v.rw, v.rh);
+  }
+  *direct = v.rw == v.w && v.rh == v.h && w.renderer.options.color_format == w.swapchain.srgb_twin;
+  if (!*direct && (w.viewport_image.width != v.w || w.viewport_image.height != v.h)) {
+    if (w.viewport_image.image) render::destroyImage(w.viewport_image, device);
+    render::createImage(w.viewport_image, device, v.w, v.h, w.swapchain.srgb_twin,
+                        VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
+  }
+  return std::nullopt;
+}
+
+// One frame's commands: the scene, the swapchain image cleared to the panel colour with
+// the scene copied into the viewport region, ImGui over it; with `shoot`, the finished
+// image copied into the readback buffer. Timestamps (benching) after each part.
+void record_frame(Window& w, VkCommandBuffer cmd, uint32_t image_index, const ViewportRegion& v, bool direct, bool shoot) {
+  const VkExtent2D extent = w.swapchain.extent;
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+  if (w.timestamps) {
+    vkCmdResetQueryPool(cmd, w.timestamps, 0, 4);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, w.timestamps, 0);
+  }
+  render::recordSceneFrame(w.renderer, cmd);
+  if (w.timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w.timestamps, 1);
+  // The scene result (sRGB bytes) goes into the UNORM swapchain image unchanged, where
+  // ImGui draws as it expects. In the swapchain's channel order and at scale 1 that is a
+  // plain copy; otherwise a blit into the viewport image (swapchain order, sRGB: the
+  // blit swizzles and scales, sRGB on both sides keeps the bytes), then a copy.
+  const VkImage simg = w.swapchain.images[image_index];
+  const VkImage copy_source = direct ? w.renderer.color.image : w.viewport_image.image;
+  if (!direct) {
+    const VkImage vimg = w.viewport_image.image;
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(vimg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+    VkImageBlit blit{};
+    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.srcOffsets[1] = {static_cast<int32_t>(w.renderer.width), static_cast<int32_t>(w.renderer.height), 1};
+    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.dstOffsets[1] = {static_cast<int32_t>(v.w), static_cast<int32_t>(v.h), 1};
+    vkCmdBlitImage(cmd, w.renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   1, &blit, v.rw == v.w && v.rh == v.h ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+  }
+  pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   barrier(simg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+  const VkClearColorValue background{{kPanelBackground.x, kPanelBackground.y, kPanelBackground.z, 1.0f}};
+  const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdClearColorImage(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &range);
+  pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+  VkImageCopy copy{};
+  copy.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.dstOffset = {v.x, v.y, 0};
+  copy.extent = {v.w, v.h, 1};
+  vkCmdCopyImage(cmd, copy_source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  if (w.timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w.timestamps, 2);
+  pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
+  VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  rp.renderPass = w.swapchain.render_pass;
+  rp.framebuffer = w.swapchain.framebuffers[image_index];
+  rp.renderArea.extent = extent;
+  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+  ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+  vkCmdEndRenderPass(cmd);
+  if (w.timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w.timestamps, 3);
+  if (shoot) {
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                     barrier(simg, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+    VkBufferImageCopy bc{};
+    bc.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    bc.imageExtent = {extent.width, extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, w.readback.buffer, 1, &bc);
+    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
+                     barrier(simg, VK_ACCESS_TRANSFER_READ_BIT, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR));
+    VkBufferMemoryBarrier hb = render::bufferBarrier(w.readback.buffer, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &hb, 0, nullptr);
+  }
+  VK_CHECK(vkEndCommandBuffer(cmd));
+}
+
+// Submits the frame (waiting on the acquire, signalling the image's semaphore and the
+// fence) and presents it. Returns false when the swapchain must be made again.
+bool submit_and_present(Window& w, uint32_t image_index) {
+  const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.waitSemaphoreCount = 1;
+  submit.pWaitSemaphores = &w.acquired;
+  submit.pWaitDstStageMask = &wait_stage;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &w.cmd;
+  submit.signalSemaphoreCount = 1;
+  submit.pSignalSemaphores = &w.rendered[image_index];
+  VK_CHECK(vkQueueSubmit(w.device.queue, 1, &submit, w.fence));
+  VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+  present.waitSemaphoreCount = 1;
+  present.pWaitSemaphores = &w.rendered[image_index];
+  present.swapchainCount = 1;
+  present.pSwapchains = &w.swapchain.swapchain;
+  present.pImageIndices = &image_index;
+  const VkResult presented = vkQueuePresentKHR(w.device.queue, &present);
+  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) return false;
+  if (presented != VK_SUCCESS) render::vk_check_failed(presented, "vkQueuePresentKHR", __FILE__, __LINE__);
+  return true;
+}
+
+// After a frame recorded with `shoot`: waits for it and writes the window as a PNG.
+bool write_screenshot(Window& w, const std::string& path, std::string* error) {
+  VK_CHECK(vkWaitForFences(w.device.device, 1, &w.fence, VK_TRUE, UINT64_MAX));
+  const VkExtent2D extent = w.swapchain.extent;
+  std::vector<uint8_t> rgba(static_cast<size_t>(extent.width) * extent.height * 4);
+  const auto* src = static_cast<const uint8_t*>(w.readback.data);
+  const bool bgra = w.swapchain.format == VK_FORMAT_B8G8R8A8_UNORM;
+  for (size_t i = 0; i < rgba.size(); i += 4) {
+    rgba[i + 0] = src[i + (bgra ? 2 : 0)];
+    rgba[i + 1] = src[i + 1];
+    rgba[i + 2] = src[i + (bgra ? 0 : 2)];
+    rgba[i + 3] = 255;
+  }
+  return render::write_png(path, extent.width, extent.height, rgba, error);
+}
+
+// Benching: one timed frame's wall time, phases, GPU passes and ImGui geometry.
+void record_bench_sample(Window& w, EditorResult& result, double frame_ms, const std::array<double, 6>& phase) {
+  result.frame_ms.push_back(frame_ms);
+  result.phase_ms.push_back(phase);
+  result.ui_geometry.push_back({static_cast<double>(ImGui::GetIO().MetricsRenderVertices), static_cast<double>(ImGui::GetIO().MetricsRenderIndices)});
+  if (!w.timestamps) return;
+  uint64_t t[4] = {};
+  VK_CHECK(vkGetQueryPoolResults(w.device.device, w.timestamps, 0, 4, sizeof(t), t, sizeof(uint64_t),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  const double period_ms = w.device.properties.limits.timestampPeriod * 1e-6;
+  result.gpu_ms.push_back({static_cast<double>(t[1] - t[0]) * period_ms, static_cast<double>(t[2] - t[1]) * period_ms,
+                           static_cast<double>(t[3] - t[2]) * period_ms});
+}
+
 }  // namespace
 
 FrameStats frame_stats(std::vector<double> ms) {
@@ -265,111 +593,14 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   if (options.width < 320 || options.height < 240) return fail(2, "edit: the window must be at least 320x240");
   if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(2, "edit: --viewport-scale must be in (0, 1]");
 
+  // ---- start-up ----
   auto w = std::make_unique<Window>();
-  glfwSetErrorCallback(glfw_error);
-  if (!glfwInit()) {
-    return fail(3, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
-                       " (run under X11, or xvfb-run)");
-  }
-  if (!glfwVulkanSupported()) return fail(3, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)");
-  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
   const std::string title = "meihua edit - " + (model.path.empty() ? std::string("demo") : model.path);
-  w->window = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
-  if (!w->window) return fail(3, "edit: cannot open a window: " + g_glfw_error);
-
-  uint32_t ext_count = 0;
-  const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
-  render::InstanceOptions io_opts;
-  io_opts.validate = render::validation_requested_by_env();
-  for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
-  if (render::Status s = render::createInstance(w->instance, io_opts); !s) {
-    return fail(exit_code_of(s), "edit: " + s.message);
-  }
-  if (glfwCreateWindowSurface(w->instance.instance, w->window, nullptr, &w->surface) != VK_SUCCESS) {
-    return fail(3, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error);
-  }
-  render::DeviceOptions dev_opts;
-  dev_opts.surface = w->surface;
-  dev_opts.swapchain = true;
-  if (render::Status s = render::createDevice(w->device, w->instance, dev_opts); !s) {
-    return fail(exit_code_of(s), "edit: " + s.message);
-  }
+  if (const auto f = open_window(*w, title, options)) return fail(f->code, f->message);
   const render::Device& device = w->device;
-
-  int fbw = 0, fbh = 0;
-  glfwGetFramebufferSize(w->window, &fbw, &fbh);
-  std::string sc_error;
   const bool vsync = options.bench_frames <= 0;
-  if (!createSwapchain(w->swapchain, device, w->surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
-    return fail(3, "edit: " + sc_error);
-  }
-  w->make_semaphores();
-  w->pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = w->pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(device.device, &ai, &w->cmd));
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-  VK_CHECK(vkCreateFence(device.device, &fi, nullptr, &w->fence));
-  VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &w->acquired));
-  if (options.bench_frames > 0 && device.properties.limits.timestampComputeAndGraphics) {
-    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qi.queryCount = 4;
-    VK_CHECK(vkCreateQueryPool(device.device, &qi, nullptr, &w->timestamps));
-  }
-
-  // Dear ImGui with its GLFW and Vulkan backends (1.86: the render pass is an argument).
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; nothing to remember
-  style_editor();
-  float ui_scale = options.ui_scale > 0.0 ? static_cast<float>(options.ui_scale) : monitor_scale(w->window);
-  build_fonts(ui_scale);
-  glfwSetKeyCallback(w->window, key_callback);  // before the backend, which chains to it
-  glfwSetWindowSizeLimits(w->window, static_cast<int>(kMinWindowWidth * ui_scale), static_cast<int>(kMinWindowHeight * ui_scale),
-                          GLFW_DONT_CARE, GLFW_DONT_CARE);
-  w->imgui_glfw = ImGui_ImplGlfw_InitForVulkan(w->window, true);
-  const VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
-  VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-  dpi.maxSets = 16;
-  dpi.poolSizeCount = 1;
-  dpi.pPoolSizes = &pool_size;
-  VK_CHECK(vkCreateDescriptorPool(device.device, &dpi, nullptr, &w->imgui_pool));
-  ImGui_ImplVulkan_InitInfo init{};
-  init.Instance = w->instance.instance;
-  init.PhysicalDevice = device.physical;
-  init.Device = device.device;
-  init.QueueFamily = device.queue_family;
-  init.Queue = device.queue;
-  init.DescriptorPool = w->imgui_pool;
-  init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
-  init.CheckVkResultFn = check_vk;
-  // The Vulkan backend with the current fonts uploaded.
-  auto init_imgui_vulkan = [&] {
-    init.MinImageCount = w->swapchain.min_image_count;
-    init.ImageCount = static_cast<uint32_t>(w->swapchain.images.size());
-    w->imgui_vulkan = ImGui_ImplVulkan_Init(&init, w->swapchain.render_pass);
-    render::submitAndWait(device, w->pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
-    ImGui_ImplVulkan_DestroyFontUploadObjects();
-  };
-  init_imgui_vulkan();
-  // A new content scale (the window moved to a monitor of another DPI): new fonts. The
-  // 1.86 backend cannot replace its font texture, so it is shut down and set up again.
-  auto rescale_ui = [&](float scale) {
-    vkDeviceWaitIdle(device.device);
-    ImGui_ImplVulkan_Shutdown();
-    w->imgui_vulkan = false;
-    VK_CHECK(vkResetDescriptorPool(device.device, w->imgui_pool, 0));
-    build_fonts(scale);
-    init_imgui_vulkan();
-    ui_scale = scale;
-  };
+  ImGuiBackends imgui;
+  imgui.start(*w, options.ui_scale > 0.0 ? static_cast<float>(options.ui_scale) : monitor_scale(w->window));
 
   EditorUi ui;
   ui.model = &model;
@@ -379,8 +610,11 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     ui.ask_recover = !ui.recover_path.empty();
   }
 
+  // ---- frames ----
   bool recreate = false;
   int frame = 0;
+  int fbw = 0, fbh = 0;
+  std::string sc_error;
   double last = now_seconds();
   const int warmup = 10;
   const bool benching = options.bench_frames > 0;
@@ -424,38 +658,16 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     }
     autosave_tick(model, now);
 
-    ImGui_ImplVulkan_NewFrame();
-    if (options.ui_scale <= 0.0) {
-      const float now_scale = monitor_scale(w->window);
-      if (std::abs(now_scale - ui_scale) > 1e-3f) rescale_ui(now_scale);
-    }
-    ImGui_ImplGlfw_NewFrame();
-    {  // logical units (see monitor_scale): the backend has just set pixels
-      ImGuiIO& io = ImGui::GetIO();
-      io.DisplaySize = ImVec2(io.DisplaySize.x / ui_scale, io.DisplaySize.y / ui_scale);
-      io.DisplayFramebufferScale = ImVec2(io.DisplayFramebufferScale.x * ui_scale, io.DisplayFramebufferScale.y * ui_scale);
-      if (ImGui::IsMousePosValid(&io.MousePos)) io.MousePos = ImVec2(io.MousePos.x / ui_scale, io.MousePos.y / ui_scale);
-    }
+    imgui.new_frame(options);
     ImGui::NewFrame();
     const ImVec2 display = ImGui::GetIO().DisplaySize;
     ui.layout = compute_layout(display.x, display.y);
     if (frame == 0) frame_all(ui);
     ui.taps = g_taps.take();
-    handle_shortcuts(ui);
-    draw_menu_bar(ui);
-    draw_viewport(ui);
-    draw_timeline(ui);
-    draw_curves(ui);
-    draw_jump_panel(ui);
-    draw_routine_panel(ui);
-    draw_stage_panel(ui);
-    draw_rhythm_panel(ui);
-    draw_status_bar(ui);
-    draw_modals(ui);
-    draw_keys_overlay(ui);
+    draw_panels(ui);
     ImGui::Render();
     if (ui.quit) break;
-    if (options.print_geometry) print_geometry(ui, model, ui_scale);
+    if (options.print_geometry) print_geometry(ui, model, imgui.scale);
     std::array<double, 6> phase{};
     double mark = now_seconds();
     auto lap = [&](int i) {
@@ -469,37 +681,9 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     VK_CHECK(vkWaitForFences(device.device, 1, &w->fence, VK_TRUE, UINT64_MAX));
     lap(1);
 
-    // The viewport region in framebuffer pixels, inside the swapchain image.
-    const VkExtent2D extent = w->swapchain.extent;
-    const int32_t vx = std::clamp(static_cast<int32_t>(std::lround(ui.viewport_pixels.x)), 0, static_cast<int32_t>(extent.width) - 1);
-    const int32_t vy = std::clamp(static_cast<int32_t>(std::lround(ui.viewport_pixels.y)), 0, static_cast<int32_t>(extent.height) - 1);
-    const uint32_t vw = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.w)), int64_t{1}, static_cast<int64_t>(extent.width) - vx));
-    const uint32_t vh = static_cast<uint32_t>(std::clamp(static_cast<int64_t>(std::lround(ui.viewport_pixels.h)), int64_t{1}, static_cast<int64_t>(extent.height) - vy));
-    // The 3D image may be rendered smaller and scaled up by the blit (--viewport-scale).
-    const uint32_t rw = std::max(1u, static_cast<uint32_t>(std::lround(vw * options.viewport_scale)));
-    const uint32_t rh = std::max(1u, static_cast<uint32_t>(std::lround(vh * options.viewport_scale)));
-    if (!w->renderer_made) {
-      render::RendererOptions ro;
-      ro.width = rw;
-      ro.height = rh;
-      // In the swapchain's channel order, so that at scale 1 the result is copied in.
-      if (w->swapchain.srgb_twin == VK_FORMAT_B8G8R8A8_SRGB) ro.color_format = VK_FORMAT_B8G8R8A8_SRGB;
-      if (render::Status s = render::createSceneRenderer(w->renderer, device, ro); !s) {
-        return fail(exit_code_of(s), "edit: " + s.message);
-      }
-      w->renderer_made = true;
-    } else if (w->renderer.width != rw || w->renderer.height != rh) {
-      vkDeviceWaitIdle(device.device);
-      render::resizeSceneRenderer(w->renderer, device, rw, rh);
-    }
-    // In the swapchain's channel order and at scale 1 the result is copied straight in;
-    // otherwise it is blitted (scaled, swizzled) into the viewport image first.
-    const bool direct = rw == vw && rh == vh && w->renderer.options.color_format == w->swapchain.srgb_twin;
-    if (!direct && (w->viewport_image.width != vw || w->viewport_image.height != vh)) {
-      if (w->viewport_image.image) render::destroyImage(w->viewport_image, device);
-      render::createImage(w->viewport_image, device, vw, vh, w->swapchain.srgb_twin,
-                          VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
-    }
+    const ViewportRegion region = viewport_region(ui.viewport_pixels, w->swapchain.extent, options.viewport_scale);
+    bool direct = false;
+    if (const auto f = prepare_scene_target(*w, region, &direct)) return fail(f->code, f->message);
     render::SceneFrame scene;
     SceneFrameJob job;
     job.model = &model;
@@ -524,138 +708,29 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
 
     const bool shoot = !options.screenshot.empty() && frame + 1 >= options.after_frames;
     if (shoot && !w->readback.buffer) {
+      const VkExtent2D extent = w->swapchain.extent;
       render::createBuffer(w->readback, device, VkDeviceSize{extent.width} * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
     }
-    VkCommandBuffer cmd = w->cmd;
-    VK_CHECK(vkResetCommandBuffer(cmd, 0));
-    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
-    if (w->timestamps) {
-      vkCmdResetQueryPool(cmd, w->timestamps, 0, 4);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, w->timestamps, 0);
-    }
-    render::recordSceneFrame(w->renderer, cmd);
-    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 1);
-    // The scene result (sRGB bytes) goes into the UNORM swapchain image unchanged, where
-    // ImGui draws as it expects. In the swapchain's channel order and at scale 1 that is a
-    // plain copy; otherwise a blit into the viewport image (swapchain order, sRGB: the
-    // blit swizzles and scales, sRGB on both sides keeps the bytes), then a copy.
-    const VkImage simg = w->swapchain.images[image_index];
-    const VkImage copy_source = direct ? w->renderer.color.image : w->viewport_image.image;
-    if (!direct) {
-      const VkImage vimg = w->viewport_image.image;
-      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       barrier(vimg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-      VkImageBlit blit{};
-      blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      blit.srcOffsets[1] = {static_cast<int32_t>(w->renderer.width), static_cast<int32_t>(w->renderer.height), 1};
-      blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      blit.dstOffsets[1] = {static_cast<int32_t>(vw), static_cast<int32_t>(vh), 1};
-      vkCmdBlitImage(cmd, w->renderer.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, vimg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                     1, &blit, rw == vw && rh == vh ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
-      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       barrier(vimg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-    }
-    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                     barrier(simg, 0, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-    const VkClearColorValue background{{kPanelBackground.x, kPanelBackground.y, kPanelBackground.z, 1.0f}};
-    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &range);
-    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                     barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-    VkImageCopy copy{};
-    copy.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.dstOffset = {vx, vy, 0};
-    copy.extent = {vw, vh, 1};
-    vkCmdCopyImage(cmd, copy_source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, simg, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 2);
-    pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                     barrier(simg, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
-                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
-    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    rp.renderPass = w->swapchain.render_pass;
-    rp.framebuffer = w->swapchain.framebuffers[image_index];
-    rp.renderArea.extent = extent;
-    vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
-    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
-    vkCmdEndRenderPass(cmd);
-    if (w->timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, w->timestamps, 3);
-    if (shoot) {
-      pipeline_barrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       barrier(simg, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-      VkBufferImageCopy bc{};
-      bc.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      bc.imageExtent = {extent.width, extent.height, 1};
-      vkCmdCopyImageToBuffer(cmd, simg, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, w->readback.buffer, 1, &bc);
-      pipeline_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
-                       barrier(simg, VK_ACCESS_TRANSFER_READ_BIT, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR));
-      VkBufferMemoryBarrier hb = render::bufferBarrier(w->readback.buffer, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT);
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &hb, 0, nullptr);
-    }
-    VK_CHECK(vkEndCommandBuffer(cmd));
-
-    const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.waitSemaphoreCount = 1;
-    submit.pWaitSemaphores = &w->acquired;
-    submit.pWaitDstStageMask = &wait_stage;
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    submit.signalSemaphoreCount = 1;
-    submit.pSignalSemaphores = &w->rendered[image_index];
-    VK_CHECK(vkQueueSubmit(device.queue, 1, &submit, w->fence));
+    VK_CHECK(vkResetCommandBuffer(w->cmd, 0));
+    record_frame(*w, w->cmd, image_index, region, direct, shoot);
     lap(4);
-    VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
-    present.waitSemaphoreCount = 1;
-    present.pWaitSemaphores = &w->rendered[image_index];
-    present.swapchainCount = 1;
-    present.pSwapchains = &w->swapchain.swapchain;
-    present.pImageIndices = &image_index;
-    const VkResult presented = vkQueuePresentKHR(device.queue, &present);
-    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) recreate = true;
-    else if (presented != VK_SUCCESS) render::vk_check_failed(presented, "vkQueuePresentKHR", __FILE__, __LINE__);
+    if (!submit_and_present(*w, image_index)) recreate = true;
 
     if (shoot) {
-      VK_CHECK(vkWaitForFences(device.device, 1, &w->fence, VK_TRUE, UINT64_MAX));
-      std::vector<uint8_t> rgba(static_cast<size_t>(extent.width) * extent.height * 4);
-      const auto* src = static_cast<const uint8_t*>(w->readback.data);
-      const bool bgra = w->swapchain.format == VK_FORMAT_B8G8R8A8_UNORM;
-      for (size_t i = 0; i < rgba.size(); i += 4) {
-        rgba[i + 0] = src[i + (bgra ? 2 : 0)];
-        rgba[i + 1] = src[i + 1];
-        rgba[i + 2] = src[i + (bgra ? 0 : 2)];
-        rgba[i + 3] = 255;
-      }
       std::string error;
-      if (!render::write_png(options.screenshot, extent.width, extent.height, rgba, &error)) return fail(1, "edit: " + error);
+      if (!write_screenshot(*w, options.screenshot, &error)) return fail(1, "edit: " + error);
       break;
     }
     ++frame;
     if (benching) {
       lap(5);
-      if (frame > warmup) {
-        result.frame_ms.push_back((now_seconds() - frame_start) * 1000.0);
-        result.phase_ms.push_back(phase);
-        result.ui_geometry.push_back({static_cast<double>(ImGui::GetIO().MetricsRenderVertices),
-                                      static_cast<double>(ImGui::GetIO().MetricsRenderIndices)});
-        if (w->timestamps) {
-          uint64_t t[4] = {};
-          VK_CHECK(vkGetQueryPoolResults(device.device, w->timestamps, 0, 4, sizeof(t), t, sizeof(uint64_t),
-                                         VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-          const double period_ms = device.properties.limits.timestampPeriod * 1e-6;
-          result.gpu_ms.push_back({static_cast<double>(t[1] - t[0]) * period_ms, static_cast<double>(t[2] - t[1]) * period_ms,
-                                   static_cast<double>(t[3] - t[2]) * period_ms});
-        }
-      }
+      if (frame > warmup) record_bench_sample(*w, result, (now_seconds() - frame_start) * 1000.0, phase);
       if (static_cast<int>(result.frame_ms.size()) >= options.bench_frames) break;
     }
   }
+
+  // ---- shut-down (the Window's destructor, in reverse order of creation) ----
   w.reset();
   result.validation_errors = render::validation_counts().errors;
   if (result.validation_errors > 0 && result.exit_code == 0) {
