@@ -71,6 +71,7 @@ void draw_routine_view_menu_items(EditorUi&) {
   note_direct_rect("menu_routine_panel");
   ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
   note_direct_rect("menu_stage_panel");
+  ImGui::MenuItem("Rhythm panel", nullptr, &rhythm_panel_open());
 }
 
 void draw_new_stage_menu_items(EditorUi& ui) {
