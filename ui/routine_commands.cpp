@@ -125,13 +125,7 @@ std::string edits_dropped_by(const EditorModel& model, const std::vector<Routine
 
 ItemProblem first_problem(const Performance& doc, const std::vector<RoutineItem>& routine) {
   ItemProblem p;
-  Performance copy;
-  copy.fps = doc.fps;
-  copy.g = doc.g;
-  copy.poles = doc.poles;
-  copy.start_left_pole = doc.start_left_pole;
-  copy.start_right_pole = doc.start_right_pole;
-  copy.start_yaw = doc.start_yaw;
+  Performance copy = stage_of(doc);
   copy.routine = routine;
   const auto err = generate_timeline(copy);
   if (!err) return p;

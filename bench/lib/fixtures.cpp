@@ -144,15 +144,13 @@ SkinBenchData performer_skin_data(int segments) {
 }
 
 SkinningJob skinning_job(SkinBenchData& d) {
-  SkinningJob job;
-  job.palette = d.palette;
-  job.positions = d.positions;
-  job.normals = d.normals;
-  job.joints = d.joints;
-  job.weights = d.weights;
-  job.out_positions = d.out_positions;
-  job.out_normals = d.out_normals;
-  return job;
+  return SkinningJob{.palette = d.palette,
+                     .positions = d.positions,
+                     .normals = d.normals,
+                     .joints = d.joints,
+                     .weights = d.weights,
+                     .out_positions = d.out_positions,
+                     .out_normals = d.out_normals};
 }
 
 SkinnedMesh gpu_skinning_mesh(const Skeleton& skeleton) {

@@ -16,15 +16,8 @@ namespace {
 
 struct EditArgs {
   std::string file;
-  std::string screenshot;
-  int after_frames = 5;
-  int bench_frames = 0;
-  int width = 1280, height = 720;
-  double autosave = 30.0;
+  ui::EditorOptions options;  // the options bind to its fields (defaults: the editor's)
   bool no_recover = false;
-  double viewport_scale = 1.0;
-  double ui_scale = 0.0;
-  bool print_geometry = false;
 };
 
 // "  LABEL: name1 median1, name2 median2, ..." over the columns of per-frame rows.
@@ -39,9 +32,9 @@ void print_medians(const char* label, const std::array<const char*, N>& names, c
 }
 
 int run_edit(const EditArgs& a) {
-  if (a.after_frames < 1) throw CommandError(kExitUsage, "edit: --after-frames must be >= 1");
-  if (a.bench_frames < 0) throw CommandError(kExitUsage, "edit: --bench-frames must be >= 0");
-  if (!(a.autosave > 0.0)) throw CommandError(kExitUsage, "edit: --autosave must be > 0 seconds");
+  if (a.options.after_frames < 1) throw CommandError(kExitUsage, "edit: --after-frames must be >= 1");
+  if (a.options.bench_frames < 0) throw CommandError(kExitUsage, "edit: --bench-frames must be >= 0");
+  if (!(a.options.autosave_interval > 0.0)) throw CommandError(kExitUsage, "edit: --autosave must be > 0 seconds");
   ui::EditorModel model;
   if (a.file.empty()) {
     model.reset(make_demo_performance(), "");
@@ -50,29 +43,20 @@ int run_edit(const EditArgs& a) {
   } else if (ui::Result r = ui::open_file(model, a.file); !r) {
     throw CommandError(kExitUsage, "edit: " + r.error);
   }
-  ui::EditorOptions options;
-  options.width = a.width;
-  options.height = a.height;
-  options.screenshot = a.screenshot;
-  options.after_frames = a.after_frames;
-  options.bench_frames = a.bench_frames;
-  options.autosave_interval = a.autosave;
+  ui::EditorOptions options = a.options;
   options.offer_recovery = !a.no_recover;
-  options.print_geometry = a.print_geometry;
-  options.viewport_scale = a.viewport_scale;
-  options.ui_scale = a.ui_scale;
   const ui::EditorResult result = ui::run_editor(model, options);
   if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
-  if (a.bench_frames > 0) {
+  if (a.options.bench_frames > 0) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
-    std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.width,
-                a.height, a.viewport_scale, s.median, s.p95, s.mean);
+    std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.options.width,
+                a.options.height, a.options.viewport_scale, s.median, s.p95, s.mean);
     print_medians("median ms by phase", {"events+ui", "gpu wait", "pose+scene", "acquire", "record+submit", "present"},
                   result.phase_ms);
     if (!result.gpu_ms.empty()) print_medians("median GPU ms by pass", {"scene", "clear+copy", "imgui"}, result.gpu_ms);
     if (!result.ui_geometry.empty()) print_medians("median ImGui geometry", {"vertices", "indices"}, result.ui_geometry);
   }
-  if (!a.screenshot.empty()) std::printf("wrote %s\n", a.screenshot.c_str());
+  if (!a.options.screenshot.empty()) std::printf("wrote %s\n", a.options.screenshot.c_str());
   return kExitOk;
 }
 
@@ -80,17 +64,17 @@ const bool registered = register_command({"edit", "Open the editor window (timel
     [](CLI::App& sub) {
       auto a = std::make_shared<EditArgs>();
       sub.add_option("file", a->file, "Performance file to edit (default: the built-in demo)");
-      sub.add_option("--screenshot", a->screenshot, "Write the window to this PNG after --after-frames frames, then exit");
-      sub.add_option("--after-frames", a->after_frames, "Frames before the screenshot (default 5)");
-      sub.add_option("--bench-frames", a->bench_frames, "Time this many frames (playing, no vsync) and print median/p95");
-      sub.add_option("--width", a->width, "Window width (default 1280)");
-      sub.add_option("--height", a->height, "Window height (default 720)");
-      sub.add_option("--autosave", a->autosave, "Seconds of edits between autosaves to FILE.autosave (default 30)");
+      sub.add_option("--screenshot", a->options.screenshot, "Write the window to this PNG after --after-frames frames, then exit");
+      sub.add_option("--after-frames", a->options.after_frames, "Frames before the screenshot (default 5)");
+      sub.add_option("--bench-frames", a->options.bench_frames, "Time this many frames (playing, no vsync) and print median/p95");
+      sub.add_option("--width", a->options.width, "Window width (default 1280)");
+      sub.add_option("--height", a->options.height, "Window height (default 720)");
+      sub.add_option("--autosave", a->options.autosave_interval, "Seconds of edits between autosaves to FILE.autosave (default 30)");
       sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
-      sub.add_option("--viewport-scale", a->viewport_scale, "Render the 3D view at this fraction of its size and scale it up (default 1)");
-      sub.add_option("--ui-scale", a->ui_scale, "Size of the UI: 0.5 to 4 (default: the monitor's content scale, followed when it changes)")
+      sub.add_option("--viewport-scale", a->options.viewport_scale, "Render the 3D view at this fraction of its size and scale it up (default 1)");
+      sub.add_option("--ui-scale", a->options.ui_scale, "Size of the UI: 0.5 to 4 (default: the monitor's content scale, followed when it changes)")
           ->check(CLI::Range(0.5, 4.0));
-      sub.add_flag("--print-geometry", a->print_geometry, "Print where the timeline and curve handles are on screen (window tests)");
+      sub.add_flag("--print-geometry", a->options.print_geometry, "Print where the timeline and curve handles are on screen (window tests)");
       return [a] { return run_edit(*a); };
     }, 60});
 

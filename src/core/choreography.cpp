@@ -4,6 +4,8 @@
 #include "core/jump.h"
 #include "core/posers.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -45,12 +47,6 @@ double poser_duration(Poser p) {
     case Poser::PF3: return 0.30;
     default: return 0.40;  // hand posers
   }
-}
-
-std::string fmt(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c, d);
-  return buf;
 }
 
 glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
@@ -206,7 +202,7 @@ class Builder {
     if (!track.keys.empty()) {
       const Key& last = track.keys.back();
       if (key.time <= last.time + kEps) {
-        return fail(fmt("internal: %s key at %.3f s does not come after %.3f s", 0, key.time, last.time) + " on " +
+        return fail(fmt::format("internal: key at {:.3f} s does not come after {:.3f} s", key.time, last.time) + " on " +
                     std::string(track_name(id)));
       }
       if (motion_start > last.time + kEps && last.interp != Interp::ballistic) {
@@ -270,7 +266,7 @@ class Builder {
       }
       if (c) {
         if (!std::isfinite(value) || value < c->min || value > c->max) {
-          return fail("parameter " + name + fmt(" = %g is out of range [%g, %g]", value, c->min, c->max));
+          return fail("parameter " + name + fmt::format(" = {:g} is out of range [{:g}, {:g}]", value, c->min, c->max));
         }
         continue;
       }
@@ -340,7 +336,7 @@ class Builder {
     *scale = 1.0;
     if (item.duration <= 0.0) return true;
     if (item.duration <= fixed_time + 0.05) {
-      return fail(fmt("duration %.2f s is shorter than the flight (%.2f s) plus the other phases", item.duration,
+      return fail(fmt::format("duration {:.2f} s is shorter than the flight ({:.2f} s) plus the other phases", item.duration,
                       fixed_time));
     }
     *scale = (item.duration - fixed_time) / natural;
@@ -504,9 +500,9 @@ class Builder {
     const double flight = arc.flight_time;
     if (rise > 0.0 && arc.apex_time >= flight) {
       // Still rising at contact: the feet would come up into the side of the pole.
-      return fail(std::string("the ") + (item.jump.high_arc ? "high" : "low") + fmt(" arc at v0 %.2f m/s", item.jump.v0) +
+      return fail(std::string("the ") + (item.jump.high_arc ? "high" : "low") + fmt::format(" arc at v0 {:.2f} m/s", item.jump.v0) +
                   " reaches " + poles_text(left, right) + " while still rising; use the high arc or a lower v0" +
-                  fmt(" (least v0 %.2f m/s)", sol.least_v0));
+                  fmt::format(" (least v0 {:.2f} m/s)", sol.least_v0));
     }
     double t_mid = arc.apex_time > 0.0 ? arc.apex_time : 0.5 * flight;
     t_mid = std::clamp(t_mid, 0.25 * flight, 0.75 * flight);
@@ -747,13 +743,7 @@ std::optional<ChoreographyError> generate_item(const Performance& stage, const R
 
 std::optional<ChoreographyState> start_state(const Performance& stage, const Skeleton& skeleton, Timeline* keys) {
   try {
-    Performance empty;
-    empty.fps = stage.fps;
-    empty.g = stage.g;
-    empty.poles = stage.poles;
-    empty.start_left_pole = stage.start_left_pole;
-    empty.start_right_pole = stage.start_right_pole;
-    empty.start_yaw = stage.start_yaw;
+    Performance empty = stage_of(stage);
     std::vector<ChoreographyState> states;
     if (generate_timeline(empty, skeleton, &states)) return std::nullopt;
     if (keys) *keys = std::move(empty.timeline);
@@ -799,7 +789,7 @@ std::optional<std::string> check_reach(const Performance& perf, const Skeleton& 
         const TrackValue foot = evaluate_track(keys, t, perf.g);
         const float d = leg_distance(sk, pelvis.position, pelvis.yaw, s, foot.position, foot.yaw);
         if (d > 0.97f * leg + 1e-4f || d < leg_fold) {
-          return std::string(s == Side::left ? "left" : "right") + fmt(" leg at t = %.3f s: %.3f of its length", t, d / leg);
+          return std::string(s == Side::left ? "left" : "right") + fmt::format(" leg at t = {:.3f} s: {:.3f} of its length", t, d / leg);
         }
       }
     }
@@ -811,7 +801,7 @@ std::optional<std::string> check_reach(const Performance& perf, const Skeleton& 
       const float grip = glm::length(sk.grip_offset(s));
       if (d + grip > 0.97f * arm + 1e-4f || d - grip < arm_fold) {
         return std::string(s == Side::left ? "left" : "right") +
-               fmt(" arm at t = %.3f s: palm %.3f m from the shoulder (arm %.3f m)", t, d, arm);
+               fmt::format(" arm at t = {:.3f} s: palm {:.3f} m from the shoulder (arm {:.3f} m)", t, d, arm);
       }
     }
   }

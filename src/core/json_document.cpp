@@ -64,19 +64,6 @@ class Chunked {
   size_t size_ = 0;
 };
 
-void append_pointer_token(std::string& pointer, std::string_view token) {
-  pointer += '/';
-  for (char c : token) {
-    if (c == '~') {
-      pointer += "~0";
-    } else if (c == '/') {
-      pointer += "~1";
-    } else {
-      pointer += c;
-    }
-  }
-}
-
 std::string describe(char c) {
   if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
     char buf[8];
@@ -664,6 +651,19 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
     s.line_starts.push_back(static_cast<uint32_t>(p - text.data()) + 1);
   }
   return std::nullopt;
+}
+
+void append_pointer_token(std::string& pointer, std::string_view token) {
+  pointer += '/';
+  for (char c : token) {
+    if (c == '~') {
+      pointer += "~0";
+    } else if (c == '/') {
+      pointer += "~1";
+    } else {
+      pointer += c;
+    }
+  }
 }
 
 }  // namespace meihua

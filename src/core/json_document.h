@@ -32,6 +32,9 @@ struct TextPosition {
 constexpr int kMaxJsonDepth = 64;            // nesting of arrays/objects
 constexpr size_t kMaxJsonStringBytes = 4096;  // any one string (names, keys)
 
+// Appends "/" and `token` to a JSON pointer (RFC 6901: '~' as "~0", '/' as "~1").
+void append_pointer_token(std::string& pointer, std::string_view token);
+
 // Syntax error from parsing.
 struct JsonSyntaxError {
   TextPosition position;

@@ -78,4 +78,9 @@ struct Performance {
   const Pole* find_pole(int id) const;
 };
 
+// The stage of `doc` in a fresh Performance: fps, g, the poles, the start stance and
+// heading; no routine, keys, tempo, audio or edits (what generating a routine on that
+// stage starts from).
+Performance stage_of(const Performance& doc);
+
 }  // namespace meihua

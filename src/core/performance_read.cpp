@@ -23,13 +23,6 @@ using namespace perf_io;
 
 // ---- reading the document --------------------------------------------------------
 
-std::string quote_text(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s.substr(0, 64)) out += (static_cast<unsigned char>(c) < 0x20) ? '?' : c;
-  if (s.size() > 64) out += "...";
-  return out + "\"";
-}
-
 std::string too_long(double seconds) {
   return "time " + format_number(seconds) + " s is past the longest performance a file may hold (" +
          format_number(kMaxPerformanceSeconds) + " s = 24 h)";
@@ -56,6 +49,10 @@ class Reader {
     if (errors.size() >= 4 * kMaxReportedErrors) keep_first(kMaxReportedErrors);
   }
 
+  auto reporter() {
+    return [this](const std::string& pointer, std::string message) { error(pointer, std::move(message)); };
+  }
+
   // Sorts the errors into file order (stable: equal positions keep their report order)
   // and keeps the first `n`.
   void keep_first(size_t n) {
@@ -70,18 +67,7 @@ class Reader {
 
   // --- typed accessors: each reports a located error and returns nullopt on a mismatch.
 
-  std::optional<double> number(const json& v, const std::string& p) {
-    if (!v.is_number()) {
-      error(p, std::string("expected a number, got ") + v.type_name());
-      return std::nullopt;
-    }
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) {
-      error(p, "not a finite number");
-      return std::nullopt;
-    }
-    return d;
-  }
+  std::optional<double> number(const json& v, const std::string& p) { return read_number(v, p, reporter()); }
   std::optional<float> real(const json& v, const std::string& p) {
     const auto d = number(v, p);
     if (!d) return std::nullopt;
@@ -171,13 +157,7 @@ class Reader {
   }
 
   void unknown_fields(const json& obj, const std::string& p, std::initializer_list<std::string_view> allowed) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
-        std::string list;
-        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        error(child(p, it.key()), "unknown field " + quote_text(it.key()) + " (known: " + list + ")");
-      }
-    }
+    check_known_fields(obj, p, allowed, reporter());
   }
 
   std::optional<std::map<std::string, float>> params(const json& v, const std::string& p) {

@@ -1,7 +1,7 @@
 #include "core/routine_edits.h"
 
 #include "core/performance_io.h"
-
+#include "core/performance_io_internal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,13 +40,7 @@ Key apply(const Key& generated, const KeyEdit& e) {
 }  // namespace
 
 std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out) {
-  Performance copy;
-  copy.fps = doc.fps;
-  copy.g = doc.g;
-  copy.poles = doc.poles;
-  copy.start_left_pole = doc.start_left_pole;
-  copy.start_right_pole = doc.start_right_pole;
-  copy.start_yaw = doc.start_yaw;
+  Performance copy = stage_of(doc);
   copy.routine = doc.routine;
   static const Skeleton skeleton;
   std::vector<ChoreographyState> states;
@@ -141,13 +135,7 @@ std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRouti
                                                 RoutineChange* report) {
   RoutineChange c = plan_routine_change(doc, g, routine);
   // The unedited generation, regenerated from the first changed item on.
-  Performance gen;
-  gen.fps = doc.fps;
-  gen.g = doc.g;
-  gen.poles = doc.poles;
-  gen.start_left_pole = doc.start_left_pole;
-  gen.start_right_pole = doc.start_right_pole;
-  gen.start_yaw = doc.start_yaw;
+  Performance gen = stage_of(doc);
   gen.routine = routine;
   gen.timeline = g.keys;
   std::vector<ChoreographyState> states = g.states;
@@ -277,10 +265,10 @@ void read_key_edits(const JsonValue& v, const std::string& pointer, Performance&
                     const std::function<void(const std::string&, std::string)>& error) {
   if (!v.is_array()) return error(pointer, "expected an array of key edits");
   auto number = [&](const JsonValue& x, const std::string& p, double* out) {
-    if (!x.is_number()) return error(p, "expected a number"), false;
-    const double d = x.get<double>();
-    if (!std::isfinite(d) || std::fabs(d) > 3.4e38) return error(p, "number out of range"), false;
-    *out = d;
+    const std::optional<double> d = perf_io::read_number(x, p, error);
+    if (!d) return false;
+    if (std::fabs(*d) > 3.4e38) return error(p, "number out of range for a 32-bit float"), false;
+    *out = *d;
     return true;
   };
   for (size_t i = 0; i < v.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "core/tempo_io.h"
 
+#include "core/performance_io_internal.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,36 +20,12 @@ class TempoReader {
     errors_.push_back({std::string(file_), index_.find(pointer), pointer, std::move(message)});
   }
 
-  std::optional<double> number(const json& v, const std::string& p) {
-    if (!v.is_number()) {
-      error(p, std::string("expected a number, got ") + v.type_name());
-      return std::nullopt;
-    }
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) {
-      error(p, "not a finite number");
-      return std::nullopt;
-    }
-    return d;
+  auto reporter() {
+    return [this](const std::string& pointer, std::string message) { error(pointer, std::move(message)); };
   }
-
+  std::optional<double> number(const json& v, const std::string& p) { return perf_io::read_number(v, p, reporter()); }
   void unknown_fields(const json& obj, const std::string& p, std::initializer_list<std::string_view> allowed) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      bool known = false;
-      for (std::string_view a : allowed) known = known || a == it.key();
-      if (known) continue;
-      std::string list;
-      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      std::string shown(it.key().substr(0, 64));
-      for (char& c : shown) c = static_cast<unsigned char>(c) < 0x20 ? '?' : c;
-      error(p + "/" + escape_token(it.key()), "unknown field \"" + shown + "\" (known: " + list + ")");
-    }
-  }
-
-  static std::string escape_token(std::string_view token) {
-    std::string out;
-    for (char c : token) out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-    return out;
+    perf_io::check_known_fields(obj, p, allowed, reporter());
   }
 
   void read_tempo(const json& v, Performance& perf) {
@@ -145,23 +123,6 @@ class TempoReader {
   std::vector<PerformanceError>& errors_;
 };
 
-void write_json_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-}
-
 }  // namespace
 
 void read_tempo_fields(const JsonValue& root, const JsonPositionIndex& index, std::string_view file,
@@ -189,7 +150,7 @@ void write_tempo_fields(std::string& out, const Performance& perf) {
   }
   if (!perf.audio.empty()) {
     out += "  \"audio\": ";
-    write_json_string(out, perf.audio);
+    perf_io::write_string(out, perf.audio);
     out += ",\n";
   }
 }
