@@ -1,5 +1,6 @@
 #include "ui/commands.h"
 
+#include "core/jump_retime.h"
 #include "core/performance_io.h"
 
 #include <algorithm>
@@ -51,28 +52,6 @@ bool perform(EditorModel& model, std::string_view label, PartMask parts, const H
   const bool changed = model.history.perform(model.doc, label, parts, edit, merge);
   if (changed) model.refresh();
   return changed;
-}
-
-double& span_field(JumpSpan& s, int field) {
-  switch (field) {
-    case 0: return s.anticipate_start;
-    case 1: return s.takeoff;
-    case 2: return s.landing;
-    default: return s.recover_end;
-  }
-}
-
-void order_span(JumpSpan& s) {
-  s.takeoff = std::max(s.takeoff, s.anticipate_start);
-  s.landing = std::max(s.landing, s.takeoff);
-  s.recover_end = std::max(s.recover_end, s.landing);
-}
-
-// Index of a key of `keys` within `tolerance` of t, or -1.
-int key_near(const std::vector<Key>& keys, double t, double tolerance) {
-  const int i = find_segment(keys, t + tolerance);
-  if (i >= 0 && std::abs(keys[static_cast<size_t>(i)].time - t) <= tolerance) return i;
-  return -1;
 }
 
 bool same_key(const Key& a, const Key& b) {
@@ -147,54 +126,13 @@ Result make_drag(EditorModel& model, KeyDrag& drag, std::vector<KeyRef> moving, 
   return ok(model);
 }
 
-// Keys strictly inside (takeoff, landing) scale with the flight; keys and span times at
-// or after the landing shift by the change of flight time. Mid-flight keys of the body
-// (the apex group) are moved onto the new projectile path of the pelvis, and the feet
-// keep their offset from the pelvis, so the flight stays one parabola.
-void retime_flight(Performance& doc, double takeoff, double landing, double new_flight) {
-  const double old_flight = landing - takeoff;
-  const double shift = new_flight - old_flight;
-  const double scale = old_flight > 0.0 ? new_flight / old_flight : 1.0;
-  auto remap = [&](double t) {
-    if (t >= landing - kTimeEpsilon) return t + shift;
-    if (t > takeoff + kTimeEpsilon) return takeoff + (t - takeoff) * scale;
-    return t;
-  };
-  const std::vector<Key> old_pelvis = keys_of(doc, TrackId::pelvis);
-  for (Track& track : doc.timeline.tracks) {
-    for (Key& k : track.keys) k.time = remap(k.time);
-  }
-  for (JumpSpan& s : doc.timeline.jumps) {
-    for (int f = 0; f < 4; ++f) span_field(s, f) = remap(span_field(s, f));
-    order_span(s);
-  }
-  // The new path: one ballistic segment from the pelvis at takeoff to the pelvis at landing.
-  const int ia = key_near(old_pelvis, takeoff, kTimeEpsilon);
-  const int ib = key_near(old_pelvis, landing, kTimeEpsilon);
-  if (ia < 0 || ib <= ia + 1) return;  // no mid-flight pelvis keys: nothing to reshape
-  Key a = old_pelvis[static_cast<size_t>(ia)];
-  Key b = old_pelvis[static_cast<size_t>(ib)];
-  a.time = takeoff;
-  a.interp = Interp::ballistic;
-  b.time = takeoff + new_flight;
-  const std::vector<Key> path{a, b};
-  for (TrackId id : {TrackId::pelvis, TrackId::left_foot, TrackId::right_foot}) {
-    for (Key& k : keys_of(doc, id)) {
-      if (k.time <= takeoff + kTimeEpsilon || k.time >= takeoff + new_flight - kTimeEpsilon) continue;
-      const double old_t = takeoff + (k.time - takeoff) / scale;
-      const glm::vec3 delta = evaluate_track(path, k.time, doc.g).position - evaluate_track(old_pelvis, old_t, doc.g).position;
-      k.position += delta;
-    }
-  }
-}
-
 // Retimes jump j of doc to the flight time its parameters give (when reachable).
 bool retime_jump(Performance& doc, size_t j) {
   const JumpSpan span = doc.timeline.jumps[j];
   const JumpStatus st = compute_jump_status(doc, span);
   if (!st.reachable) return false;
   if (std::abs(st.flight_time - (span.landing - span.takeoff)) <= kTimeEpsilon) return false;
-  retime_flight(doc, span.takeoff, span.landing, st.flight_time);
+  retime_flight(doc, span.takeoff, span.landing, st.flight_time, kTimeEpsilon);
   return true;
 }
 
