@@ -19,16 +19,9 @@ MEIHUA=$1
 WORK=$2
 MODE=$3
 
-if [ "${MEIHUA_XVFB_INNER:-}" != 1 ]; then
-  for tool in xvfb-run xdotool; do
-    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
-  done
-  rm -rf "$WORK" && mkdir -p "$WORK"
-  export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$WORK/xdg-runtime}
-  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
-  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
-    xvfb-run -a -s "-screen 0 1280x720x24" bash "$0" "$@"
-fi
+# shellcheck source=tests/ui/window_test_common.sh
+. "$(dirname "$0")/window_test_common.sh"
+run_under_xvfb "$WORK" "$0" "$@"
 
 PID=""
 fail() {
@@ -37,14 +30,6 @@ fail() {
   command -v import >/dev/null 2>&1 && import -window root "$WORK/failure.png" 2>/dev/null && echo "screen: $WORK/failure.png"
   [ -n "$PID" ] && kill "$PID" 2>/dev/null
   exit 1
-}
-settle() { sleep "${1:-0.8}"; }
-press() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  settle 0.5
-  for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
-  settle
 }
 # The last printed value of a geometry line: rect NAME -> "x0 y0 x1 y1"; other -> its fields.
 rect() { grep "^geometry rect $1 " "$WORK/editor.log" | tail -n 1 | awk '{ print $4, $5, $6, $7 }'; }

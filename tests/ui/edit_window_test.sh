@@ -15,35 +15,16 @@ WORK=$3
 CHECK="$SRC/tests/ui/edit_window_check.cmake"
 CMAKE=${CMAKE_COMMAND:-cmake}
 
-if [ "${MEIHUA_XVFB_INNER:-}" != 1 ]; then
-  for tool in xvfb-run xdotool; do
-    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
-  done
-  rm -rf "$WORK" && mkdir -p "$WORK"
-  export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$WORK/xdg-runtime}
-  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
-  # GLIBC_TUNABLES: Xvfb's malloc keeps its frame-sized buffers (MEIHUA_XVFB_TUNABLES, set
-  # by tests/cli/edit.cmake and ./run); without it Xvfb spends ~25 ms of CPU faulting in
-  # each 1280x720 frame.
-  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
-    xvfb-run -a -s "-screen 0 1280x720x24" bash "$0" "$@"
-fi
+# shellcheck source=tests/ui/window_test_common.sh
+. "$(dirname "$0")/window_test_common.sh"
+run_under_xvfb "$WORK" "$0" "$@"
+PRESS_HOLD=0.6
 
 fail() {
   echo "FAIL: $*"
   [ -f "$WORK/editor.log" ] && tail -n 12 "$WORK/editor.log"
   command -v import >/dev/null 2>&1 && import -window root "$WORK/failure.png" 2>/dev/null && echo "screen: $WORK/failure.png"
   exit 1
-}
-settle() { sleep "${1:-0.8}"; }  # lavapipe frames are slow on a loaded machine: let a few pass
-# Keys are held for a while: ImGui 1.86 reads the key state once a frame, so a press and
-# release between two frames would be lost (a user's key press lasts longer anyway).
-press() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  settle 0.6
-  for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
-  settle
 }
 
 # The document: the demo as a file (or the small fixture when the demo cannot be written).

@@ -1,0 +1,37 @@
+# Sourced by the editor's window test scripts (tests/ui/edit_window_*.sh): the Xvfb
+# start-up and the input pacing they share.
+#
+#   run_under_xvfb WORK_DIR "$0" "$@"
+# Outside Xvfb: skips the test (exit 77) when xvfb-run or xdotool is missing, makes a
+# fresh WORK_DIR and a private XDG_RUNTIME_DIR, and runs the calling script again inside
+# a 1280x720 Xvfb (it does not return). Inside (MEIHUA_XVFB_INNER=1): returns at once.
+# GLIBC_TUNABLES comes from MEIHUA_XVFB_TUNABLES (set by tests/cli/edit.cmake and ./run):
+# it keeps Xvfb's frame-sized malloc buffers, without which Xvfb spends ~25 ms of CPU
+# faulting in each 1280x720 frame.
+run_under_xvfb() {
+  [ "${MEIHUA_XVFB_INNER:-}" = 1 ] && return 0
+  local work=$1 tool
+  shift
+  for tool in xvfb-run xdotool; do
+    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
+  done
+  rm -rf "$work" && mkdir -p "$work"
+  export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work/xdg-runtime}
+  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
+  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
+    xvfb-run -a -s "-screen 0 1280x720x24" bash "$@"
+}
+
+# Lets a few frames pass (lavapipe frames are slow on a loaded machine); default 0.8 s.
+settle() { sleep "${1:-0.8}"; }
+
+# Presses the keys together, holds them PRESS_HOLD seconds (default 0.5), releases them
+# in reverse order. Held for a while: ImGui 1.86 reads the key state once a frame, so a
+# press and release between two frames would be lost (a user's press lasts longer anyway).
+press() {
+  local k
+  for k in "$@"; do xdotool keydown "$k"; done
+  settle "${PRESS_HOLD:-0.5}"
+  for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
+  settle
+}
