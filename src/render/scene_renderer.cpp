@@ -1,6 +1,7 @@
 #include "render/scene_renderer.h"
 
 #include "render/gpu_layout.h"
+#include "render/scene_bounds.h"
 #include "shaders/floor.frag.h"
 #include "shaders/floor.vert.h"
 #include "shaders/mesh.frag.h"
@@ -467,10 +468,9 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   // Palette: world joint matrices times inverse bind (bind pose when none are given).
   std::vector<glm::mat4> skin(kJointCount, glm::mat4(1.0f));
   if (frame.joint_model.size() >= static_cast<size_t>(kJointCount)) {
-    for (int j = 0; j < kJointCount; ++j) {
-      skin[static_cast<size_t>(j)] = frame.joint_model[static_cast<size_t>(j)] *
-                                     r.skeleton.inverse_bind_model()[static_cast<size_t>(j)];
-    }
+    SkinningPaletteJob{std::span<const glm::mat4>(frame.joint_model).first(kJointCount), r.skeleton.inverse_bind_model(),
+                       skin}
+        .run();
   }
   setSkinningPalette(r.skin, skin);
   r.lion_model = frame.lion_head;
@@ -490,17 +490,13 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
     r.stage_poles = frame.poles;
   }
 
-  // Bounds of the stage (the poles and the performer): the mat, the sun's frustum. The
-  // poles' box (radius and height included) and the box of their axes, in one pass.
-  glm::vec3 pole_box_lo(1e9f), pole_box_hi(-1e9f), pole_lo(1e9f), pole_hi(-1e9f);
-  for (const ScenePole& p : frame.poles) {
-    pole_box_lo = glm::min(pole_box_lo, glm::vec3(p.x - p.radius, 0.0f, p.z - p.radius));
-    pole_box_hi = glm::max(pole_box_hi, glm::vec3(p.x + p.radius, p.height, p.z + p.radius));
-    pole_lo = glm::min(pole_lo, glm::vec3(p.x, 0.0f, p.z));
-    pole_hi = glm::max(pole_hi, glm::vec3(p.x, 0.0f, p.z));
-  }
+  // Bounds of the stage (the poles and the performer): the mat, the sun's frustum
+  // (render/scene_bounds.h).
+  const PoleBounds poles = pole_bounds(frame.poles);
+  glm::vec3 pole_lo = poles.axis_lo, pole_hi = poles.axis_hi;
   const glm::vec3 root = frame.joint_model.empty() ? glm::vec3(0.0f) : glm::vec3(frame.joint_model[0][3]);
-  const glm::vec3 performer_lo = root - glm::vec3(1.2f, root.y, 1.2f), performer_hi = root + glm::vec3(1.2f, 1.3f, 1.2f);
+  glm::vec3 performer_lo, performer_hi;
+  performer_bounds(root, performer_lo, performer_hi);
   if (frame.poles.empty()) {
     pole_lo = performer_lo;
     pole_hi = performer_hi;
@@ -510,13 +506,7 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   // are redrawn (rarely; never in the demo).
   const bool inside = glm::all(glm::greaterThanEqual(performer_lo, r.light_lo)) && glm::all(glm::lessThanEqual(performer_hi, r.light_hi));
   if (stage_changed || !inside) {
-    glm::vec3 box_lo = performer_lo, box_hi = performer_hi;
-    if (!frame.poles.empty()) {
-      box_lo = glm::min(box_lo, pole_box_lo - glm::vec3(1.2f, 0.0f, 1.2f));
-      box_hi = glm::max(box_hi, pole_box_hi + glm::vec3(1.2f, 2.2f, 1.2f));
-    }
-    r.light_lo = box_lo;
-    r.light_hi = box_hi;
+    light_bounds(performer_lo, performer_hi, poles, !frame.poles.empty(), r.light_lo, r.light_hi);
     r.shadow_static_pending = true;
   }
   const glm::vec3 lo = r.light_lo, hi = r.light_hi;
@@ -525,34 +515,15 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
 
   // Where on the floor a shadow can fall: the caster bounds and their projection along
   // the sun onto y = 0, with a margin. The floor outside it is drawn without shadow lookups.
-  {
-    glm::vec2 flo(lo.x, lo.z), fhi(hi.x, hi.z);
-    for (int c = 0; c < 8; ++c) {
-      const glm::vec3 p((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-      const glm::vec2 q = glm::vec2(p.x, p.z) - glm::vec2(kSunDirection.x, kSunDirection.z) * (p.y / kSunDirection.y);
-      flo = glm::min(flo, q);
-      fhi = glm::max(fhi, q);
-    }
-    // The mat (and its border) lies inside it too: the plain floor's pipeline draws no mat.
-    const glm::vec2 mat_centre(r.mat_centre.x, r.mat_centre.z);
-    flo = glm::min(flo, mat_centre - r.mat_half) - glm::vec2(kFloorShadowMargin);
-    fhi = glm::max(fhi, mat_centre + r.mat_half) + glm::vec2(kFloorShadowMargin);
-    const glm::vec2 edge(kFloorHalfSize);
-    flo = glm::clamp(flo, -edge, edge);
-    fhi = glm::clamp(fhi, -edge, edge);
-    r.floor_shadow_rect = glm::vec4(flo, glm::max(flo, fhi));
-  }
-
-  const glm::vec3 centre = (lo + hi) * 0.5f;
-  const float radius = std::max(1.0f, 0.5f * glm::length(hi - lo) + 0.3f);
-  const glm::mat4 light_view = glm::lookAt(centre + kSunDirection * (radius * 2.0f), centre, glm::vec3(0, 1, 0));
-  const glm::mat4 light_proj = glm::ortho(-radius, radius, -radius, radius, 0.1f, radius * 4.0f);
+  r.floor_shadow_rect = floor_shadow_rect(lo, hi, kSunDirection, glm::vec2(r.mat_centre.x, r.mat_centre.z), r.mat_half,
+                                          kFloorShadowMargin, kFloorHalfSize);
+  const SunFrustum sun = sun_frustum(lo, hi, kSunDirection);
 
   const float aspect = static_cast<float>(r.width) / static_cast<float>(r.height);
   const glm::mat4 view_proj = frame.camera.projection(aspect) * frame.camera.view();
   gpu::SceneUniforms u{};
   u.view_proj = view_proj;
-  u.light_view_proj = light_proj * light_view;
+  u.light_view_proj = sun.projection * sun.view;
   u.inv_view_proj = glm::inverse(view_proj);
   u.camera_position = glm::vec4(frame.camera.position(), 1.0f);
   u.sun_direction = glm::vec4(kSunDirection, 0.0f);
