@@ -135,9 +135,13 @@ double ease_curve(double x1, double y1, double x2, double y2, double u) {
   // Written so NaN goes to 0 as well.
   if (!(u > 0.0)) return 0.0;
   if (!(u < 1.0)) return 1.0;
-  // fmax/fmin also map a NaN abscissa to a bound, so the bracket stays [0, 1].
-  const double p1 = std::fmin(std::fmax(x1, 0.0), 1.0);
-  const double p2 = std::fmin(std::fmax(x2, 0.0), 1.0);
+  // A NaN abscissa goes to 0, so the bracket stays [0, 1]. (Comparisons, not
+  // std::fmin/fmax: those are library calls here.)
+  auto unit = [](double x) { return x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0; };
+  const double p1 = unit(x1);
+  const double p2 = unit(x2);
+  // Control points on the diagonal: y(s) = x(s) for every s, so y = u exactly.
+  if (p1 == y1 && p2 == y2) return u;
   const double s = solve_s(p1, p2, u);
   return power_basis(y1, y2).value(s);
 }

@@ -92,7 +92,9 @@ bool SamplePoseJob::run() const {
   PoseSample& out = *output;
   out.time = time;
   for (int t = 0; t < kTrackCount; ++t) {
-    out.tracks[static_cast<size_t>(t)] = evaluate_track(perf.timeline.tracks[static_cast<size_t>(t)].keys, time, perf.g);
+    // The output's previous segment is the hint: the next frame is nearly always in it.
+    TrackValue& v = out.tracks[static_cast<size_t>(t)];
+    v = evaluate_track(perf.timeline.tracks[static_cast<size_t>(t)].keys, time, perf.g, v.segment);
   }
   auto value = [&](TrackId id) -> const TrackValue& { return out.tracks[static_cast<size_t>(id)]; };
   auto has_keys = [&](TrackId id) { return !track_of(perf, id).keys.empty(); };

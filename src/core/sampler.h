@@ -8,7 +8,8 @@
 //
 // Spaces: `local` is relative to each joint's parent (the pelvis's local transform is
 // its world placement), `model` is world space. Units: metres, seconds, radians.
-// Sampling allocates nothing; keys are found by binary search (cost grows with log n).
+// Sampling allocates nothing; keys are found by binary search (cost grows with log n),
+// after trying the segments the output holds from its previous sample (playback: O(1)).
 #pragma once
 
 #include "core/ik.h"

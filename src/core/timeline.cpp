@@ -57,10 +57,26 @@ int find_segment(std::span<const Key> keys, double t) {
   return static_cast<int>(it - keys.begin()) - 1;
 }
 
-TrackValue evaluate_track(std::span<const Key> keys, double t, double g) {
+int find_segment(std::span<const Key> keys, double t, int hint) {
+  const int n = static_cast<int>(keys.size());
+  // Segment i holds t when keys[i].time <= t (or i = -1) and t < keys[i + 1].time (or
+  // i + 1 = n): for keys in increasing time exactly one i does, the binary search's.
+  auto holds = [&](int i) {
+    return (i < 0 || keys[static_cast<size_t>(i)].time <= t) && (i + 1 >= n || t < keys[static_cast<size_t>(i) + 1].time);
+  };
+  if (hint >= -1 && hint < n) {
+    if (holds(hint)) return hint;
+    if (hint + 1 < n && holds(hint + 1)) return hint + 1;
+  }
+  return find_segment(keys, t);
+}
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g) { return evaluate_track(keys, t, g, -2); }
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint) {
   TrackValue out;
   if (keys.empty()) return out;
-  const int i = find_segment(keys, t);
+  const int i = find_segment(keys, t, hint);
   if (i < 0 || i + 1 >= static_cast<int>(keys.size()) || keys[static_cast<size_t>(i)].interp == Interp::hold) {
     const Key& k = keys[static_cast<size_t>(std::max(i, 0))];
     out.position = k.position;

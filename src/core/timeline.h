@@ -91,6 +91,10 @@ struct Timeline {
 
 // Index of the last key with time <= t (binary search), or -1 before the first key.
 int find_segment(std::span<const Key> keys, double t);
+// The same, trying `hint` and the segment after it first (playback moves forward a frame
+// at a time, so the previous frame's segment is nearly always the answer): O(1) then,
+// else the binary search. Any hint gives the same answer; only the cost differs.
+int find_segment(std::span<const Key> keys, double t, int hint);
 
 // A track's value at one time.
 struct TrackValue {
@@ -105,5 +109,7 @@ struct TrackValue {
 // the left key and lands on the right key after the interval, horizontal motion uniform).
 // Yaw takes the shorter way round. Empty keys give the default value.
 TrackValue evaluate_track(std::span<const Key> keys, double t, double g);
+// The same, with a segment hint for find_segment (e.g. the previous frame's segment).
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint);
 
 }  // namespace meihua
