@@ -4,6 +4,11 @@
 //                             from GPU timestamps around the dispatch (median of runs,
 //                             after warm-up runs that JIT the shader on lavapipe)
 //   gpu_skin_exact_verts_per_s  the exact (float) path, same mesh
+//   gpu_skin_cpu_ns_per_vertex  CPU time of all the process's threads (lavapipe's workers
+//                             included) per vertex of the packed pass: on a shared machine
+//                             other processes stretch the wall (timestamp) time, not
+//                             this; on an idle 2-core machine the wall-time rate is about
+//                             2e9 / this (both workers busy)
 //   memcpy_gb_per_s           host memcpy of 64 MiB blocks in the same run (bytes copied/s)
 //   skin_bandwidth_fraction   (bytes the packed pass reads + writes per second) /
 //                             (2 x memcpy bytes/s): 1.0 would be memory-bound
@@ -78,18 +83,23 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
     const std::vector<glm::mat4> palette = bench::demo_jump_palette(skeleton);
     bench::GpuTimer timer;
     bench::createGpuTimer(timer, device);
-    auto time_path = [&](render::GpuSkinLayout layout, int warmup, int runs) {
+    // Median GPU seconds of one dispatch; *cpu_s: the process's CPU seconds per dispatch.
+    auto time_path = [&](render::GpuSkinLayout layout, int warmup, int runs, double* cpu_s) {
       render::SkinningPass pass;
       render::createSkinningPass(pass, device, timer.pool, layout, mesh);
       render::setSkinningPalette(pass, palette);
-      const double s = bench::medianGpuSeconds(timer, device, warmup, runs, [&](VkCommandBuffer cmd) {
-        render::recordSkinning(pass, cmd, SkinningMethod::lbs);
-      });
+      const auto record = [&](VkCommandBuffer cmd) { render::recordSkinning(pass, cmd, SkinningMethod::lbs); };
+      for (int r = 0; r < warmup; ++r) bench::timeCommands(timer, device, record);  // JIT
+      std::vector<double> seconds;
+      const double cpu0 = bench::process_seconds();
+      for (int r = 0; r < runs; ++r) seconds.push_back(bench::timeCommands(timer, device, record));
+      *cpu_s = (bench::process_seconds() - cpu0) / runs;
       render::destroySkinningPass(pass, device);
-      return s;
+      return bench::median(std::move(seconds));
     };
-    const double packed_s = time_path(render::GpuSkinLayout::packed, 3, reps);
-    const double exact_s = time_path(render::GpuSkinLayout::exact, 2, options.quick ? 2 : 5);
+    double packed_cpu_s = 0.0, exact_cpu_s = 0.0;
+    const double packed_s = time_path(render::GpuSkinLayout::packed, 3, reps, &packed_cpu_s);
+    const double exact_s = time_path(render::GpuSkinLayout::exact, 2, options.quick ? 2 : 5, &exact_cpu_s);
     bench::destroyGpuTimer(timer, device);
 
     const double n = static_cast<double>(mesh.vertex_count());
@@ -98,6 +108,7 @@ void bench_render(nlohmann::json& report, const BenchOptions& options) {
     report["gpu_skin_vertices"] = n;
     report["gpu_skin_verts_per_s"] = packed_s > 0 ? n / packed_s : 0.0;
     report["gpu_skin_exact_verts_per_s"] = exact_s > 0 ? n / exact_s : 0.0;
+    report["gpu_skin_cpu_ns_per_vertex"] = n > 0 ? packed_cpu_s * 1e9 / n : 0.0;
     report["memcpy_gb_per_s"] = memcpy_rate * 1e-9;
     report["skin_bandwidth_fraction"] = packed_s > 0 ? (n * bytes_per_vertex / packed_s) / (2.0 * memcpy_rate) : 0.0;
   }

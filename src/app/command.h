@@ -5,6 +5,8 @@
 // malformed file, an unreachable jump); 3 no Vulkan device or no display.
 #pragma once
 
+#include "core/exit_codes.h"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -14,10 +16,11 @@
 
 namespace meihua::app {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
-constexpr int kExitNoDevice = 3;
+// The exit codes (core/exit_codes.h), as app:: names too.
+using meihua::kExitFailure;
+using meihua::kExitNoDevice;
+using meihua::kExitOk;
+using meihua::kExitUsage;
 
 // Thrown by a command to stop with a one-line message and an exit code.
 struct CommandError : std::runtime_error {
