@@ -77,8 +77,70 @@ struct Entry {
   bool operator<(const Entry& o) const {  // for std::priority_queue: the smallest f on top
     if (o.f < f) return true;
     if (f < o.f) return false;
+    if (g < o.g) return true;  // equal f: the deeper entry first
+    if (o.g < g) return false;
     return seq > o.seq;
   }
+};
+
+// The closed set: state key -> node, open addressing with linear probing (keys are
+// never ~0: a pole index is below 65535).
+class KeyMap {
+ public:
+  KeyMap() : slots_(1024, Slot{kEmpty, -1}) {}
+  int find(uint64_t key) const {
+    for (size_t i = hash(key) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i].key == key) return slots_[i].value;
+      if (slots_[i].key == kEmpty) return -1;
+    }
+  }
+  bool contains(uint64_t key) const { return find(key) >= 0; }
+  void insert(uint64_t key, int value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place(key, value);
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  struct Slot {
+    uint64_t key;
+    int value;
+  };
+  static size_t hash(uint64_t k) {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdull;
+    k ^= k >> 33;
+    return static_cast<size_t>(k);
+  }
+  void place(uint64_t key, int value) {
+    size_t i = hash(key) & (slots_.size() - 1);
+    while (slots_[i].key != kEmpty && slots_[i].key != key) i = (i + 1) & (slots_.size() - 1);
+    if (slots_[i].key == kEmpty) ++size_;
+    slots_[i] = {key, value};
+  }
+  void grow() {
+    std::vector<Slot> old(2 * slots_.size(), Slot{kEmpty, -1});
+    old.swap(slots_);
+    size_ = 0;
+    for (const Slot& s : old) {
+      if (s.key != kEmpty) place(s.key, s.value);
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t size_ = 0;
+};
+
+// The landing pelvis of a jump onto two poles at the heading it was last computed for:
+// the poles fix the heading up to whole turns, so it is computed again only when the
+// turn count differs.
+// On one pole the landing stance turns rigidly with the heading: its pelvis is the same
+// at every heading. `raw` is the heading the poles give (two poles at least 0.2 m apart).
+struct LandingCache {
+  bool valid = false, ok = false;
+  float heading = 0.0f;
+  glm::vec3 p1{0.0f};
+  bool two_poles = false;
+  float raw = 0.0f;
 };
 
 class Planner {
@@ -90,6 +152,26 @@ class Planner {
     for (const Pole& p : stage_.poles) hmin_ = std::min(hmin_, p.height), hmax_ = std::max(hmax_, p.height);
     // Spatial hash: 1 m cells.
     for (size_t i = 0; i < stage_.poles.size(); ++i) cells_[cell_of(stage_.poles[i].ground)].push_back(static_cast<int>(i));
+    near_.resize(stage_.poles.size());
+    for (size_t i = 0; i < stage_.poles.size(); ++i) {
+      radius_max_ = std::max(radius_max_, stage_.poles[i].radius);
+      for_poles_within(stage_.poles[i].ground, kRouteStanceWidth, [&](int j) {
+        if (j != static_cast<int>(i)) near_[i].push_back(j);
+      });
+      std::sort(near_[i].begin(), near_[i].end());
+    }
+    near_base_.resize(stage_.poles.size() + 1, 0);
+    for (size_t i = 0; i < stage_.poles.size(); ++i) near_base_[i + 1] = near_base_[i] + near_[i].size();
+    landing_cache_.resize(near_base_.back());
+    for (size_t i = 0; i < stage_.poles.size(); ++i) {
+      for (size_t k = 0; k < near_[i].size(); ++k) {
+        LandingCache& c = landing_cache_[near_base_[i] + k];
+        const int a = static_cast<int>(i), b = near_[i][k];
+        c.two_poles = glm::length(pole(a).ground - pole(b).ground) >= 0.2f;
+        if (c.two_poles) c.raw = pole_pair_heading(a, b);
+      }
+    }
+    one_pole_cache_.resize(stage_.poles.size());
     const PoserParams none;
     spacing_ = poser_param(Poser::PF3, none, "spacing");
     stand_ext_ = poser_param(Poser::PT1, none, "extension");
@@ -122,12 +204,13 @@ class Planner {
       }
     }
     jump_fixed_ = default_jump_duration(0.0);
-    c_min_ = jump_fixed_;
+    c_min_step_ = INFINITY;
     for (int p = 0; p < kActionCount; ++p) {
       for (int a = 1; a <= 5; ++a) {
-        if (step_cost_[p][a] > 0) c_min_ = std::min(c_min_, step_cost_[p][a]);
+        if (step_cost_[p][a] > 0) c_min_step_ = std::min(c_min_step_, step_cost_[p][a]);
       }
     }
+    c_min_ = std::min(jump_fixed_, c_min_step_);
     // The longest a stance's midpoint can travel in one move: a step at most the stance
     // width plus the shared-pole offset; a jump its R, bounded by the projectile's reach
     // from the highest take-off pelvis to the lowest landing pelvis.
@@ -150,13 +233,17 @@ class Planner {
   Skeleton sk_;
   std::unordered_map<int, int> index_;
   std::unordered_map<int64_t, std::vector<int>> cells_;
-  std::unordered_map<int, std::vector<int>> near_;  // pole index -> poles within the stance width
+  std::vector<std::vector<int>> near_;  // pole index -> the other poles within the stance width, sorted
+  float radius_max_ = 0.0f;             // the widest pole top's radius
+  std::vector<size_t> near_base_;       // ordered pole pairs (a, near(a)[k]) are numbered near_base_[a] + k
+  mutable std::vector<LandingCache> landing_cache_;  // by ordered pole pair
+  mutable std::vector<LandingCache> one_pole_cache_;  // by pole
   float hmin_ = 0, hmax_ = 0, spacing_ = 0.13f, stand_ext_ = 0.88f, free_ext_ = 0.95f;
   float takeoff_ext_ = 0.95f, landing_ext_ = 0.8f;
   double step_cost_[kActionCount][kActionCount]{};
   bool pivot_[kActionCount][kActionCount]{};
   int class_[kActionCount]{};
-  double jump_fixed_ = 0, c_min_ = 0, r_max_ = 0, step_mid_ = 0;
+  double jump_fixed_ = 0, c_min_ = 0, c_min_step_ = 0, r_max_ = 0, step_mid_ = 0;
   double lift_min_ = 0;  // the pelvis stands at least this far above the lower sole
   float start_yaw_ = 0.0f;
   bool exact_arcs_ = false;  // enumerate() picks arcs at once (candidates()) or lazily (run())
@@ -186,16 +273,7 @@ class Planner {
       }
     }
   }
-  const std::vector<int>& near(int i) {
-    auto it = near_.find(i);
-    if (it != near_.end()) return it->second;
-    std::vector<int> list;
-    for_poles_within(pole(i).ground, kRouteStanceWidth, [&](int j) {
-      if (j != i) list.push_back(j);
-    });
-    std::sort(list.begin(), list.end());
-    return near_[i] = std::move(list);
-  }
+  const std::vector<int>& near(int i) const { return near_[static_cast<size_t>(i)]; }
 
   int pole_index(int id) const {
     const auto it = index_.find(id);
@@ -238,7 +316,7 @@ class Planner {
     const double k = std::ceil(distance / d_max - 1e-9);
     return c_min_ * k + std::max(0.0, distance - k * step_mid_) / rq_.max_v0;
   }
-  Cost heuristic(const glm::vec2& mid, int via) const {
+  Cost midpoint_heuristic(const glm::vec2& mid, int via) const {
     constexpr double half = 0.5 * kRouteStanceWidth + 0.1;  // a stance's midpoint to its poles
     double d = 0.0;
     glm::vec2 at = mid;
@@ -252,11 +330,210 @@ class Planner {
     d += std::max(0.0, double(glm::length(goal_mid() - at)) - (slack - half) - 0.1);
     return {rq_.prefer == RoutePrefer::time ? relaxed_cost(d) : 0.0, relaxed_cost(d)};
   }
-  Cost move_cost(const Move& m) const {
-    const double primary = rq_.prefer == RoutePrefer::time    ? m.duration
-                           : rq_.prefer == RoutePrefer::steps ? (m.jump ? 0.0 : 1.0)
-                                                              : (m.jump ? 1.0 : 0.0);
-    return {primary, m.duration};
+  // The heuristic of the state on poles (left, right) with `via` via poles passed and its
+  // stance midpoint at `mid`: the larger of the midpoint bound and the pair-graph bound.
+  // A state the pair graph cannot bring to the goal at all is queued behind every other
+  // (kUnreachable added): it is expanded only when no route exists, to find the gap.
+  Cost heuristic(int left, int right, const glm::vec2& mid, int via) const {
+    const Cost h = midpoint_heuristic(mid, via);
+    if (pair_h_.empty()) return h;
+    const int p = pair_of(left, right);
+    if (p < 0) return h;
+    const Cost ph = pair_h_[static_cast<size_t>(via)][static_cast<size_t>(p)];
+    if (!std::isfinite(ph.primary)) return Cost{h.primary + kUnreachable, h.time + kUnreachable};
+    return h < ph ? ph : h;
+  }
+  Cost move_cost_of(bool jump, double duration) const {
+    const double primary = rq_.prefer == RoutePrefer::time    ? duration
+                           : rq_.prefer == RoutePrefer::steps ? (jump ? 0.0 : 1.0)
+                                                              : (jump ? 1.0 : 0.0);
+    return {primary, duration};
+  }
+  Cost move_cost(const Move& m) const { return move_cost_of(m.jump, m.duration); }
+
+  // ---- the pair graph ----------------------------------------------------------------
+  // A relaxation of the search: a node for every unordered pair of poles a stance can
+  // stand on (one pole, or two at most the stance width apart), no headings, yaws or
+  // previous actions. Its edges: a step joins two pairs that share a pole, at the least
+  // cost of any step; a jump joins two pairs whose ground midpoints are at most the
+  // longest jump (r_max_) plus the soles' play on the discs (jump_slack_) apart, at the
+  // fixed jump time plus the flight at max_v0 over the distance less that play. Every
+  // move of the search maps onto an edge no dearer than it, so the distances to the
+  // goal (a Dijkstra from it, one round a via pole, each from the pairs on its pole at
+  // the next round's distances) are a consistent lower bound of the cost to go.
+  static constexpr double kUnreachable = 1e6;
+  struct PairNode {
+    int a = -1, b = -1;  // a <= b
+    glm::vec2 mid{0.0f};
+    double slack = 0.0;         // how far the stance's pelvis may stand from `mid` (the soles' play on the discs)
+    double take_off_max = 0.0;  // the take-off pelvis stands at most this high
+    double landing_min = 0.0;   // the landing pelvis at least this high (NaN: no jump lands here)
+  };
+  // The shortest flight at launch speeds up to v0 over at least `distance` and a rise of
+  // at least `rise` (NaN when none reaches): a projectile flying t seconds needs
+  // v^2 t^2 = d^2 + (rise' + g t^2 / 2)^2, least at the rise' nearest -g t^2 / 2.
+  static double least_flight(double distance, double rise, double v0, double g) {
+    const double t0 = distance / v0;
+    if (-0.5 * g * t0 * t0 >= rise) return t0;
+    const double b = v0 * v0 - g * rise, disc = b * b - g * g * (distance * distance + rise * rise);
+    if (disc < 0.0 || b < 0.0) return NAN;
+    return std::sqrt(2.0 * (b - std::sqrt(disc)) / (g * g));
+  }
+  std::vector<PairNode> pairs_;
+  std::vector<std::vector<std::pair<int, int>>> pairs_of_pole_;  // pole -> (other pole, pair)
+  std::vector<std::vector<Cost>> pair_h_;                        // [via passed][pair]; empty: not used
+  double jump_slack_ = 0.0;
+  size_t pair_relaxations_ = 0;
+
+  int pair_of(int l, int r) const {
+    if (l < 0 || r < 0) return -1;
+    for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(l)]) {
+      if (other == r) return index;
+    }
+    return -1;
+  }
+
+  void build_pair_heuristic() {
+    const size_t n = stage_.poles.size();
+    pairs_of_pole_.assign(n, {});
+    for (size_t i = 0; i < n; ++i) {
+      const int a = static_cast<int>(i);
+      auto add = [&](int b) {
+        const int index = static_cast<int>(pairs_.size());
+        PairNode node{a, b, 0.5f * (pole(a).ground + pole(b).ground)};
+        const Pole &pa = pole(a), &pb = pole(b);
+        const double top = std::min(pa.height, pb.height);
+        node.slack = double(std::max(pa.radius, pb.radius)) + (a == b ? double(spacing_) : 0.0) + 1e-3;
+        node.take_off_max = top + lift_min_ + double(takeoff_ext_) * double(leg_length(sk_)) + 1e-3;
+        // The landing pelvis as landing() computes it: on two poles the heading is theirs
+        // (either way round), on one pole the stance turns with the heading, rigidly.
+        node.landing_min = NAN;
+        auto land = [&](int l, int r, float heading) {
+          std::array<FootState, 2> feet;
+          feet[0] = {pole(l).top(), heading, pole(l).id};
+          feet[1] = {pole(r).top(), heading, pole(r).id};
+          if (l == r) {
+            const glm::vec3 off = rotate_yaw(heading, {spacing_ * 0.5f, 0.0f, 0.0f});
+            feet[0].sole += off;
+            feet[1].sole -= off;
+          }
+          if (const auto p1 = pelvis_over(feet, heading, landing_ext_)) {
+            const double y = double(p1->y) - 1e-3;
+            node.landing_min = std::isnan(node.landing_min) ? y : std::min(node.landing_min, y);
+          }
+        };
+        const glm::vec2 d = pa.ground - pb.ground;
+        if (a == b) {
+          land(a, a, 0.0f);
+        } else if (glm::length(d) >= 0.2f) {
+          land(a, b, yaw_of(glm::vec3(-d.y, 0.0f, d.x)));
+          land(b, a, yaw_of(glm::vec3(d.y, 0.0f, -d.x)));
+        } else {
+          node.landing_min = top + lift_min_;  // the heading is the take-off's: any
+        }
+        pairs_.push_back(node);
+        pairs_of_pole_[i].push_back({b, index});
+        if (b != a) pairs_of_pole_[static_cast<size_t>(b)].push_back({a, index});
+      };
+      add(a);
+      for (int b : near(a)) {
+        if (b > a) add(b);
+      }
+    }
+    jump_slack_ = 2.0 * (double(radius_max_) + double(spacing_)) + 1e-3;
+    const double jump_reach = r_max_ + jump_slack_;
+    const double v0_bound = rq_.max_v0 + 1e-5;  // arcs round V0 to whole cm/s
+    // Pairs by their midpoints in cells of the jump's reach: a pair's jump neighbours are
+    // in the 3x3 cells around its own. Too many neighbour checks: no pair bound.
+    const double cell = std::max(0.5, jump_reach);
+    std::unordered_map<int64_t, std::vector<int>> cells;
+    auto cell_index = [&](const glm::vec2& p) {
+      return std::pair<int, int>{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))};
+    };
+    for (size_t k = 0; k < pairs_.size(); ++k) {
+      const auto [x, z] = cell_index(pairs_[k].mid);
+      cells[cell_key(x, z)].push_back(static_cast<int>(k));
+    }
+    double checks = 0.0;
+    for (const auto& [key, list] : cells) {
+      const int x = static_cast<int>(key >> 32), z = static_cast<int>(static_cast<int32_t>(key & 0xffffffff));
+      double around = 0.0;
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(cell_key(x + dx, z + dz));
+          if (it != cells.end()) around += double(it->second.size());
+        }
+      }
+      checks += around * double(list.size());
+    }
+    const size_t rounds = rq_.via.size() + 1;
+    if (checks * double(rounds) > 2.0e7 || double(pairs_.size()) * double(rounds) > 4.0e6) return;
+
+    const Cost step_edge = move_cost_of(false, c_min_step_);
+    const Cost inf{INFINITY, INFINITY};
+    pair_h_.assign(rounds, std::vector<Cost>(pairs_.size(), inf));
+    using Item = std::pair<Cost, int>;
+    auto later = [](const Item& x, const Item& y) { return y.first < x.first; };
+    for (size_t round = rounds; round-- > 0;) {
+      std::vector<Cost>& h = pair_h_[round];
+      std::priority_queue<Item, std::vector<Item>, decltype(later)> queue(later);
+      if (round + 1 == rounds) {
+        const int goal = pair_of(pole_index(rq_.to.left), pole_index(rq_.to.right));
+        if (goal >= 0) {
+          h[static_cast<size_t>(goal)] = Cost{};
+          queue.push({Cost{}, goal});
+        }
+      } else {
+        // The pairs on this round's via pole, at the next round's distances.
+        const int v = pole_index(rq_.via[round]);
+        for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(v)]) {
+          const Cost c = pair_h_[round + 1][static_cast<size_t>(index)];
+          if (std::isfinite(c.primary)) {
+            h[static_cast<size_t>(index)] = c;
+            queue.push({c, index});
+          }
+        }
+      }
+      std::vector<char> done(pairs_.size(), 0);
+      while (!queue.empty()) {
+        const auto [c, k] = queue.top();
+        queue.pop();
+        if (done[static_cast<size_t>(k)]) continue;
+        done[static_cast<size_t>(k)] = 1;
+        auto relax = [&](int j, const Cost& edge) {
+          ++pair_relaxations_;
+          const Cost cj = c + edge;
+          if (cj < h[static_cast<size_t>(j)]) {
+            h[static_cast<size_t>(j)] = cj;
+            queue.push({cj, j});
+          }
+        };
+        const PairNode& pk = pairs_[static_cast<size_t>(k)];
+        for (int shared : {pk.a, pk.b}) {
+          for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(shared)]) {
+            if (index != k && !done[static_cast<size_t>(index)]) relax(index, step_edge);
+          }
+          if (pk.a == pk.b) break;
+        }
+        const auto [x, z] = cell_index(pk.mid);
+        for (int dx = -1; dx <= 1; ++dx) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = cells.find(cell_key(x + dx, z + dz));
+            if (it == cells.end()) continue;
+            for (int j : it->second) {
+              if (j == k || done[static_cast<size_t>(j)] || std::isnan(pk.landing_min)) continue;
+              // A jump from pair j onto pair k.
+              const PairNode& pj = pairs_[static_cast<size_t>(j)];
+              const double d = glm::length(pj.mid - pk.mid);
+              if (d > jump_reach) continue;
+              const double flight = least_flight(std::max(0.0, d - pj.slack - pk.slack),
+                                                 pk.landing_min - pj.take_off_max, v0_bound, stage_.g);
+              if (!std::isnan(flight)) relax(j, move_cost_of(true, jump_fixed_ + flight));
+            }
+          }
+        }
+      }
+    }
   }
 
   // ---- moves ------------------------------------------------------------------------
@@ -313,24 +590,47 @@ class Planner {
     float heading = 0.0f;
     glm::vec3 p0{0.0f}, p1{0.0f};
   };
-  std::optional<Landing> landing(const PoseState& pose, int la, int rb) const {
+  // `take_off`: the take-off pelvis when the caller has it; `cache`: see LandingCache.
+  float pole_pair_heading(int la, int rb) const {
+    return yaw_of(glm::vec3(-(pole(la).ground.y - pole(rb).ground.y), 0.0f, pole(la).ground.x - pole(rb).ground.x));
+  }
+  std::optional<Landing> landing(const PoseState& pose, int la, int rb, const std::optional<glm::vec3>* take_off = nullptr,
+                                 LandingCache* cache = nullptr) const {
     Landing out;
     float heading = pose.yaw;
-    if (la != rb && glm::length(pole(la).ground - pole(rb).ground) >= 0.2f) {
-      heading = yaw_of(glm::vec3(-(pole(la).ground.y - pole(rb).ground.y), 0.0f, pole(la).ground.x - pole(rb).ground.x));
+    bool two_poles = false;
+    if (cache && la != rb) {
+      two_poles = cache->two_poles;
+      if (two_poles) heading = cache->raw;
+    } else {
+      two_poles = la != rb && glm::length(pole(la).ground - pole(rb).ground) >= 0.2f;
+      if (two_poles) heading = pole_pair_heading(la, rb);
     }
     out.heading = pose.yaw + std::remainder(heading - pose.yaw, 2.0f * kPi);
-    std::array<FootState, 2> land;
-    land[0] = {pole(la).top(), out.heading, pole(la).id};
-    land[1] = {pole(rb).top(), out.heading, pole(rb).id};
-    if (la == rb) {
-      const glm::vec3 off = rotate_yaw(out.heading, {spacing_ * 0.5f, 0.0f, 0.0f});
-      land[0].sole += off;
-      land[1].sole -= off;
+    const auto p0 = take_off ? *take_off : pelvis_over(pose.feet, pose.yaw, takeoff_ext_);
+    if (!p0) return std::nullopt;
+    std::optional<glm::vec3> p1;
+    const bool rigid = la == rb;
+    if (cache && cache->valid && (rigid || (two_poles && cache->heading == out.heading))) {
+      if (cache->ok) p1 = cache->p1;
+    } else {
+      std::array<FootState, 2> land;
+      land[0] = {pole(la).top(), out.heading, pole(la).id};
+      land[1] = {pole(rb).top(), out.heading, pole(rb).id};
+      if (la == rb) {
+        const glm::vec3 off = rotate_yaw(out.heading, {spacing_ * 0.5f, 0.0f, 0.0f});
+        land[0].sole += off;
+        land[1].sole -= off;
+      }
+      p1 = pelvis_over(land, out.heading, landing_ext_);
+      if (cache && (two_poles || rigid)) {
+        cache->valid = true;
+        cache->ok = p1.has_value();
+        cache->heading = out.heading;
+        cache->p1 = p1.value_or(glm::vec3(0.0f));
+      }
     }
-    const auto p0 = pelvis_over(pose.feet, pose.yaw, takeoff_ext_);
-    const auto p1 = pelvis_over(land, out.heading, landing_ext_);
-    if (!p0 || !p1) return std::nullopt;
+    if (!p1) return std::nullopt;
     out.p0 = *p0;
     out.p1 = *p1;
     return out;
@@ -370,9 +670,9 @@ class Planner {
       const int s_pole = cur[si];
       const FootState& sup_foot = pose.feet[si];
       const FootState& free_foot = pose.feet[fi];
-      std::vector<int> targets = near(s_pole);
-      targets.push_back(s_pole);
-      for (int v : targets) {
+      const std::vector<int>& near_support = near(s_pole);
+      for (size_t t = 0; t <= near_support.size(); ++t) {
+        const int v = t < near_support.size() ? near_support[t] : s_pole;
         if (v == cur[fi]) continue;
         const glm::vec3 goal = sole_on_pole(pole(v), free, sup_foot, pose.yaw, spacing_);
         const glm::vec3 ls = free == Side::left ? goal : sup_foot.sole, rs = free == Side::left ? sup_foot.sole : goal;
@@ -425,8 +725,8 @@ class Planner {
     const double dh_lb = double(hmin_) + std::max(0.0, lift_min_) - double(p0->y);
     const double reach = v0 / g * std::sqrt(std::max(0.0, v0 * v0 - 2.0 * g * dh_lb)) + 0.5 * kRouteStanceWidth + 0.1;
     for_poles_within(xz(*p0), reach, [&](int a) {
-      auto land_on = [&](int la, int rb) {
-        const auto l = landing(pose, la, rb);
+      auto land_on = [&](int la, int rb, LandingCache* cache) {
+        const auto l = landing(pose, la, rb, &p0, cache);
         if (!l || std::fabs(l->heading - pose.yaw) > 120.0f * kDeg) return;
         const glm::vec2 travel = xz(l->p1) - xz(l->p0);
         const double distance = glm::length(travel);
@@ -455,11 +755,13 @@ class Planner {
       if (a == cur[0] && a == cur[1]) {
         // no hop in place: it changes nothing
       } else {
-        land_on(a, a);
+        land_on(a, a, &one_pole_cache_[static_cast<size_t>(a)]);
       }
-      for (int b : near(a)) {
+      const std::vector<int>& near_a = near(a);
+      for (size_t k = 0; k < near_a.size(); ++k) {
+        const int b = near_a[k];
         if (a == cur[0] && b == cur[1]) continue;
-        land_on(a, b);
+        land_on(a, b, &landing_cache_[near_base_[static_cast<size_t>(a)] + k]);
       }
     });
   }
@@ -586,6 +888,7 @@ RouteResult Planner::run() {
   RouteResult r;
   if (check_request(r)) return r;
   compute_start_yaw();
+  build_pair_heuristic();
   scratch_.fps = stage_.fps;
   scratch_.g = stage_.g;
   Node root;
@@ -599,7 +902,7 @@ RouteResult Planner::run() {
   root.key = key_of(root.state, root.via);
   const int goal_l = pole_index(rq_.to.left), goal_r = pole_index(rq_.to.right);
   const int n_via = static_cast<int>(rq_.via.size());
-  std::unordered_map<uint64_t, int> closed;
+  KeyMap closed;
   std::priority_queue<Entry> open;
   uint64_t seq = 0;
   std::unordered_set<int> reached;
@@ -613,17 +916,32 @@ RouteResult Planner::run() {
     reached.insert(pole_index(node.state.pose.feet[0].pole));
     reached.insert(pole_index(node.state.pose.feet[1].pole));
     enumerate(node.state, via, [&](const Move& m, uint64_t key, const glm::vec2& mid) {
-      if (closed.count(key)) return;
+      if (closed.contains(key)) return;
       Entry e;
       e.g = g + move_cost(m);
       e.move = m;
       e.parent = n;
       e.via = advance_via(m.left, m.right, via);
       e.key = key;
-      e.f = e.g + heuristic(mid, e.via);
+      e.f = e.g + heuristic(m.left, m.right, mid, e.via);
       e.seq = seq++;
       open.push(e);
     });
+  };
+
+  // Queues the jump of `e` again with the arc of `variant` in place of its own, the
+  // entry's costs moved by the difference.
+  auto requeue_jump = [&](const Entry& e, int variant) {
+    const Node& from = nodes_[static_cast<size_t>(e.parent)];
+    const auto m = jump_move(from.state.pose, e.move.left, e.move.right, variant);
+    if (!m) return;
+    const Cost old_cost = move_cost(e.move), new_cost = move_cost(*m);
+    Entry again = e;
+    again.move = *m;
+    again.g = Cost{e.g.primary - old_cost.primary + new_cost.primary, e.g.time - old_cost.time + new_cost.time};
+    again.f = Cost{e.f.primary - old_cost.primary + new_cost.primary, e.f.time - old_cost.time + new_cost.time};
+    again.seq = seq++;
+    open.push(again);
   };
 
   auto is_goal = [&](const Node& node) {
@@ -632,7 +950,7 @@ RouteResult Planner::run() {
   };
 
   nodes_.push_back(std::move(root));
-  closed[nodes_[0].key] = 0;
+  closed.insert(nodes_[0].key, 0);
   if (is_goal(nodes_[0])) {
     goal_node = 0;
   } else {
@@ -641,19 +959,11 @@ RouteResult Planner::run() {
   while (goal_node < 0 && !open.empty() && r.expanded < rq_.max_expansions) {
     Entry e = open.top();
     open.pop();
-    if (closed.count(e.key)) continue;  // reached already, at no more cost
+    if (closed.contains(e.key)) continue;  // reached already, at no more cost
     const Node& parent = nodes_[static_cast<size_t>(e.parent)];
     if (e.move.jump && e.move.variant == kArcPending) {
       // Choose the arc now and queue the move again at its real cost.
-      if (const auto m0 = jump_move(parent.state.pose, e.move.left, e.move.right, 0)) {
-        Entry again = e;
-        const Cost old_cost = move_cost(e.move), new_cost = move_cost(*m0);
-        again.move = *m0;
-        again.g = Cost{e.g.primary - old_cost.primary + new_cost.primary, e.g.time - old_cost.time + new_cost.time};
-        again.f = Cost{e.f.primary - old_cost.primary + new_cost.primary, e.f.time - old_cost.time + new_cost.time};
-        again.seq = seq++;
-        open.push(again);
-      }
+      requeue_jump(e, 0);
       continue;
     }
     Node child;
@@ -665,22 +975,12 @@ RouteResult Planner::run() {
     child.depth = parent.depth + 1;
     child.via = e.via;
     if (!generate(e.move, parent.depth, child.state, child.tail)) {
-      if (e.move.jump && e.move.variant == 0) {
-        // The fastest arc does not generate: try the one halfway to the least V0.
-        if (const auto m1 = jump_move(parent.state.pose, e.move.left, e.move.right, 1)) {
-          Entry again = e;
-          const Cost old_cost = move_cost(e.move), new_cost = move_cost(*m1);
-          again.move = *m1;
-          again.g = Cost{e.g.primary - old_cost.primary + new_cost.primary, e.g.time - old_cost.time + new_cost.time};
-          again.f = Cost{e.f.primary - old_cost.primary + new_cost.primary, e.f.time - old_cost.time + new_cost.time};
-          again.seq = seq++;
-          open.push(again);
-        }
-      }
+      // The fastest arc does not generate: try the one halfway to the least V0.
+      if (e.move.jump && e.move.variant == 0) requeue_jump(e, 1);
       continue;
     }
     child.key = key_of(child.state, child.via);
-    if (closed.count(child.key)) continue;
+    if (closed.contains(child.key)) continue;
     if (!e.move.jump) {
       const glm::vec2 sup = e.move.left == pole_index(parent.state.pose.feet[0].pole) ? pole(e.move.left).ground
                                                                                      : pole(e.move.right).ground;
@@ -689,7 +989,7 @@ RouteResult Planner::run() {
       longest_step_ = std::max(longest_step_, double(glm::length(to - sup)));
     }
     const int index = static_cast<int>(nodes_.size());
-    closed[child.key] = index;
+    closed.insert(child.key, index);
     nodes_.push_back(std::move(child));
     if (is_goal(nodes_.back())) {
       goal_node = index;
