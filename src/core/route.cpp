@@ -4,12 +4,14 @@
 #include "core/choreography.h"
 #include "core/jump.h"
 #include "core/posers.h"
+#include "core/sampler.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <queue>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -394,6 +396,7 @@ class Planner {
   }
 
   void build_pair_heuristic() {
+    if (!pairs_.empty()) return;  // built by an earlier run()
     const size_t n = stage_.poles.size();
     pairs_of_pole_.assign(n, {});
     for (size_t i = 0; i < n; ++i) {
@@ -841,6 +844,13 @@ class Planner {
     }
     *s = *st;
     trim(*tail);
+    for (size_t i = 0; i < rq_.prefix.size(); ++i) {
+      if (auto e = generate_item(stage_, rq_.prefix[i], static_cast<int>(i), sk_, *s, *tail)) {
+        *why = "the routine before the route does not generate: " + e->message;
+        return false;
+      }
+      trim(*tail);
+    }
     return true;
   }
 
@@ -882,11 +892,26 @@ class Planner {
   }
 
   std::vector<Node> nodes_;
+  // Moves the full sampling of a plan found short (by the key of the state they leave
+  // and their signature); the state keys and signatures of the last plan's moves.
+  std::set<std::pair<uint64_t, uint64_t>> banned_;
+  std::vector<uint64_t> plan_parents_, plan_signatures_;
+
+ public:
+  static uint64_t signature(const Move& m) {
+    return (uint64_t(m.jump) << 56) | (uint64_t(m.kind) << 48) | (uint64_t(m.variant) << 40) |
+           (uint64_t(uint16_t(m.left)) << 16) | uint64_t(uint16_t(m.right));
+  }
+  // Forbids the plan's move `index` from the state it left, for the next run().
+  void ban(size_t index) { banned_.insert({plan_parents_.at(index), plan_signatures_.at(index)}); }
+  size_t banned() const { return banned_.size(); }
 };
 
 RouteResult Planner::run() {
   RouteResult r;
   if (check_request(r)) return r;
+  nodes_.clear();
+  longest_step_ = 0.0;
   compute_start_yaw();
   build_pair_heuristic();
   scratch_.fps = stage_.fps;
@@ -898,7 +923,8 @@ RouteResult Planner::run() {
     r.error = why;
     return r;
   }
-  root.via = advance_via(pole_index(rq_.from.left), pole_index(rq_.from.right), 0);
+  root.via = advance_via(pole_index(root.state.pose.feet[0].pole), pole_index(root.state.pose.feet[1].pole), 0);
+  root.depth = static_cast<int>(rq_.prefix.size());
   root.key = key_of(root.state, root.via);
   const int goal_l = pole_index(rq_.to.left), goal_r = pole_index(rq_.to.right);
   const int n_via = static_cast<int>(rq_.via.size());
@@ -974,7 +1000,8 @@ RouteResult Planner::run() {
     child.g = e.g;
     child.depth = parent.depth + 1;
     child.via = e.via;
-    if (!generate(e.move, parent.depth, child.state, child.tail)) {
+    const bool banned = !banned_.empty() && banned_.count({parent.key, signature(e.move)});
+    if (banned || !generate(e.move, parent.depth, child.state, child.tail)) {
       // The fastest arc does not generate: try the one halfway to the least V0.
       if (e.move.jump && e.move.variant == 0) requeue_jump(e, 1);
       continue;
@@ -1028,8 +1055,12 @@ RouteResult Planner::run() {
   std::vector<int> chain;
   for (int n = goal_node; n > 0; n = nodes_[static_cast<size_t>(n)].parent) chain.push_back(n);
   std::reverse(chain.begin(), chain.end());
+  plan_parents_.clear();
+  plan_signatures_.clear();
   for (int n : chain) {
     const Node& node = nodes_[static_cast<size_t>(n)];
+    plan_parents_.push_back(nodes_[static_cast<size_t>(node.parent)].key);
+    plan_signatures_.push_back(signature(node.move));
     r.moves.push_back({item_of(node.move), node.move.duration});
     r.duration += node.move.duration;
   }
@@ -1051,7 +1082,7 @@ std::vector<RouteCandidate> Planner::candidates(const std::vector<RoutineItem>& 
   exact_arcs_ = true;
   if (!start(&s, &tail, &why)) return out;
   for (size_t i = 0; i < routine.size(); ++i) {
-    if (generate_item(stage_, routine[i], static_cast<int>(i), sk_, s, tail)) return out;
+    if (generate_item(stage_, routine[i], static_cast<int>(rq_.prefix.size() + i), sk_, s, tail)) return out;
     trim(tail);
   }
   enumerate(s, 0, [&](const Move& m, uint64_t, const glm::vec2&) {
@@ -1063,6 +1094,30 @@ std::vector<RouteCandidate> Planner::candidates(const std::vector<RoutineItem>& 
   return out;
 }
 
+// The first planned move (index among the moves after `prefix` items) during which a
+// frame of `perf`, sampled with the joint-limited IK, leaves a limb more than 1 mm short.
+std::optional<size_t> first_short_move(const Performance& perf, size_t prefix) {
+  Performance again = perf;
+  std::vector<ChoreographyState> states;
+  const Skeleton sk;
+  if (generate_timeline(again, sk, &states) || states.size() <= prefix + 1) return std::nullopt;
+  const double start = states[prefix].body_t;
+  const int frames = frame_count(perf.timeline.duration(), perf.fps);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / perf.fps;
+    if (t < start - 1e-9) continue;
+    PoseSample sample;
+    if (!(SamplePoseJob{&perf, &sk, t, true, &sample}).run()) continue;
+    bool short_limb = false;
+    for (const IkResult& ik : sample.ik) short_limb = short_limb || ik.shortfall >= 1e-3f;
+    if (!short_limb) continue;
+    size_t item = prefix;
+    while (item + 2 < states.size() && t >= states[item + 1].body_t - 1e-9) ++item;
+    return item - prefix;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 RouteResult plan_route(const RouteRequest& request) {
@@ -1072,15 +1127,34 @@ RouteResult plan_route(const RouteRequest& request) {
     r.error = "no stage";
     return r;
   }
+  // The search checks each move's keys for reach (check_reach); the whole plan is then
+  // regenerated and sampled frame by frame with the joint-limited IK. A move that falls
+  // short there is forbidden from the state it left and the search runs again.
+  constexpr int kAttempts = 24;
   Planner p(request);
-  RouteResult r = p.run();
-  if (!r.feasible) return r;
-  // The whole plan regenerated once more, as a performance: it must generate.
-  Performance perf;
-  if (auto err = route_performance(request, r, &perf)) {
-    r.feasible = false;
-    r.error = "internal: the planned route does not generate: " + *err;
+  size_t expanded = 0, generated = 0;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    RouteResult r = p.run();
+    expanded += r.expanded;
+    r.expanded = expanded;
+    generated = std::max(generated, r.generated);  // the planner counts across runs
+    r.generated = generated;
+    if (!r.feasible) return r;
+    Performance perf;
+    if (auto err = route_performance(request, r, &perf)) {
+      r.feasible = false;
+      r.error = "internal: the planned route does not generate: " + *err;
+      return r;
+    }
+    const auto short_move = first_short_move(perf, request.prefix.size());
+    if (!short_move) return r;
+    p.ban(*short_move);
   }
+  RouteResult r;
+  r.expanded = expanded;
+  r.generated = generated;
+  r.error = "no route found whose every sampled frame the legs and arms reach (" + std::to_string(p.banned()) +
+            " planned moves fell short)";
   return r;
 }
 
@@ -1104,6 +1178,7 @@ std::optional<std::string> route_performance(const RouteRequest& request, const 
     const glm::vec2 d = l->ground - r->ground;
     p.start_yaw = glm::length(d) >= 0.2f ? yaw_of(glm::vec3(-d.y, 0.0f, d.x)) : request.stage->start_yaw;
   }
+  p.routine = request.prefix;
   for (const RouteMove& m : result.moves) p.routine.push_back(m.item);
   if (auto err = generate_timeline(p)) return err->message;
   *out = std::move(p);
@@ -1131,6 +1206,35 @@ RouteStance far_corner_stance(const Performance& stage) {
 std::vector<RouteCandidate> route_candidates(const RouteRequest& request, const std::vector<RoutineItem>& routine) {
   Planner p(request);
   return p.candidates(routine);
+}
+
+RouteStance routine_end_stance(const Performance& performance) {
+  Performance p = performance;
+  std::vector<ChoreographyState> states;
+  if (generate_timeline(p, Skeleton(), &states) || states.empty()) return {};
+  return {states.back().pose.feet[0].pole, states.back().pose.feet[1].pole};
+}
+
+RouteResult plan_route_after_routine(const Performance& performance, RouteStance to, const RouteRequest& options) {
+  RouteRequest rq = options;
+  rq.stage = &performance;
+  rq.from = {performance.start_left_pole, performance.start_right_pole};
+  rq.start_yaw = performance.start_yaw;
+  rq.prefix = performance.routine;
+  rq.to = to;
+  return plan_route(rq);
+}
+
+std::vector<glm::vec3> route_path(const Performance& stage, RouteStance from, const RouteResult& result) {
+  std::vector<glm::vec3> out;
+  auto add = [&](int left, int right) {
+    const Pole* l = stage.find_pole(left);
+    const Pole* r = stage.find_pole(right);
+    if (l && r) out.push_back(0.5f * (l->top() + r->top()));
+  };
+  add(from.left, from.right);
+  for (const RouteMove& m : result.moves) add(m.item.left_pole, m.item.right_pole);
+  return out;
 }
 
 }  // namespace meihua

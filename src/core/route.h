@@ -24,14 +24,21 @@
 //
 // Search: A* over states (left pole, right pole, heading, the feet's yaws relative to
 // it in 10° bins, the previous action's class, the via poles passed). The heuristic is
-// the cost of the relaxed problem in which the stance's midpoint (which a jump carries
-// exactly its distance R and a step at most kRouteStanceWidth) needs
-// k >= ceil(d / D) moves of at least 1.77 s each plus the distance beyond k steps'
-// worth at V0 (D: the longest move the stage allows), so it never overestimates and is
-// consistent: the plan is optimal for the cost among the moves above. Moves are
-// enumerated with cheap geometric checks first (reach of the stance, the jump's least
-// V0 from the exact take-off and landing points) and generated in full only when
-// popped from the open list (lazily, each state-move pair at most once).
+// the larger of two lower bounds of the cost to go, both consistent, so the plan is
+// optimal for the cost among the moves above:
+//   - the midpoint bound: the stance's midpoint (which a jump carries exactly its
+//     distance R and a step at most kRouteStanceWidth) needs k >= ceil(d / D) moves of
+//     at least the cheapest move's time each plus the distance beyond k steps' worth at
+//     V0 (D: the longest move the stage allows);
+//   - the pair-graph bound: the distance to the goal in a graph with a node per pair of
+//     poles a stance can stand on, a step edge (the cheapest step's time) between pairs
+//     that share a pole, and a jump edge where the projectile can cross between the
+//     pairs (the least flight at V0 from the highest take-off pelvis over those poles to
+//     the exact landing pelvis, the distance less the soles' play on the discs), found
+//     with a Dijkstra from the goal before the search (one round per via pole).
+// Moves are enumerated with cheap geometric checks first (reach of the stance, the
+// jump's least V0 from the exact take-off and landing points) and generated in full
+// only when popped from the open list (lazily, each state-move pair at most once).
 #pragma once
 
 #include "core/performance.h"
@@ -61,6 +68,8 @@ struct RouteRequest {
   std::optional<float> start_yaw;      // heading at `from`; default: the stage's start_yaw when
                                        // `from` is its start stance, else square to the poles
   size_t max_expansions = 200000;      // gives up (as no route) beyond this
+  std::vector<RoutineItem> prefix;     // items danced from `from` first: the route starts where they end
+                                       // (route_performance writes them before the planned moves)
 };
 
 struct RouteMove {
@@ -98,6 +107,20 @@ RouteStance far_corner_stance(const Performance& stage);
 // generated keys. Error (one line) when the routine does not generate.
 std::optional<std::string> route_performance(const RouteRequest& request, const RouteResult& result,
                                              Performance* out);
+
+// For editors (no rendering here): the stance (left and right pole ids) `performance`'s
+// routine ends on, generated on its stage ({-1, -1} when it does not generate).
+RouteStance routine_end_stance(const Performance& performance);
+// Plans from the end of `performance`'s routine (its start stance, start yaw and every
+// item, generated on its stage) to the goal stance `to`; `options` gives via, max_v0,
+// prefer and max_expansions (its stage, from, to, start_yaw and prefix are replaced).
+// The moves are the items to append to the routine. The request the plan answers, for
+// route_performance, is options with those replaced.
+RouteResult plan_route_after_routine(const Performance& performance, RouteStance to, const RouteRequest& options = {});
+// The plan as a path over the pole tops: the midpoint of the two pole tops under the
+// feet (world metres, y up) at `from` and after every move, moves.size() + 1 points (a
+// stance on an unknown pole is left out). For drawing a plan before it is accepted.
+std::vector<glm::vec3> route_path(const Performance& stage, RouteStance from, const RouteResult& result);
 
 // For tests: every move the planner considers from the end of `routine` (generated on
 // request.stage from request.from), with its cost in time; `jump_variant` 0 is the

@@ -119,12 +119,21 @@ TEST(Route, PreferStepsAndJumpsCountThem) {
 }
 
 // Brute force: every sequence of candidate moves (generated in full with the public
-// choreographer, no states merged), depth-first, cut at `bound`; the least cost found.
+// choreographer, no states merged), depth-first, cut at `bound`; the least cost found,
+// in the planner's order: the measure asked for, then time.
 struct Brute {
+  struct Cost {
+    double primary = INFINITY, time = INFINITY;
+    bool below(const Cost& o) const {  // *this < o, with a tolerance
+      if (primary < o.primary - 1e-6) return true;
+      if (primary > o.primary + 1e-6) return false;
+      return time < o.time - 1e-6;
+    }
+  };
   const RouteRequest& rq;
   Skeleton sk;
-  double best = INFINITY;
-  double bound;
+  Cost best;
+  Cost bound;
   size_t tried = 0;
 
   double cost_of(const RouteMove& m) const {
@@ -135,14 +144,17 @@ struct Brute {
     }
     return 0.0;
   }
+  bool within(double cost, double time) const { return !bound.below(Cost{cost, time}); }
 
   void search(std::vector<RoutineItem>& routine, ChoreographyState st, Timeline tail, double cost, double time,
               size_t via) {
     const int l = st.pose.feet[0].pole, r = st.pose.feet[1].pole;
     while (via < rq.via.size() && (rq.via[via] == l || rq.via[via] == r)) ++via;
     if (via == rq.via.size() && l == rq.to.left && r == rq.to.right) {
-      best = std::min(best, cost);
-      bound = std::min(bound, cost);
+      const Cost c{cost, time};
+      if (!c.below(best) || !samples_clean(routine)) return;
+      if (c.below(best)) best = c;
+      if (c.below(bound)) bound = c;
       return;
     }
     if (time > 40.0) return;
@@ -153,19 +165,37 @@ struct Brute {
       const RouteMove* move = &c.move;
       ChoreographyState s2 = st;
       Timeline t2 = tail;
-      bool ok = cost + cost_of(*move) <= bound + 1e-9 && generate(*move, routine.size(), s2, t2);
+      bool ok = within(cost + cost_of(*move), time + move->duration) && generate(*move, routine.size(), s2, t2);
       if (!ok && move->item.kind == RoutineItem::Kind::jump && i + 1 < candidates.size() &&
           candidates[i + 1].variant == 1) {
         move = &candidates[i + 1].move;
         s2 = st;
         t2 = tail;
-        ok = cost + cost_of(*move) <= bound + 1e-9 && generate(*move, routine.size(), s2, t2);
+        ok = within(cost + cost_of(*move), time + move->duration) && generate(*move, routine.size(), s2, t2);
       }
       if (!ok) continue;
       routine.push_back(move->item);
       search(routine, s2, t2, cost + cost_of(*move), time + move->duration, via);
       routine.pop_back();
     }
+  }
+
+  // The whole sequence as a performance, sampled at every frame with the joint-limited
+  // IK: no limb more than 1 mm short (the planner's own last check).
+  bool samples_clean(const std::vector<RoutineItem>& routine) const {
+    RouteResult plan;
+    for (const RoutineItem& it : routine) plan.moves.push_back({it, 0.0});
+    Performance p;
+    if (route_performance(rq, plan, &p)) return false;
+    const int frames = frame_count(p.timeline.duration(), p.fps);
+    for (int f = 0; f < frames; ++f) {
+      PoseSample s;
+      if (!(SamplePoseJob{&p, &sk, f / p.fps, true, &s}).run()) return false;
+      for (const IkResult& ik : s.ik) {
+        if (ik.shortfall >= 1e-3f) return false;
+      }
+    }
+    return true;
   }
 
   bool generate(const RouteMove& m, size_t index, ChoreographyState& s, Timeline& tail) {
@@ -181,6 +211,12 @@ struct Brute {
   }
 };
 
+const char* prefer_name(RoutePrefer p) {
+  return p == RoutePrefer::time ? "time" : p == RoutePrefer::steps ? "steps" : "jumps";
+}
+
+// The planner's plan costs what the brute force's best costs (the measure, then time),
+// and the plan is feasible when regenerated and sampled.
 void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, RoutePrefer prefer,
                     std::vector<int> via = {}, double max_v0 = 5.0) {
   RouteRequest rq;
@@ -191,8 +227,8 @@ void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, 
   rq.via = via;
   rq.max_v0 = max_v0;
   const RouteResult r = plan_route(rq);
-  ASSERT_TRUE(r.feasible) << r.error;
-  Brute brute{rq, Skeleton(), INFINITY, r.cost + 1e-6};
+  ASSERT_TRUE(r.feasible) << stage.name << " prefer " << prefer_name(prefer) << ": " << r.error;
+  Brute brute{rq, Skeleton(), {}, {r.cost + 1e-6, r.duration + 1e-6}};
   Performance start = stage;
   start.start_left_pole = from.left;
   start.start_right_pole = from.right;
@@ -201,8 +237,10 @@ void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, 
   ASSERT_TRUE(st);
   std::vector<RoutineItem> routine;
   brute.search(routine, *st, tail, 0.0, 0.0, 0);
-  EXPECT_NEAR(brute.best, r.cost, 1e-6) << stage.name << ": " << r.moves.size() << " moves, brute force tried "
-                                        << brute.tried;
+  const std::string what = stage.name + " prefer " + prefer_name(prefer) + ": " + std::to_string(r.moves.size()) +
+                           " moves, brute force tried " + std::to_string(brute.tried);
+  EXPECT_NEAR(brute.best.primary, r.cost, 1e-6) << what;
+  EXPECT_NEAR(brute.best.time, r.duration, 1e-6) << what;
   expect_feasible(rq, r);
 }
 
@@ -234,9 +272,47 @@ TEST(Route, FewestJumpsNeverHasMoreJumpsThanFastest) {
 }
 
 TEST(RouteOptimal, RandomStagesOfEight) {
-  for (uint32_t seed : {1u, 2u, 3u}) {
+  for (uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
     const Performance s = stage_of("random:8", seed);
     expect_optimal(s, {0, 1}, far_corner_stance(s), RoutePrefer::time);
+  }
+}
+
+void expect_optimal_on_small_stages(RoutePrefer prefer) {
+  const Performance line = stage_of("line:6");
+  expect_optimal(line, {0, 1}, {4, 5}, prefer);
+  const Performance grid = stage_of("grid:2x4");
+  expect_optimal(grid, {0, 1}, {6, 7}, prefer);
+  for (uint32_t seed : {7u, 8u, 9u}) {
+    SCOPED_TRACE("random:7 seed " + std::to_string(seed));
+    const Performance s = stage_of("random:7", seed);
+    expect_optimal(s, {0, 1}, far_corner_stance(s), prefer);
+  }
+}
+
+TEST(RouteOptimal, PreferTimeOnSmallStages) { expect_optimal_on_small_stages(RoutePrefer::time); }
+TEST(RouteOptimal, PreferStepsOnSmallStages) { expect_optimal_on_small_stages(RoutePrefer::steps); }
+TEST(RouteOptimal, PreferJumpsOnSmallStages) {
+  // Fewest jumps lets the brute force walk every step-only route no slower than the
+  // plan: smaller stages than for the other measures.
+  const Performance line = stage_of("line:5");
+  expect_optimal(line, {0, 1}, {3, 4}, RoutePrefer::jumps);
+  const Performance grid = stage_of("grid:2x3");
+  expect_optimal(grid, {0, 1}, {4, 5}, RoutePrefer::jumps);
+  for (uint32_t seed : {7u, 8u}) {
+    SCOPED_TRACE("random:6 seed " + std::to_string(seed));
+    const Performance s = stage_of("random:6", seed);
+    expect_optimal(s, {0, 1}, far_corner_stance(s), RoutePrefer::jumps);
+  }
+}
+
+TEST(RouteOptimal, LowLaunchSpeed) {
+  // At 3.5 m/s the longer hops are out of reach: steps carry more of the route.
+  for (RoutePrefer prefer : {RoutePrefer::time, RoutePrefer::steps}) {
+    SCOPED_TRACE(prefer_name(prefer));
+    const Performance s = stage_of("grid:2x4");
+    expect_optimal(s, {0, 1}, {6, 7}, prefer, {}, 3.5);
   }
 }
 
@@ -271,6 +347,11 @@ TEST(Route, NoRouteNamesTheGap) {
   EXPECT_TRUE(r.gap->to_pole == 2 || r.gap->to_pole == 3);
   EXPECT_NE(r.error.find("(distance 3.50 m, rise 0.00 m)"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("a jump needs v0 5.86 m/s (--max-v0 3.00)"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("a step a reach of 3.50 m (the longest step here reached"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("the gap from pole " + std::to_string(r.gap->from_pole) + " to pole " +
+                         std::to_string(r.gap->to_pole)),
+            std::string::npos)
+      << r.error;
   // With that V0 it crosses.
   rq.max_v0 = 6.5;
   const RouteResult ok = plan_route(rq);
@@ -307,6 +388,60 @@ TEST(Route, StartIsTheGoal) {
   ASSERT_TRUE(r.feasible);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(r.cost, 0.0);
+}
+
+TEST(Route, PlanAfterTheRoutineAndItsPath) {
+  const Performance demo = make_demo_routine();
+  ASSERT_FALSE(demo.routine.empty());
+  const RouteStance end = routine_end_stance(demo);
+  ASSERT_GE(end.left, 0);
+  ASSERT_GE(end.right, 0);
+  // The goal: the pair farthest from where the routine ends, by the poles' ids.
+  const RouteStance goal = end == RouteStance{19, 20} ? RouteStance{1, 0} : RouteStance{19, 20};
+  const RouteResult r = plan_route_after_routine(demo, goal);
+  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_FALSE(r.moves.empty());
+  EXPECT_EQ(r.moves.back().item.left_pole, goal.left);
+  EXPECT_EQ(r.moves.back().item.right_pole, goal.right);
+  // Appended to the routine, the moves generate and the feet end on the goal poles.
+  Performance appended = demo;
+  for (const RouteMove& m : r.moves) appended.routine.push_back(m.item);
+  std::vector<ChoreographyState> states;
+  ASSERT_FALSE(generate_timeline(appended, Skeleton(), &states));
+  EXPECT_EQ(states.back().pose.feet[0].pole, goal.left);
+  EXPECT_EQ(states.back().pose.feet[1].pole, goal.right);
+  EXPECT_EQ(routine_end_stance(appended), goal);
+  // route_performance writes the routine and then the plan.
+  RouteRequest rq;
+  rq.stage = &demo;
+  rq.from = {demo.start_left_pole, demo.start_right_pole};
+  rq.start_yaw = demo.start_yaw;
+  rq.prefix = demo.routine;
+  rq.to = goal;
+  Performance written;
+  ASSERT_FALSE(route_performance(rq, r, &written));
+  EXPECT_EQ(written.routine.size(), demo.routine.size() + r.moves.size());
+  // The path: the midpoint of the pole tops at the end stance and after every move.
+  const std::vector<glm::vec3> path = route_path(demo, end, r);
+  ASSERT_EQ(path.size(), r.moves.size() + 1);
+  auto mid = [&](int l, int rr) { return 0.5f * (demo.find_pole(l)->top() + demo.find_pole(rr)->top()); };
+  EXPECT_LT(glm::length(path.front() - mid(end.left, end.right)), 1e-5f);
+  for (size_t i = 0; i < r.moves.size(); ++i) {
+    EXPECT_LT(glm::length(path[i + 1] - mid(r.moves[i].item.left_pole, r.moves[i].item.right_pole)), 1e-5f) << i;
+  }
+  // A routine that does not generate: no stance, and the plan says why.
+  Performance broken = demo;
+  RoutineItem unknown;
+  unknown.kind = RoutineItem::Kind::action;
+  unknown.name = "AS2";
+  unknown.left_pole = 999;
+  unknown.right_pole = demo.start_right_pole;
+  broken.routine.insert(broken.routine.begin(), unknown);
+  EXPECT_EQ(routine_end_stance(broken), (RouteStance{-1, -1}));
+  const RouteResult bad = plan_route_after_routine(broken, goal);
+  EXPECT_FALSE(bad.feasible);
+  EXPECT_TRUE(bad.bad_request);
+  EXPECT_NE(bad.error.find("the routine before the route does not generate"), std::string::npos) << bad.error;
 }
 
 TEST(Route, TwoHundredPolesCornerToCorner) {
