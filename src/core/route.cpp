@@ -336,12 +336,12 @@ class Planner {
   // stance midpoint at `mid`: the larger of the midpoint bound and the pair-graph bound.
   // A state the pair graph cannot bring to the goal at all is queued behind every other
   // (kUnreachable added): it is expanded only when no route exists, to find the gap.
-  Cost heuristic(int left, int right, const glm::vec2& mid, int via) const {
+  Cost heuristic(const Move& m, const glm::vec2& mid, int via) const {
     const Cost h = midpoint_heuristic(mid, via);
-    if (pair_h_.empty()) return h;
-    const int p = pair_of(left, right);
+    if (relax_h_.empty()) return h;
+    const int p = relax_node(m.left, m.right, m.jump);
     if (p < 0) return h;
-    const Cost ph = pair_h_[static_cast<size_t>(via)][static_cast<size_t>(p)];
+    const Cost ph = relax_h_[static_cast<size_t>(via)][static_cast<size_t>(p)];
     if (!std::isfinite(ph.primary)) return Cost{h.primary + kUnreachable, h.time + kUnreachable};
     return h < ph ? ph : h;
   }
@@ -353,23 +353,32 @@ class Planner {
   }
   Cost move_cost(const Move& m) const { return move_cost_of(m.jump, m.duration); }
 
-  // ---- the pair graph ----------------------------------------------------------------
-  // A relaxation of the search: a node for every unordered pair of poles a stance can
-  // stand on (one pole, or two at most the stance width apart), no headings, yaws or
-  // previous actions. Its edges: a step joins two pairs that share a pole, at the least
-  // cost of any step; a jump joins two pairs whose ground midpoints are at most the
-  // longest jump (r_max_) plus the soles' play on the discs (jump_slack_) apart, at the
-  // fixed jump time plus the flight at max_v0 over the distance less that play. Every
-  // move of the search maps onto an edge no dearer than it, so the distances to the
-  // goal (a Dijkstra from it, one round a via pole, each from the pairs on its pole at
-  // the next round's distances) are a consistent lower bound of the cost to go.
+  // ---- the stance graph ---------------------------------------------------------------
+  // A relaxation of the search, computed before it: a node for every ordered pair of
+  // poles (left, right) a stance can stand on (one pole, or two at most the stance width
+  // apart), twice for two poles at least 0.2 m apart: "landed", the stance a jump lands
+  // in (feet on the pole centres, the heading the poles give), and "free", any other
+  // stance on them (any heading, the soles anywhere on the discs). The edges: a step
+  // moves one foot (the other one stays in its place) into a free node, at the least
+  // cost of any step; a jump lands in a landed node (a free one on one pole) where the
+  // projectile can cross, at the fixed jump time plus the least flight at max_v0 over the
+  // distance less the soles' play, from the highest take-off pelvis to the exact landing
+  // pelvis; from a landed node only with the search's own turn (120°) and direction
+  // (100°) limits (1° play). Every move of the search maps onto an edge no dearer than
+  // it, so the distances to the goal (a Dijkstra from it, one round a via pole, each from
+  // the nodes on its pole at the next round's distances) are a consistent lower bound of
+  // the cost to go.
   static constexpr double kUnreachable = 1e6;
-  struct PairNode {
-    int a = -1, b = -1;  // a <= b
-    glm::vec2 mid{0.0f};
-    double slack = 0.0;         // how far the stance's pelvis may stand from `mid` (the soles' play on the discs)
-    double take_off_max = 0.0;  // the take-off pelvis stands at most this high
-    double landing_min = 0.0;   // the landing pelvis at least this high (NaN: no jump lands here)
+  struct RelaxNode {
+    int l = -1, r = -1;       // pole indices
+    bool landed = false;      // landed by a jump: heading and feet known
+    bool landable = false;    // a jump can land in this node
+    glm::vec2 mid{0.0f};      // the midpoint of the poles' axes
+    float heading = 0.0f;     // landed: the heading the poles give
+    glm::vec2 fwd{0.0f};      // landed: its forward direction (x, z)
+    double slack = 0.0;       // how far the take-off pelvis may stand from `mid`
+    double take_off_max = 0;  // the take-off pelvis stands at most this high
+    double landing_min = 0;   // landable: the landing pelvis at least this high
   };
   // The shortest flight at launch speeds up to v0 over at least `distance` and a rise of
   // at least `rise` (NaN when none reaches): a projectile flying t seconds needs
@@ -381,80 +390,101 @@ class Planner {
     if (disc < 0.0 || b < 0.0) return NAN;
     return std::sqrt(2.0 * (b - std::sqrt(disc)) / (g * g));
   }
-  std::vector<PairNode> pairs_;
-  std::vector<std::vector<std::pair<int, int>>> pairs_of_pole_;  // pole -> (other pole, pair)
-  std::vector<std::vector<Cost>> pair_h_;                        // [via passed][pair]; empty: not used
-  double jump_slack_ = 0.0;
-  size_t pair_relaxations_ = 0;
+  std::vector<RelaxNode> relax_;
+  std::vector<std::vector<int>> relax_by_left_, relax_by_right_;  // pole -> nodes with that left / right pole
+  std::vector<std::vector<Cost>> relax_h_;                        // [via passed][node]; empty: not used
+  size_t relaxations_ = 0;
+  bool relax_built_ = false;
 
-  int pair_of(int l, int r) const {
-    if (l < 0 || r < 0) return -1;
-    for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(l)]) {
-      if (other == r) return index;
+  // The search's successor of a move onto (left, right): landed when a jump onto two poles.
+  int relax_node(int left, int right, bool jump) const {
+    if (left < 0 || right < 0 || relax_by_left_.empty()) return -1;
+    const bool landed = jump && left != right && glm::length(pole(left).ground - pole(right).ground) >= 0.2f;
+    for (int k : relax_by_left_[static_cast<size_t>(left)]) {
+      const RelaxNode& n = relax_[static_cast<size_t>(k)];
+      if (n.r == right && n.landed == landed) return k;
     }
     return -1;
   }
 
-  void build_pair_heuristic() {
-    if (!pairs_.empty()) return;  // built by an earlier run()
+  void build_relaxation() {
+    if (relax_built_) return;
+    relax_built_ = true;
     const size_t n = stage_.poles.size();
-    pairs_of_pole_.assign(n, {});
+    const double leg_ext = double(takeoff_ext_) * double(leg_length(sk_));
+    relax_by_left_.assign(n, {});
+    relax_by_right_.assign(n, {});
+    auto feet_on = [&](int l, int r, float heading) {
+      std::array<FootState, 2> feet;
+      feet[0] = {pole(l).top(), heading, pole(l).id};
+      feet[1] = {pole(r).top(), heading, pole(r).id};
+      if (l == r) {
+        const glm::vec3 off = rotate_yaw(heading, {spacing_ * 0.5f, 0.0f, 0.0f});
+        feet[0].sole += off;
+        feet[1].sole -= off;
+      }
+      return feet;
+    };
+    auto add = [&](int l, int r) {
+      const Pole &pl = pole(l), &pr = pole(r);
+      RelaxNode node;
+      node.l = l;
+      node.r = r;
+      node.mid = 0.5f * (pl.ground + pr.ground);
+      const double top = std::min(pl.height, pr.height);
+      node.slack = double(std::max(pl.radius, pr.radius)) + (l == r ? double(spacing_) : 0.0) + 1e-3;
+      node.take_off_max = top + lift_min_ + leg_ext + 1e-3;
+      const bool two_poles = l != r && glm::length(pl.ground - pr.ground) >= 0.2f;
+      if (l == r) {
+        // One pole: the landing stance turns rigidly with the heading.
+        if (const auto p1 = pelvis_over(feet_on(l, l, 0.0f), 0.0f, landing_ext_)) {
+          node.landable = true;
+          node.landing_min = double(p1->y) - 1e-3;
+        }
+      } else if (!two_poles) {
+        node.landable = true;  // the heading is the take-off's: any
+        node.landing_min = top + lift_min_;
+      }
+      auto push = [&](const RelaxNode& x) {
+        const int k = static_cast<int>(relax_.size());
+        relax_.push_back(x);
+        relax_by_left_[static_cast<size_t>(x.l)].push_back(k);
+        relax_by_right_[static_cast<size_t>(x.r)].push_back(k);
+      };
+      push(node);
+      if (!two_poles) return;
+      RelaxNode landed = node;
+      landed.landed = true;
+      landed.heading = pole_pair_heading(l, r);
+      const glm::vec3 f = rotate_yaw(landed.heading, {0.0f, 0.0f, 1.0f});
+      landed.fwd = {f.x, f.z};
+      landed.slack = 1e-3;
+      const auto feet = feet_on(l, r, landed.heading);
+      const auto p1 = pelvis_over(feet, landed.heading, landing_ext_);
+      if (!p1) return;  // no jump lands here
+      landed.landable = true;
+      landed.landing_min = double(p1->y) - 1e-3;
+      if (const auto p0 = pelvis_over(feet, landed.heading, takeoff_ext_)) landed.take_off_max = double(p0->y) + 1e-3;
+      push(landed);
+    };
     for (size_t i = 0; i < n; ++i) {
       const int a = static_cast<int>(i);
-      auto add = [&](int b) {
-        const int index = static_cast<int>(pairs_.size());
-        PairNode node{a, b, 0.5f * (pole(a).ground + pole(b).ground)};
-        const Pole &pa = pole(a), &pb = pole(b);
-        const double top = std::min(pa.height, pb.height);
-        node.slack = double(std::max(pa.radius, pb.radius)) + (a == b ? double(spacing_) : 0.0) + 1e-3;
-        node.take_off_max = top + lift_min_ + double(takeoff_ext_) * double(leg_length(sk_)) + 1e-3;
-        // The landing pelvis as landing() computes it: on two poles the heading is theirs
-        // (either way round), on one pole the stance turns with the heading, rigidly.
-        node.landing_min = NAN;
-        auto land = [&](int l, int r, float heading) {
-          std::array<FootState, 2> feet;
-          feet[0] = {pole(l).top(), heading, pole(l).id};
-          feet[1] = {pole(r).top(), heading, pole(r).id};
-          if (l == r) {
-            const glm::vec3 off = rotate_yaw(heading, {spacing_ * 0.5f, 0.0f, 0.0f});
-            feet[0].sole += off;
-            feet[1].sole -= off;
-          }
-          if (const auto p1 = pelvis_over(feet, heading, landing_ext_)) {
-            const double y = double(p1->y) - 1e-3;
-            node.landing_min = std::isnan(node.landing_min) ? y : std::min(node.landing_min, y);
-          }
-        };
-        const glm::vec2 d = pa.ground - pb.ground;
-        if (a == b) {
-          land(a, a, 0.0f);
-        } else if (glm::length(d) >= 0.2f) {
-          land(a, b, yaw_of(glm::vec3(-d.y, 0.0f, d.x)));
-          land(b, a, yaw_of(glm::vec3(d.y, 0.0f, -d.x)));
-        } else {
-          node.landing_min = top + lift_min_;  // the heading is the take-off's: any
-        }
-        pairs_.push_back(node);
-        pairs_of_pole_[i].push_back({b, index});
-        if (b != a) pairs_of_pole_[static_cast<size_t>(b)].push_back({a, index});
-      };
-      add(a);
-      for (int b : near(a)) {
-        if (b > a) add(b);
-      }
+      add(a, a);
+      for (int b : near(a)) add(a, b);
     }
-    jump_slack_ = 2.0 * (double(radius_max_) + double(spacing_)) + 1e-3;
-    const double jump_reach = r_max_ + jump_slack_;
+    const double jump_reach = r_max_ + 2.0 * (double(radius_max_) + double(spacing_)) + 2e-3;
     const double v0_bound = rq_.max_v0 + 1e-5;  // arcs round V0 to whole cm/s
-    // Pairs by their midpoints in cells of the jump's reach: a pair's jump neighbours are
-    // in the 3x3 cells around its own. Too many neighbour checks: no pair bound.
+    const float turn_max = 121.0f * kDeg;
+    const double back_cos = std::cos(101.0 * double(kDeg));
+    // Nodes by their midpoints in cells of the jump's reach: a node's jump neighbours are
+    // in the 3x3 cells around its own. Too many neighbour checks: no bound from here.
     const double cell = std::max(0.5, jump_reach);
     std::unordered_map<int64_t, std::vector<int>> cells;
-    auto cell_index = [&](const glm::vec2& p) {
+    auto cell_xz = [&](const glm::vec2& p) {
       return std::pair<int, int>{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))};
     };
-    for (size_t k = 0; k < pairs_.size(); ++k) {
-      const auto [x, z] = cell_index(pairs_[k].mid);
+    for (size_t k = 0; k < relax_.size(); ++k) {
+      const auto [x, z] = cell_xz(relax_[k].mid);
       cells[cell_key(x, z)].push_back(static_cast<int>(k));
     }
     double checks = 0.0;
@@ -470,67 +500,76 @@ class Planner {
       checks += around * double(list.size());
     }
     const size_t rounds = rq_.via.size() + 1;
-    if (checks * double(rounds) > 2.0e7 || double(pairs_.size()) * double(rounds) > 4.0e6) return;
+    if (checks * double(rounds) > 2.0e7 || double(relax_.size()) * double(rounds) > 4.0e6) return;
 
     const Cost step_edge = move_cost_of(false, c_min_step_);
     const Cost inf{INFINITY, INFINITY};
-    pair_h_.assign(rounds, std::vector<Cost>(pairs_.size(), inf));
+    relax_h_.assign(rounds, std::vector<Cost>(relax_.size(), inf));
     using Item = std::pair<Cost, int>;
     auto later = [](const Item& x, const Item& y) { return y.first < x.first; };
+    const int goal_l = pole_index(rq_.to.left), goal_r = pole_index(rq_.to.right);
     for (size_t round = rounds; round-- > 0;) {
-      std::vector<Cost>& h = pair_h_[round];
+      std::vector<Cost>& h = relax_h_[round];
       std::priority_queue<Item, std::vector<Item>, decltype(later)> queue(later);
-      if (round + 1 == rounds) {
-        const int goal = pair_of(pole_index(rq_.to.left), pole_index(rq_.to.right));
-        if (goal >= 0) {
-          h[static_cast<size_t>(goal)] = Cost{};
-          queue.push({Cost{}, goal});
+      for (size_t k = 0; k < relax_.size(); ++k) {
+        const RelaxNode& x = relax_[k];
+        Cost c = inf;
+        if (round + 1 == rounds) {
+          if (x.l == goal_l && x.r == goal_r) c = Cost{};
+        } else {
+          // The nodes on this round's via pole, at the next round's distances.
+          const int v = pole_index(rq_.via[round]);
+          if (x.l == v || x.r == v) c = relax_h_[round + 1][k];
         }
-      } else {
-        // The pairs on this round's via pole, at the next round's distances.
-        const int v = pole_index(rq_.via[round]);
-        for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(v)]) {
-          const Cost c = pair_h_[round + 1][static_cast<size_t>(index)];
-          if (std::isfinite(c.primary)) {
-            h[static_cast<size_t>(index)] = c;
-            queue.push({c, index});
-          }
+        if (std::isfinite(c.primary)) {
+          h[k] = c;
+          queue.push({c, static_cast<int>(k)});
         }
       }
-      std::vector<char> done(pairs_.size(), 0);
+      std::vector<char> done(relax_.size(), 0);
       while (!queue.empty()) {
         const auto [c, k] = queue.top();
         queue.pop();
         if (done[static_cast<size_t>(k)]) continue;
         done[static_cast<size_t>(k)] = 1;
         auto relax = [&](int j, const Cost& edge) {
-          ++pair_relaxations_;
+          ++relaxations_;
           const Cost cj = c + edge;
           if (cj < h[static_cast<size_t>(j)]) {
             h[static_cast<size_t>(j)] = cj;
             queue.push({cj, j});
           }
         };
-        const PairNode& pk = pairs_[static_cast<size_t>(k)];
-        for (int shared : {pk.a, pk.b}) {
-          for (const auto& [other, index] : pairs_of_pole_[static_cast<size_t>(shared)]) {
-            if (index != k && !done[static_cast<size_t>(index)]) relax(index, step_edge);
+        const RelaxNode& y = relax_[static_cast<size_t>(k)];  // the node moved into
+        if (!y.landed) {
+          // Steps into y: the left foot moved (the right one stays) or the right one.
+          for (int j : relax_by_right_[static_cast<size_t>(y.r)]) {
+            if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].l != y.l) relax(j, step_edge);
           }
-          if (pk.a == pk.b) break;
+          for (int j : relax_by_left_[static_cast<size_t>(y.l)]) {
+            if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].r != y.r) relax(j, step_edge);
+          }
         }
-        const auto [x, z] = cell_index(pk.mid);
+        if (!y.landable) continue;
+        // Jumps into y.
+        const auto [cx, cz] = cell_xz(y.mid);
         for (int dx = -1; dx <= 1; ++dx) {
           for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = cells.find(cell_key(x + dx, z + dz));
+            const auto it = cells.find(cell_key(cx + dx, cz + dz));
             if (it == cells.end()) continue;
             for (int j : it->second) {
-              if (j == k || done[static_cast<size_t>(j)] || std::isnan(pk.landing_min)) continue;
-              // A jump from pair j onto pair k.
-              const PairNode& pj = pairs_[static_cast<size_t>(j)];
-              const double d = glm::length(pj.mid - pk.mid);
+              if (done[static_cast<size_t>(j)]) continue;
+              const RelaxNode& x = relax_[static_cast<size_t>(j)];  // the take-off
+              if (x.l == y.l && x.r == y.r) continue;                // no hop onto the same poles
+              const glm::vec2 travel = y.mid - x.mid;
+              const double d = glm::length(travel);
               if (d > jump_reach) continue;
-              const double flight = least_flight(std::max(0.0, d - pj.slack - pk.slack),
-                                                 pk.landing_min - pj.take_off_max, v0_bound, stage_.g);
+              if (x.landed) {
+                if (y.landed && std::fabs(std::remainder(y.heading - x.heading, 2.0f * kPi)) > turn_max) continue;
+                if (d > 0.3 + 0.01 && double(glm::dot(travel, x.fwd)) < back_cos * d) continue;
+              }
+              const double flight = least_flight(std::max(0.0, d - x.slack - y.slack), y.landing_min - x.take_off_max,
+                                                 v0_bound, stage_.g);
               if (!std::isnan(flight)) relax(j, move_cost_of(true, jump_fixed_ + flight));
             }
           }
@@ -913,7 +952,7 @@ RouteResult Planner::run() {
   nodes_.clear();
   longest_step_ = 0.0;
   compute_start_yaw();
-  build_pair_heuristic();
+  build_relaxation();
   scratch_.fps = stage_.fps;
   scratch_.g = stage_.g;
   Node root;
@@ -949,7 +988,7 @@ RouteResult Planner::run() {
       e.parent = n;
       e.via = advance_via(m.left, m.right, via);
       e.key = key;
-      e.f = e.g + heuristic(m.left, m.right, mid, e.via);
+      e.f = e.g + heuristic(m, mid, e.via);
       e.seq = seq++;
       open.push(e);
     });
