@@ -826,18 +826,36 @@ class Planner {
 
   // Generates the move in full from `s` (advancing it and `tail`); true when it
   // generates, passes the reach check over its interval and plants the feet as named.
-  bool generate(const Move& m, int index, ChoreographyState& s, Timeline& tail) {
+  bool generate(const Move& m, int index, ChoreographyState& s, Timeline& tail, bool check_reach_now) {
     ++generated_;
     const RoutineItem it = item_of(m);
     const double t0 = s.body_t;
     if (generate_item(stage_, it, index, sk_, s, tail)) return false;
-    scratch_.timeline = std::move(tail);
-    const bool reach_ok = !check_reach(scratch_, sk_, 1.0 / std::max(stage_.fps, 1.0), t0, s.body_t);
-    tail = std::move(scratch_.timeline);
-    if (!reach_ok) return false;
+    if (check_reach_now) {
+      scratch_.timeline = std::move(tail);
+      const bool reach_ok = !check_reach(scratch_, sk_, 1.0 / std::max(stage_.fps, 1.0), t0, s.body_t);
+      tail = std::move(scratch_.timeline);
+      if (!reach_ok) return false;
+    }
     if (s.pose.feet[0].pole != it.left_pole || s.pose.feet[1].pole != it.right_pole) return false;
     trim(tail);
     return true;
+  }
+  // The reach check of the moves on the way to `goal` (the search generates without it):
+  // each failing move is forbidden from the state it leaves. True when all pass.
+  bool check_plan_reach(int goal) {
+    bool ok = true;
+    for (int n = goal; n > 0; n = nodes_[static_cast<size_t>(n)].parent) {
+      const Node& node = nodes_[static_cast<size_t>(n)];
+      const Node& from = nodes_[static_cast<size_t>(node.parent)];
+      ChoreographyState s = from.state;
+      Timeline tail = from.tail;
+      if (!generate(node.move, from.depth, s, tail, true)) {
+        banned_.insert({from.key, signature(node.move)});
+        ok = false;
+      }
+    }
+    return ok;
   }
   static void trim(Timeline& tl) {
     for (Track& t : tl.tracks) {
@@ -944,6 +962,11 @@ class Planner {
   // Forbids the plan's move `index` from the state it left, for the next run().
   void ban(size_t index) { banned_.insert({plan_parents_.at(index), plan_signatures_.at(index)}); }
   size_t banned() const { return banned_.size(); }
+  // The last run() found a plan with a move that fails the reach check: it is banned now.
+  bool retry() const { return retry_; }
+
+ private:
+  bool retry_ = false;
 };
 
 RouteResult Planner::run() {
@@ -951,6 +974,7 @@ RouteResult Planner::run() {
   if (check_request(r)) return r;
   nodes_.clear();
   longest_step_ = 0.0;
+  retry_ = false;
   compute_start_yaw();
   build_relaxation();
   scratch_.fps = stage_.fps;
@@ -1040,7 +1064,7 @@ RouteResult Planner::run() {
     child.depth = parent.depth + 1;
     child.via = e.via;
     const bool banned = !banned_.empty() && banned_.count({parent.key, signature(e.move)});
-    if (banned || !generate(e.move, parent.depth, child.state, child.tail)) {
+    if (banned || !generate(e.move, parent.depth, child.state, child.tail, false)) {
       // The fastest arc does not generate: try the one halfway to the least V0.
       if (e.move.jump && e.move.variant == 0) requeue_jump(e, 1);
       continue;
@@ -1089,6 +1113,10 @@ RouteResult Planner::run() {
              "apart to stand on, or the feet would cross)";
     }
     r.error = msg;
+    return r;
+  }
+  if (!check_plan_reach(goal_node)) {
+    retry_ = true;
     return r;
   }
   std::vector<int> chain;
@@ -1169,7 +1197,7 @@ RouteResult plan_route(const RouteRequest& request) {
   // The search checks each move's keys for reach (check_reach); the whole plan is then
   // regenerated and sampled frame by frame with the joint-limited IK. A move that falls
   // short there is forbidden from the state it left and the search runs again.
-  constexpr int kAttempts = 24;
+  constexpr int kAttempts = 200;
   Planner p(request);
   size_t expanded = 0, generated = 0;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
@@ -1178,6 +1206,7 @@ RouteResult plan_route(const RouteRequest& request) {
     r.expanded = expanded;
     generated = std::max(generated, r.generated);  // the planner counts across runs
     r.generated = generated;
+    if (p.retry()) continue;
     if (!r.feasible) return r;
     Performance perf;
     if (auto err = route_performance(request, r, &perf)) {
@@ -1192,8 +1221,8 @@ RouteResult plan_route(const RouteRequest& request) {
   RouteResult r;
   r.expanded = expanded;
   r.generated = generated;
-  r.error = "no route found whose every sampled frame the legs and arms reach (" + std::to_string(p.banned()) +
-            " planned moves fell short)";
+  r.error = "no route found whose every move the legs and arms reach (" + std::to_string(p.banned()) +
+            " planned moves fell short, at key or sampled frame)";
   return r;
 }
 
