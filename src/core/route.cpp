@@ -58,6 +58,29 @@ struct Move {
   double duration = 0.0;
 };
 
+// The last key of each track so far: all that generate_item reads of the keys before an
+// item. Kept by value, so that states copy without allocating.
+struct LastKeys {
+  std::array<Key, kTrackCount> key{};
+  std::array<bool, kTrackCount> has{};
+  void load(Timeline& tl) const {
+    for (size_t t = 0; t < tl.tracks.size(); ++t) {
+      tl.tracks[t].keys.clear();
+      if (has[t]) tl.tracks[t].keys.push_back(key[t]);
+    }
+    tl.jumps.clear();
+  }
+  void store(Timeline& tl) {  // takes the keys out of tl
+    for (size_t t = 0; t < tl.tracks.size(); ++t) {
+      has[t] = !tl.tracks[t].keys.empty();
+      if (has[t]) {
+        key[t] = std::move(tl.tracks[t].keys.back());
+        key[t].params.clear();
+      }
+    }
+  }
+};
+
 struct Node {
   uint64_t key = 0;
   int parent = -1;
@@ -66,7 +89,7 @@ struct Node {
   int depth = 0;
   int via = 0;
   ChoreographyState state;
-  Timeline tail;
+  LastKeys tail;
 };
 
 struct Entry {
@@ -849,17 +872,21 @@ class Planner {
       const Node& node = nodes_[static_cast<size_t>(n)];
       const Node& from = nodes_[static_cast<size_t>(node.parent)];
       ChoreographyState s = from.state;
-      Timeline tail = from.tail;
-      if (!generate(node.move, from.depth, s, tail, true)) {
+      from.tail.load(work_);
+      if (!generate(node.move, from.depth, s, work_, true)) {
         banned_.insert({from.key, signature(node.move)});
         ok = false;
       }
     }
     return ok;
   }
+  // Keeps what generate_item reads of the keys so far: the last key of each track, without
+  // the parameters that made it (the posers write those, never read them), so that the
+  // states' tails copy without allocating more than their vectors.
   static void trim(Timeline& tl) {
     for (Track& t : tl.tracks) {
       if (t.keys.size() > 1) t.keys.erase(t.keys.begin(), t.keys.end() - 1);
+      if (!t.keys.empty()) t.keys.back().params.clear();
     }
     tl.jumps.clear();
   }
@@ -949,6 +976,7 @@ class Planner {
   }
 
   std::vector<Node> nodes_;
+  Timeline work_;  // the keys a move is generated onto (its vectors keep their capacity)
   // Moves the full sampling of a plan found short (by the key of the state they leave
   // and their signature); the state keys and signatures of the last plan's moves.
   std::set<std::pair<uint64_t, uint64_t>> banned_;
@@ -973,6 +1001,7 @@ RouteResult Planner::run() {
   RouteResult r;
   if (check_request(r)) return r;
   nodes_.clear();
+  nodes_.reserve(1024);
   longest_step_ = 0.0;
   retry_ = false;
   compute_start_yaw();
@@ -981,11 +1010,12 @@ RouteResult Planner::run() {
   scratch_.g = stage_.g;
   Node root;
   std::string why;
-  if (!start(&root.state, &root.tail, &why)) {
+  if (!start(&root.state, &work_, &why)) {
     r.bad_request = true;
     r.error = why;
     return r;
   }
+  root.tail.store(work_);
   root.via = advance_via(pole_index(root.state.pose.feet[0].pole), pole_index(root.state.pose.feet[1].pole), 0);
   root.depth = static_cast<int>(rq_.prefix.size());
   root.key = key_of(root.state, root.via);
@@ -1057,18 +1087,19 @@ RouteResult Planner::run() {
     }
     Node child;
     child.state = parent.state;
-    child.tail = parent.tail;
+    parent.tail.load(work_);
     child.parent = e.parent;
     child.move = e.move;
     child.g = e.g;
     child.depth = parent.depth + 1;
     child.via = e.via;
     const bool banned = !banned_.empty() && banned_.count({parent.key, signature(e.move)});
-    if (banned || !generate(e.move, parent.depth, child.state, child.tail, false)) {
+    if (banned || !generate(e.move, parent.depth, child.state, work_, false)) {
       // The fastest arc does not generate: try the one halfway to the least V0.
       if (e.move.jump && e.move.variant == 0) requeue_jump(e, 1);
       continue;
     }
+    child.tail.store(work_);
     child.key = key_of(child.state, child.via);
     if (closed.contains(child.key)) continue;
     if (!e.move.jump) {
