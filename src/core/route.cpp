@@ -30,6 +30,14 @@ std::string fmt(const char* format, double a = 0, double b = 0, double c = 0, do
 
 glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
 
+// x less the nearest whole number of turns: in [-pi, pi] (std::remainder without the
+// library call, which the planner makes for every candidate move).
+float wrap_pi(float x) {
+  constexpr float turn = 2.0f * kPi;
+  const float k = x / turn;
+  return x - turn * static_cast<float>(static_cast<long>(k + (k >= 0.0f ? 0.5f : -0.5f)));
+}
+
 std::string action_id(int index) { return "AS" + std::to_string(index + 1); }
 int action_index(std::string_view id) {
   if (id.size() == 3 && id[0] == 'A' && id[1] == 'S' && id[2] >= '1' && id[2] <= '7') return id[2] - '1';
@@ -155,9 +163,8 @@ class KeyMap {
   size_t size_ = 0;
 };
 
-// The landing pelvis of a jump onto two poles at the heading it was last computed for:
-// the poles fix the heading up to whole turns, so it is computed again only when the
-// turn count differs.
+// The landing pelvis of a jump onto two poles: the poles fix the heading up to whole
+// turns, and the pelvis does not depend on the turn count.
 // On one pole the landing stance turns rigidly with the heading: its pelvis is the same
 // at every heading. `raw` is the heading the poles give (two poles at least 0.2 m apart).
 struct LandingCache {
@@ -306,7 +313,7 @@ class Planner {
   }
 
   static int yaw_bin(float yaw, float bin) {
-    float w = std::remainder(yaw, 2.0f * kPi);
+    const float w = wrap_pi(yaw);
     return static_cast<int>(std::floor((w + kPi) / bin + 1e-4f));
   }
   uint64_t key_of(int left, int right, float heading, float left_yaw, float right_yaw, int prev, int via) const {
@@ -588,7 +595,7 @@ class Planner {
               const double d = glm::length(travel);
               if (d > jump_reach) continue;
               if (x.landed) {
-                if (y.landed && std::fabs(std::remainder(y.heading - x.heading, 2.0f * kPi)) > turn_max) continue;
+                if (y.landed && std::fabs(wrap_pi(y.heading - x.heading)) > turn_max) continue;
                 if (d > 0.3 + 0.01 && double(glm::dot(travel, x.fwd)) < back_cos * d) continue;
               }
               const double flight = least_flight(std::max(0.0, d - x.slack - y.slack), y.landing_min - x.take_off_max,
@@ -671,12 +678,12 @@ class Planner {
       two_poles = la != rb && glm::length(pole(la).ground - pole(rb).ground) >= 0.2f;
       if (two_poles) heading = pole_pair_heading(la, rb);
     }
-    out.heading = pose.yaw + std::remainder(heading - pose.yaw, 2.0f * kPi);
+    out.heading = pose.yaw + wrap_pi(heading - pose.yaw);
     const auto p0 = take_off ? *take_off : pelvis_over(pose.feet, pose.yaw, takeoff_ext_);
     if (!p0) return std::nullopt;
     std::optional<glm::vec3> p1;
     const bool rigid = la == rb;
-    if (cache && cache->valid && (rigid || (two_poles && cache->heading == out.heading))) {
+    if (cache && cache->valid && (rigid || (two_poles && std::fabs(wrap_pi(cache->heading - out.heading)) < 1e-3f))) {
       if (cache->ok) p1 = cache->p1;
     } else {
       std::array<FootState, 2> land;
@@ -744,7 +751,7 @@ class Planner {
         float heading = pose.yaw;
         const glm::vec2 d = xz(ls) - xz(rs);
         if (glm::length(d) >= 0.2f) heading = yaw_of(glm::vec3(-d.y, 0.0f, d.x));
-        heading = pose.yaw + std::remainder(heading - pose.yaw, 2.0f * kPi);
+        heading = pose.yaw + wrap_pi(heading - pose.yaw);
         const float turn = std::fabs(heading - pose.yaw);
         const float side = glm::dot(goal - sup_foot.sole, left_dir) * (free == Side::left ? 1.0f : -1.0f);
         if (side < 0.02f) continue;  // the feet would cross
@@ -1192,13 +1199,17 @@ std::vector<RouteCandidate> Planner::candidates(const std::vector<RoutineItem>& 
   return out;
 }
 
+// route_performance that also gives the generator's states (one per item and the end).
+std::optional<std::string> route_performance_states(const RouteRequest& request, const RouteResult& result,
+                                                    Performance* out, std::vector<ChoreographyState>* states);
+
 // The first planned move (index among the moves after `prefix` items) during which a
 // frame of `perf`, sampled with the joint-limited IK, leaves a limb more than 1 mm short.
-std::optional<size_t> first_short_move(const Performance& perf, size_t prefix) {
-  Performance again = perf;
-  std::vector<ChoreographyState> states;
+// `states`: the generator's states of perf's routine (generate_timeline).
+std::optional<size_t> first_short_move(const Performance& perf, const std::vector<ChoreographyState>& states,
+                                       size_t prefix) {
   const Skeleton sk;
-  if (generate_timeline(again, sk, &states) || states.size() <= prefix + 1) return std::nullopt;
+  if (states.size() <= prefix + 1) return std::nullopt;
   const double start = states[prefix].body_t;
   const int frames = frame_count(perf.timeline.duration(), perf.fps);
   for (int f = 0; f < frames; ++f) {
@@ -1240,12 +1251,13 @@ RouteResult plan_route(const RouteRequest& request) {
     if (p.retry()) continue;
     if (!r.feasible) return r;
     Performance perf;
-    if (auto err = route_performance(request, r, &perf)) {
+    std::vector<ChoreographyState> states;
+    if (auto err = route_performance_states(request, r, &perf, &states)) {
       r.feasible = false;
       r.error = "internal: the planned route does not generate: " + *err;
       return r;
     }
-    const auto short_move = first_short_move(perf, request.prefix.size());
+    const auto short_move = first_short_move(perf, states, request.prefix.size());
     if (!short_move) return r;
     p.ban(*short_move);
   }
@@ -1259,6 +1271,12 @@ RouteResult plan_route(const RouteRequest& request) {
 
 std::optional<std::string> route_performance(const RouteRequest& request, const RouteResult& result,
                                              Performance* out) {
+  return route_performance_states(request, result, out, nullptr);
+}
+
+namespace {
+std::optional<std::string> route_performance_states(const RouteRequest& request, const RouteResult& result,
+                                                    Performance* out, std::vector<ChoreographyState>* states) {
   Performance p;
   p.name = request.stage->name;
   p.fps = request.stage->fps;
@@ -1279,10 +1297,12 @@ std::optional<std::string> route_performance(const RouteRequest& request, const 
   }
   p.routine = request.prefix;
   for (const RouteMove& m : result.moves) p.routine.push_back(m.item);
-  if (auto err = generate_timeline(p)) return err->message;
+  std::vector<ChoreographyState> own;
+  if (auto err = generate_timeline(p, Skeleton(), states ? states : &own)) return err->message;
   *out = std::move(p);
   return std::nullopt;
 }
+}  // namespace
 
 RouteStance far_corner_stance(const Performance& stage) {
   const Pole* a = stage.find_pole(stage.start_left_pole);
