@@ -363,8 +363,8 @@ class Planner {
     return {rq_.prefer == RoutePrefer::time ? relaxed_cost(d) : 0.0, relaxed_cost(d)};
   }
   // The heuristic of the state on poles (left, right) with `via` via poles passed and its
-  // stance midpoint at `mid`: the larger of the midpoint bound and the pair-graph bound.
-  // A state the pair graph cannot bring to the goal at all is queued behind every other
+  // stance midpoint at `mid`: the larger of the midpoint bound and the stance-graph bound.
+  // A state the stance graph cannot bring to the goal at all is queued behind every other
   // (kUnreachable added): it is expanded only when no route exists, to find the gap.
   Cost heuristic(const Move& m, const glm::vec2& mid, int via) const {
     const Cost h = midpoint_heuristic(mid, via);
@@ -1114,7 +1114,13 @@ RouteResult Planner::run() {
                                                                                      : pole(e.move.right).ground;
       const glm::vec2 to = e.move.left == pole_index(parent.state.pose.feet[0].pole) ? pole(e.move.right).ground
                                                                                     : pole(e.move.left).ground;
-      longest_step_ = std::max(longest_step_, double(glm::length(to - sup)));
+      const double length = glm::length(to - sup);
+      if (length > longest_step_) {
+        // A new longest step (for the no-route message): only if it passes the reach check too.
+        ChoreographyState s = parent.state;
+        parent.tail.load(work_);
+        if (generate(e.move, parent.depth, s, work_, true)) longest_step_ = length;
+      }
     }
     const int index = static_cast<int>(nodes_.size());
     closed.insert(child.key, index);

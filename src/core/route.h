@@ -6,8 +6,9 @@
 // triangle step, AS5 side step, AS6 turn) or a jump ("standing" for a hop of at most
 // 1 m, "pole" for a longer one). A move is feasible when the choreographer generates it
 // from the state the route has reached (core/choreography.h: the legs reach every key
-// with the posers' own crouch, the IK reaches every sampled frame) and it keeps the
-// route's rules:
+// with the posers' own crouch, check_reach passes over its keys and frames), the
+// sampler's joint-limited IK leaves no limb more than 1 mm short at any of its frames in
+// the plan, and it keeps the route's rules:
 //   - the feet never cross: a step puts the free foot on its own side of the support
 //     foot (left of it for the left foot, in the heading before the step);
 //   - the kinds: AS2 moves the free foot forward (more than 5 cm) and turns at most 45°,
@@ -30,15 +31,22 @@
 //     distance R and a step at most kRouteStanceWidth) needs k >= ceil(d / D) moves of
 //     at least the cheapest move's time each plus the distance beyond k steps' worth at
 //     V0 (D: the longest move the stage allows);
-//   - the pair-graph bound: the distance to the goal in a graph with a node per pair of
-//     poles a stance can stand on, a step edge (the cheapest step's time) between pairs
-//     that share a pole, and a jump edge where the projectile can cross between the
-//     pairs (the least flight at V0 from the highest take-off pelvis over those poles to
-//     the exact landing pelvis, the distance less the soles' play on the discs), found
-//     with a Dijkstra from the goal before the search (one round per via pole).
+//   - the stance-graph bound: the distance to the goal in a graph with a node per
+//     ordered pair of poles a stance can stand on (one pole, or two at most the stance
+//     width apart; on two poles once as landed by a jump, with the heading the poles
+//     give, and once as any other stance), step edges (the cheapest step's time) that
+//     move one foot, and jump edges where the projectile can cross (the least flight at
+//     V0 from the highest take-off pelvis to the exact landing pelvis, the distance less
+//     the soles' play on the discs; from a landed stance only within the turn and
+//     direction limits above), found with a Dijkstra from the goal before the search
+//     (one round per via pole).
 // Moves are enumerated with cheap geometric checks first (reach of the stance, the
 // jump's least V0 from the exact take-off and landing points) and generated in full
-// only when popped from the open list (lazily, each state-move pair at most once).
+// only when popped from the open list (lazily, each state-move pair at most once). The
+// reach check runs on the moves of a plan found, and the whole plan is then generated
+// and sampled frame by frame with the joint-limited IK: a move that fails either is
+// forbidden from the state it leaves and the search runs again, so every plan returned
+// passes both, and it is optimal among the moves that do.
 #pragma once
 
 #include "core/performance.h"
