@@ -23,6 +23,14 @@ Performance stage_of(const char* spec, uint32_t seed = 1) {
   return make_new_performance(make_stage_layout(s), spec);
 }
 
+RouteRequest request_on(const Performance& stage, RouteStance from, RouteStance to) {
+  RouteRequest rq;
+  rq.stage = &stage;
+  rq.from = from;
+  rq.to = to;
+  return rq;
+}
+
 // Regenerates the plan as a performance and samples it: at the end of every move each
 // foot is planted on the pole the plan names; at every frame no leg falls short.
 void expect_feasible(const RouteRequest& rq, const RouteResult& r) {
@@ -58,10 +66,7 @@ void expect_feasible(const RouteRequest& rq, const RouteResult& r) {
 
 TEST(Route, DemoStartToTheLastPoles) {
   const Performance demo = make_demo_routine();
-  RouteRequest rq;
-  rq.stage = &demo;
-  rq.from = {demo.start_left_pole, demo.start_right_pole};
-  rq.to = {19, 20};
+  RouteRequest rq = request_on(demo, {demo.start_left_pole, demo.start_right_pole}, {19, 20});
   const RouteResult r = plan_route(rq);
   ASSERT_TRUE(r.feasible) << r.error;
   EXPECT_GT(r.moves.size(), 3u);
@@ -75,10 +80,7 @@ TEST(Route, DemoStartToTheLastPoles) {
 
 TEST(Route, ViaPolesAreVisitedInOrder) {
   const Performance demo = make_demo_routine();
-  RouteRequest rq;
-  rq.stage = &demo;
-  rq.from = {1, 0};
-  rq.to = {13, 12};
+  RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
   rq.via = {6, 10};
   const RouteResult r = plan_route(rq);
   ASSERT_TRUE(r.feasible) << r.error;
@@ -98,10 +100,7 @@ TEST(Route, ViaPolesAreVisitedInOrder) {
 TEST(Route, PreferStepsAndJumpsCountThem) {
   const Performance stage = stage_of("grid:4x3");
   for (RoutePrefer prefer : {RoutePrefer::time, RoutePrefer::steps, RoutePrefer::jumps}) {
-    RouteRequest rq;
-    rq.stage = &stage;
-    rq.from = {0, 1};
-    rq.to = {10, 11};
+    RouteRequest rq = request_on(stage, {0, 1}, {10, 11});
     rq.prefer = prefer;
     const RouteResult r = plan_route(rq);
     ASSERT_TRUE(r.feasible) << r.error;
@@ -219,10 +218,7 @@ const char* prefer_name(RoutePrefer p) {
 // and the plan is feasible when regenerated and sampled.
 void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, RoutePrefer prefer,
                     std::vector<int> via = {}, double max_v0 = 5.0) {
-  RouteRequest rq;
-  rq.stage = &stage;
-  rq.from = from;
-  rq.to = to;
+  RouteRequest rq = request_on(stage, from, to);
   rq.prefer = prefer;
   rq.via = via;
   rq.max_v0 = max_v0;
@@ -256,10 +252,7 @@ TEST(RouteOptimal, GridTwoByFour) {
 
 TEST(Route, FewestJumpsNeverHasMoreJumpsThanFastest) {
   const Performance s = stage_of("grid:2x4");
-  RouteRequest rq;
-  rq.stage = &s;
-  rq.from = {0, 1};
-  rq.to = {6, 7};
+  RouteRequest rq = request_on(s, {0, 1}, {6, 7});
   const RouteResult fast = plan_route(rq);
   rq.prefer = RoutePrefer::jumps;
   const RouteResult few = plan_route(rq);
@@ -331,10 +324,7 @@ TEST(Route, NoRouteNamesTheGap) {
   b.ground.y += 3.5f;
   stage.poles.push_back(a);
   stage.poles.push_back(b);
-  RouteRequest rq;
-  rq.stage = &stage;
-  rq.from = {0, 1};
-  rq.to = {2, 3};
+  RouteRequest rq = request_on(stage, {0, 1}, {2, 3});
   rq.max_v0 = 3.0;
   const RouteResult r = plan_route(rq);
   ASSERT_FALSE(r.feasible);
@@ -360,10 +350,7 @@ TEST(Route, NoRouteNamesTheGap) {
 
 TEST(Route, BadRequestsAreRefused) {
   const Performance demo = make_demo_routine();
-  RouteRequest rq;
-  rq.stage = &demo;
-  rq.from = {1, 0};
-  rq.to = {99, 20};
+  RouteRequest rq = request_on(demo, {1, 0}, {99, 20});
   RouteResult r = plan_route(rq);
   EXPECT_TRUE(r.bad_request);
   EXPECT_NE(r.error.find("no pole 99"), std::string::npos) << r.error;
@@ -380,10 +367,7 @@ TEST(Route, BadRequestsAreRefused) {
 
 TEST(Route, StartIsTheGoal) {
   const Performance demo = make_demo_routine();
-  RouteRequest rq;
-  rq.stage = &demo;
-  rq.from = {1, 0};
-  rq.to = {1, 0};
+  RouteRequest rq = request_on(demo, {1, 0}, {1, 0});
   const RouteResult r = plan_route(rq);
   ASSERT_TRUE(r.feasible);
   EXPECT_TRUE(r.moves.empty());
@@ -412,12 +396,9 @@ TEST(Route, PlanAfterTheRoutineAndItsPath) {
   EXPECT_EQ(states.back().pose.feet[1].pole, goal.right);
   EXPECT_EQ(routine_end_stance(appended), goal);
   // route_performance writes the routine and then the plan.
-  RouteRequest rq;
-  rq.stage = &demo;
-  rq.from = {demo.start_left_pole, demo.start_right_pole};
+  RouteRequest rq = request_on(demo, {demo.start_left_pole, demo.start_right_pole}, goal);
   rq.start_yaw = demo.start_yaw;
   rq.prefix = demo.routine;
-  rq.to = goal;
   Performance written;
   ASSERT_FALSE(route_performance(rq, r, &written));
   EXPECT_EQ(written.routine.size(), demo.routine.size() + r.moves.size());
@@ -446,10 +427,7 @@ TEST(Route, PlanAfterTheRoutineAndItsPath) {
 
 TEST(Route, TwoHundredPolesCornerToCorner) {
   const Performance s = stage_of("random:200");
-  RouteRequest rq;
-  rq.stage = &s;
-  rq.from = {s.start_left_pole, s.start_right_pole};
-  rq.to = far_corner_stance(s);
+  RouteRequest rq = request_on(s, {s.start_left_pole, s.start_right_pole}, far_corner_stance(s));
   const RouteResult r = plan_route(rq);
   ASSERT_TRUE(r.feasible) << r.error;
   expect_feasible(rq, r);
