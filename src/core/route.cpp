@@ -999,9 +999,14 @@ class Planner {
   size_t banned() const { return banned_.size(); }
   // The last run() found a plan with a move that fails the reach check: it is banned now.
   bool retry() const { return retry_; }
+  // States expanded by the runs after the first: they count against max_expansions (the
+  // first run is a quick try on its own budget).
+  void spend(size_t expanded) { spent_ = expanded; }
 
  private:
   bool retry_ = false;
+  bool eager_reach_ = false;  // the reach check on every generated move (after a plan failed it)
+  size_t spent_ = 0;
 };
 
 RouteResult Planner::run() {
@@ -1082,7 +1087,8 @@ RouteResult Planner::run() {
   } else {
     expand(0);
   }
-  while (goal_node < 0 && !open.empty() && r.expanded < rq_.max_expansions) {
+  const size_t budget = rq_.max_expansions > spent_ ? rq_.max_expansions - spent_ : 0;
+  while (goal_node < 0 && !open.empty() && r.expanded < budget) {
     Entry e = open.top();
     open.pop();
     if (closed.contains(e.key)) continue;  // reached already, at no more cost
@@ -1101,7 +1107,7 @@ RouteResult Planner::run() {
     child.depth = parent.depth + 1;
     child.via = e.via;
     const bool banned = !banned_.empty() && banned_.count({parent.key, signature(e.move)});
-    if (banned || !generate(e.move, parent.depth, child.state, work_, false)) {
+    if (banned || !generate(e.move, parent.depth, child.state, work_, eager_reach_)) {
       // The fastest arc does not generate: try the one halfway to the least V0.
       if (e.move.jump && e.move.variant == 0) requeue_jump(e, 1);
       continue;
@@ -1146,7 +1152,7 @@ RouteResult Planner::run() {
                                                                   std::to_string(rq_.to.right);
     std::string msg = "no route to " + to_text;
     if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
-    if (r.expanded >= rq_.max_expansions) msg += fmt(" within %g states", double(rq_.max_expansions));
+    if (r.expanded >= budget) msg += fmt(" within %g states", double(rq_.max_expansions));
     if (std::isfinite(gap.least_v0)) {
       msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
              fmt(" (distance %.2f m, rise %.2f m) cannot be crossed: a jump needs v0 %.2f m/s (--max-v0 %.2f)",
@@ -1160,7 +1166,10 @@ RouteResult Planner::run() {
     return r;
   }
   if (!check_plan_reach(goal_node)) {
+    // Moves that pass the cheap checks and fail the reach check do occur here: check
+    // every move from now on rather than search again for each one.
     retry_ = true;
+    eager_reach_ = true;
     return r;
   }
   std::vector<int> chain;
@@ -1247,15 +1256,23 @@ RouteResult plan_route(const RouteRequest& request) {
   // short there is forbidden from the state it left and the search runs again.
   constexpr int kAttempts = 200;
   Planner p(request);
-  size_t expanded = 0, generated = 0;
+  size_t expanded = 0, again_expanded = 0, generated = 0;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    p.spend(again_expanded);
     RouteResult r = p.run();
     expanded += r.expanded;
+    if (attempt > 0) again_expanded += r.expanded;
     r.expanded = expanded;
     generated = std::max(generated, r.generated);  // the planner counts across runs
     r.generated = generated;
     if (p.retry()) continue;
-    if (!r.feasible) return r;
+    if (!r.feasible) {
+      if (p.banned() > 0) {
+        r.error += "; " + std::to_string(p.banned()) +
+                   " planned moves were left out: a leg or arm falls short in them (at a key or a sampled frame)";
+      }
+      return r;
+    }
     Performance perf;
     std::vector<ChoreographyState> states;
     if (auto err = route_performance_states(request, r, &perf, &states)) {
