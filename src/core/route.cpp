@@ -116,6 +116,39 @@ struct Entry {
   }
 };
 
+// The stance actions a step may use, after each previous action: their default
+// durations (-1: the graph plans no such action), whether the plan pivots the support
+// foot (PF1.pivot), and the classes of previous actions that plan every action alike.
+struct StepTables {
+  double cost[kActionCount][kActionCount]{};
+  bool pivot[kActionCount][kActionCount]{};
+  int class_of[kActionCount]{};
+};
+StepTables step_tables() {
+  StepTables t;
+  const ActionGraph& g = stance_graph();
+  std::array<std::vector<std::vector<int>>, kActionCount> plans;
+  for (int p = 0; p < kActionCount; ++p) {
+    plans[p].resize(kActionCount);
+    for (int a = 1; a <= 5; ++a) {
+      std::vector<int> nodes;
+      if (PlanJob{&g, action_id(p), action_id(a), &nodes, nullptr}.run()) plans[p][a] = nodes;
+      t.cost[p][a] = default_action_duration(action_id(p), action_id(a));
+      for (int n : nodes) t.pivot[p][a] = t.pivot[p][a] || g.nodes[static_cast<size_t>(n)].id == "PF1.pivot";
+    }
+  }
+  for (int p = 0; p < kActionCount; ++p) {
+    t.class_of[p] = p;
+    for (int q = 0; q < p; ++q) {
+      if (plans[q] == plans[p]) {
+        t.class_of[p] = t.class_of[q];
+        break;
+      }
+    }
+  }
+  return t;
+}
+
 // The closed set: state key -> node, open addressing with linear probing (keys are
 // never ~0: a pole index is below 65535).
 class KeyMap {
@@ -212,29 +245,12 @@ class Planner {
       if (c.name == "takeoff_extension") takeoff_ext_ = c.value;
       if (c.name == "landing_extension") landing_ext_ = c.value;
     }
-    // Step plans and durations by (previous action, action); classes of previous actions
-    // that plan every action alike.
-    const ActionGraph& g = stance_graph();
-    std::array<std::vector<std::vector<int>>, kActionCount> plans;
-    for (int p = 0; p < kActionCount; ++p) {
-      plans[p].resize(kActionCount);
-      for (int a = 1; a <= 5; ++a) {
-        std::vector<int> nodes;
-        if (PlanJob{&g, action_id(p), action_id(a), &nodes, nullptr}.run()) plans[p][a] = nodes;
-        step_cost_[p][a] = default_action_duration(action_id(p), action_id(a));
-        pivot_[p][a] = false;
-        for (int n : nodes) pivot_[p][a] = pivot_[p][a] || g.nodes[static_cast<size_t>(n)].id == "PF1.pivot";
-      }
-    }
-    for (int p = 0; p < kActionCount; ++p) {
-      class_[p] = p;
-      for (int q = 0; q < p; ++q) {
-        if (plans[q] == plans[p]) {
-          class_[p] = class_[q];
-          break;
-        }
-      }
-    }
+    // Step plans and durations by (previous action, action) and the classes of previous
+    // actions: they depend on the shipped stance graph alone, so they are worked out once.
+    static const StepTables tables = step_tables();
+    std::copy(&tables.cost[0][0], &tables.cost[0][0] + kActionCount * kActionCount, &step_cost_[0][0]);
+    std::copy(&tables.pivot[0][0], &tables.pivot[0][0] + kActionCount * kActionCount, &pivot_[0][0]);
+    std::copy(tables.class_of, tables.class_of + kActionCount, class_);
     jump_fixed_ = default_jump_duration(0.0);
     c_min_step_ = INFINITY;
     for (int p = 0; p < kActionCount; ++p) {
@@ -984,6 +1000,12 @@ class Planner {
 
   std::vector<Node> nodes_;
   Timeline work_;  // the keys a move is generated onto (its vectors keep their capacity)
+  struct StepTaken {
+    double length;  // support pole to the new pole, m
+    int parent;     // the node it leaves
+    Move move;
+  };
+  std::vector<StepTaken> steps_;  // the steps generated in this run
   // Moves the full sampling of a plan found short (by the key of the state they leave
   // and their signature); the state keys and signatures of the last plan's moves.
   std::set<std::pair<uint64_t, uint64_t>> banned_;
@@ -1014,6 +1036,7 @@ RouteResult Planner::run() {
   if (check_request(r)) return r;
   nodes_.clear();
   nodes_.reserve(1024);
+  steps_.clear();
   longest_step_ = 0.0;
   retry_ = false;
   compute_start_yaw();
@@ -1120,13 +1143,7 @@ RouteResult Planner::run() {
                                                                                      : pole(e.move.right).ground;
       const glm::vec2 to = e.move.left == pole_index(parent.state.pose.feet[0].pole) ? pole(e.move.right).ground
                                                                                     : pole(e.move.left).ground;
-      const double length = glm::length(to - sup);
-      if (length > longest_step_) {
-        // A new longest step (for the no-route message): only if it passes the reach check too.
-        ChoreographyState s = parent.state;
-        parent.tail.load(work_);
-        if (generate(e.move, parent.depth, s, work_, true)) longest_step_ = length;
-      }
+      steps_.push_back({glm::length(to - sup), e.parent, e.move});
     }
     const int index = static_cast<int>(nodes_.size());
     closed.insert(child.key, index);
@@ -1139,6 +1156,17 @@ RouteResult Planner::run() {
   }
   r.generated = generated_;
   if (goal_node < 0) {
+    // The longest step generated that passes the reach check too (for the message).
+    std::sort(steps_.begin(), steps_.end(), [](const StepTaken& a, const StepTaken& b) { return a.length > b.length; });
+    for (const StepTaken& st : steps_) {
+      const Node& from = nodes_[static_cast<size_t>(st.parent)];
+      ChoreographyState s = from.state;
+      from.tail.load(work_);
+      if (generate(st.move, from.depth, s, work_, true)) {
+        longest_step_ = st.length;
+        break;
+      }
+    }
     const int target = goal_l;
     int next_target = target;
     // The next pole the route had to reach: the first via not passed by any state, else the goal.
