@@ -1,5 +1,6 @@
 #include "ui/commands.h"
 
+#include "core/file_io.h"
 #include "core/performance_io.h"
 
 #include <algorithm>
@@ -632,7 +633,10 @@ void close_without_saving(EditorModel& model) {
 void discard_autosave(EditorModel& model) {
   const std::string autosave = model.autosave_path();
   std::error_code ec;
-  if (!autosave.empty()) std::filesystem::remove(autosave, ec);
+  if (autosave.empty()) return;
+  std::filesystem::remove(autosave, ec);
+  // And what an autosave that was killed half-way left (no later autosave will remove it).
+  remove_stale_save_temporaries(autosave);
 }
 
 }  // namespace meihua::ui

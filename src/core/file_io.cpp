@@ -145,6 +145,14 @@ std::string resolve_save_target(const std::string& path) {
   return p;  // a loop of links: the save fails on it with the system's message
 }
 
+void remove_stale_save_temporaries(const std::string& path) {
+  if (path.empty()) return;
+  const std::string target = resolve_save_target(path);
+  const std::string base = name_of(target);
+  if (base.empty() || base == "." || base == "..") return;
+  remove_stale_temporaries(folder_of(target), base);
+}
+
 bool is_save_temporary_name(std::string_view name, std::string_view base) {
   // .BASE.XXXXXX.meihua-tmp
   const std::string_view suffix = kTempSuffix;

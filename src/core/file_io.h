@@ -36,6 +36,11 @@ std::optional<std::string> write_file_atomically(const std::string& path, std::s
 // The file a save of `path` writes: `path` itself, or where its chain of symlinks ends.
 std::string resolve_save_target(const std::string& path);
 
+// Removes the temporaries a killed save of `path` left (those no live save holds), as
+// every save does first. For a file that is removed rather than saved again (an editor's
+// autosave file once the document is saved), so nothing of it stays behind.
+void remove_stale_save_temporaries(const std::string& path);
+
 // Whether `name` (a file name, no folder) is one of our temporaries for target `base`.
 bool is_save_temporary_name(std::string_view name, std::string_view base);
 
