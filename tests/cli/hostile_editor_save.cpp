@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -207,8 +208,10 @@ int main(int argc, char** argv) {
       }
     });
   }
-  // The instant a temporary of the autosave, then of the file, has been created.
-  for (const char* base : {"perf.json.autosave", "perf.json"}) {
+  // The instant a temporary of the file, then of the autosave, has been created. (In this
+  // order: the second child autosaves before it saves, and leaves the first one's
+  // temporary of the file where it is.)
+  for (const char* base : {"perf.json", "perf.json.autosave"}) {
     trial(trials, [&] {
       if (!wait_events(0, [&](std::string_view name) { return is_save_temporary_name(name, base); }, static_cast<int>(4 * cycle_us / 1000) + 1000)) {
         fail(std::string("no temporary of ") + base + " appeared in the save loop");
@@ -216,6 +219,11 @@ int main(int argc, char** argv) {
     });
   }
   const std::set<std::string> left = folder_entries(dir);
+  for (const char* base : {"perf.json", "perf.json.autosave"}) {
+    if (std::none_of(left.begin(), left.end(), [&](const std::string& name) { return is_save_temporary_name(name, base); })) {
+      fail(std::string("the last kills left no temporary of ") + base);
+    }
+  }
   // The next save - an edit and Ctrl+S, before any autosave - removes what was left.
   if (auto r = ui::set_key_value(model, key, y_value, original.yaw); !r) fail("edit: " + r.error);
   if (auto r = ui::save(model); !r) fail("the final save failed: " + r.error);
