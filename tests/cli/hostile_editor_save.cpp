@@ -8,7 +8,7 @@
 // random delay into the loop, half a random few hundred microseconds after a random one
 // of the first changes inotify sees in the folder (so kills land inside the writes, in
 // place or not) - and after every kill checks that FILE is byte for byte X or Y and that
-// FILE.autosave is absent, X or Y. Two last kills come the instant a temporary of each
+// FILE.autosave is absent, X or Y. The last kills come the instant a temporary of each
 // file appears, then one more save (no autosave before it) must leave nothing but FILE in
 // the folder: the stale temporaries of both the file and its autosave are gone.
 //
@@ -211,18 +211,24 @@ int main(int argc, char** argv) {
   // The instant a temporary of the file, then of the autosave, has been created. (In this
   // order: the second child autosaves before it saves, and leaves the first one's
   // temporary of the file where it is.)
+  auto has_temporary_of = [&](const char* base) {
+    const std::set<std::string> now = folder_entries(dir);
+    return std::any_of(now.begin(), now.end(), [&](const std::string& name) { return is_save_temporary_name(name, base); });
+  };
+  // (On a busy machine the kill can come late, after the rename: then again, a few times.)
   for (const char* base : {"perf.json", "perf.json.autosave"}) {
-    trial(trials, [&] {
-      if (!wait_events(0, [&](std::string_view name) { return is_save_temporary_name(name, base); }, static_cast<int>(4 * cycle_us / 1000) + 1000)) {
-        fail(std::string("no temporary of ") + base + " appeared in the save loop");
-      }
-    });
+    for (int attempt = 0; attempt < 20 && !has_temporary_of(base); ++attempt) {
+      trial(trials, [&] {
+        if (!wait_events(0, [&](std::string_view name) { return is_save_temporary_name(name, base); },
+                         static_cast<int>(4 * cycle_us / 1000) + 1000)) {
+          fail(std::string("no temporary of ") + base + " appeared in the save loop");
+        }
+      });
+    }
   }
   const std::set<std::string> left = folder_entries(dir);
   for (const char* base : {"perf.json", "perf.json.autosave"}) {
-    if (std::none_of(left.begin(), left.end(), [&](const std::string& name) { return is_save_temporary_name(name, base); })) {
-      fail(std::string("the last kills left no temporary of ") + base);
-    }
+    if (!has_temporary_of(base)) fail(std::string("the last kills left no temporary of ") + base);
   }
   // The next save - an edit and Ctrl+S, before any autosave - removes what was left.
   if (auto r = ui::set_key_value(model, key, y_value, original.yaw); !r) fail("edit: " + r.error);
