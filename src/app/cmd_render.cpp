@@ -118,7 +118,6 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
                                        " is out of range (1.." + std::to_string(kMaxRenderSide) + " each)");
   }
   const unsigned png_workers = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  check_render_memory(o.width, o.height, png_workers);
   std::optional<render::PerformanceScene> source;
   if (o.file.empty()) {
     source.emplace();
@@ -150,6 +149,14 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
                                        " is past the end: the performance has frames 0.." + std::to_string(last_available) +
                                        " at " + fps_text + " fps");
   }
+  RenderMemoryPlan memory;  // (the renderer options below, as --quality sets them)
+  memory.width = o.width;
+  memory.height = o.height;
+  memory.samples = o.quality == "final" ? 4 : 1;
+  memory.shadow_size = o.quality == "final" ? 4096 : 1024;
+  memory.png_workers = png_workers;
+  memory.frames = last - first + 1;
+  check_render_memory(memory);
   const std::string& skinning = o.skinning;
   if (skinning != "lbs" && skinning != "dqs") {
     throw CommandError(kExitUsage, "render: --skinning must be lbs or dqs, not '" + skinning + "'");
@@ -273,7 +280,10 @@ const bool registered = register_command({"render", "Render the performance head
       sub.add_option("--frames", p->frames, "Frame range A:B, inclusive (default: all)");
       sub.add_option("--fps", p->options.fps, "Frames per second (default: the performance's)")
           ->check(finite_in(0.0, 1000.0, "frames per second", true));
-      sub.add_option("--size", p->size, "Image size WxH (default 1280x720)");
+      sub.add_option("--size", p->size,
+                     "Image size WxH (default 1280x720, each side 1..16384). Needs about 24 bytes a pixel for one frame "
+                     "(52 at --quality final), more for many frames, plus about 0.2 GB; refused when the machine has less "
+                     "(docs/hardening.md)");
       sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
       sub.add_option("--camera", p->camera,
                      "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres; "

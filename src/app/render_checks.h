@@ -8,6 +8,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -56,14 +57,36 @@ inline void parse_image_size(const std::string& text, unsigned& width, unsigned&
   height = static_cast<unsigned>(h);
 }
 
-// Memory a render of w x h needs: per pixel the colour and depth targets and the
-// read-back buffer on the device (lavapipe keeps them in ordinary memory), the frame in
-// the loop, and the frames queued to or being encoded by each PNG worker (RGBA plus
-// stb's filtered rows and output); plus a fixed part for the scene and the driver.
-inline uint64_t render_memory_bytes(uint32_t w, uint32_t h, unsigned png_workers) {
-  const uint64_t pixels = uint64_t{w} * h;
-  const uint64_t per_pixel = 4 + 4 + 4 + 4 + uint64_t{png_workers} * 3 * 4 + uint64_t{png_workers} * 6;
-  return pixels * per_pixel + (uint64_t{256} << 20);
+// What a render holds at once, for the memory estimate below.
+struct RenderMemoryPlan {
+  uint32_t width = 1280, height = 720;
+  uint32_t samples = 1;        // MSAA samples (--quality final: 4)
+  uint32_t shadow_size = 1024; // shadow map texels per side (--quality final: 4096)
+  unsigned png_workers = 1;    // PNG encoding threads
+  int64_t frames = 1;          // frames rendered
+};
+
+// An upper bound of the memory (peak resident set) `meihua render` needs, in bytes, for a
+// CPU device (lavapipe keeps every image in ordinary memory; on a GPU the images are in
+// video memory and the process needs less). Per pixel:
+//   colour + depth targets, 8 bytes a sample; the MSAA resolve target, 4; the read-back
+//   buffer, 4;
+//   the RGBA frames alive at once, 4 bytes each: the one just read back, the PNG queue
+//   (2 per worker) and one being encoded by each worker - at most 3 x workers + 1;
+//   each encoding worker's scratch, 8 (stb's filtered rows, 4, and its deflate output);
+// plus two shadow maps of 2 bytes a texel (D16) and 140 MiB for the driver (LLVM), the
+// scene and the program. Measured on lavapipe (peak RSS, 2 PNG workers) it is 1.1 to 1.4
+// times what a render takes, from 640x360 to 8192x8192, draft and final (docs/hardening.md).
+inline uint64_t render_memory_bytes(const RenderMemoryPlan& p) {
+  const uint64_t pixels = uint64_t{p.width} * p.height;
+  const uint64_t frames = p.frames > 0 ? static_cast<uint64_t>(p.frames) : 1;
+  const uint64_t workers = std::max(1u, p.png_workers);
+  const uint64_t targets = uint64_t{p.samples} * 8 + (p.samples > 1 ? 4 : 0) + 4;
+  const uint64_t frames_alive = std::min<uint64_t>(frames, 3 * workers + 1);
+  const uint64_t encoding = std::min<uint64_t>(frames, workers);
+  const uint64_t per_pixel = targets + frames_alive * 4 + encoding * 8;
+  const uint64_t shadow = 2 * uint64_t{p.shadow_size} * p.shadow_size * 2;
+  return pixels * per_pixel + shadow + (uint64_t{140} << 20);
 }
 
 // What this process may still allocate: MemAvailable, lowered by an address-space or
@@ -104,13 +127,14 @@ inline std::string gigabytes(uint64_t bytes) {
 }
 
 // Refuses (exit 2) a size whose render would not fit in the memory this machine has.
-inline void check_render_memory(uint32_t w, uint32_t h, unsigned png_workers) {
-  const uint64_t need = render_memory_bytes(w, h, png_workers);
+inline void check_render_memory(const RenderMemoryPlan& plan) {
+  const uint64_t need = render_memory_bytes(plan);
   const auto have = available_memory_bytes();
   if (have && need > *have) {
-    throw CommandError(kExitUsage, "render: --size " + std::to_string(w) + "x" + std::to_string(h) + " needs about " +
-                                       gigabytes(need) + " of memory; this machine has " + gigabytes(*have) +
-                                       " available (choose a smaller --size)");
+    throw CommandError(kExitUsage, "render: --size " + std::to_string(plan.width) + "x" + std::to_string(plan.height) +
+                                       (plan.samples > 1 ? " at --quality final" : "") + " needs about " +
+                                       gigabytes(need) + " of memory; this machine has " +
+                                       gigabytes(*have) + " available (choose a smaller --size)");
   }
 }
 

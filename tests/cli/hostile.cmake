@@ -51,6 +51,12 @@ add_test(NAME cli.hostile.render_memory COMMAND bash -c "
   exit 1")
 set_tests_properties(cli.hostile.render_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 60)
 
+# The memory estimate behind that refusal, size by size, at both qualities and for many
+# frames: each one line with the figure, exit 2, nothing created (under a 1 GB limit).
+add_test(NAME cli.hostile.render_memory_sizes COMMAND bash ${_hostile_scripts}/hostile_render_memory.sh
+         $<TARGET_FILE:meihua> ${_hostile_scratch}/render_memory_sizes)
+set_tests_properties(cli.hostile.render_memory_sizes PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
+
 # Out of memory is one line and exit 1, never an abort: an 8 MB file under a 400 MB limit.
 add_test(NAME cli.hostile.out_of_memory COMMAND bash -c "
   d='${_hostile_scratch}/oom'; rm -rf \"$d\"; mkdir -p \"$d\"
