@@ -183,6 +183,31 @@ TEST(SaveFile, RemovesStaleTemporariesButNotLiveOnes) {
   EXPECT_FALSE(fs::exists(live));
 }
 
+// For a file that is removed instead of saved again (the editor's autosave once the
+// document is saved): its stale temporaries go, a live one and other files' stay.
+TEST(SaveFile, RemovesStaleTemporariesOfAFileThatIsNotSaved) {
+  const std::string dir = scratch_dir("stale_only");
+  const std::string path = dir + "/perf.json.autosave";
+  const std::string stale = dir + "/.perf.json.autosave.Ab12Cd.meihua-tmp";
+  write_text(stale, "half an autosa");
+  const std::string of_file = dir + "/.perf.json.Ab12Cd.meihua-tmp";
+  write_text(of_file, "x");
+  const std::string live = dir + "/.perf.json.autosave.LiVe00.meihua-tmp";
+  write_text(live, "being written");
+  const int fd = ::open(live.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  remove_stale_save_temporaries(path);
+  ::close(fd);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(of_file));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_FALSE(fs::exists(path));  // nothing is created
+  remove_stale_save_temporaries(path);
+  EXPECT_FALSE(fs::exists(live));
+  remove_stale_save_temporaries("");  // no name: nothing to do
+}
+
 TEST(SaveFile, NamesOfTemporaries) {
   EXPECT_TRUE(is_save_temporary_name(".perf.json.abcDEF.meihua-tmp", "perf.json"));
   EXPECT_FALSE(is_save_temporary_name(".perf.json.abcDEFG.meihua-tmp", "perf.json"));
