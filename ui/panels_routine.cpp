@@ -35,8 +35,8 @@ std::string item_label(const RoutineItem& it, size_t i) {
     std::snprintf(buf, sizeof buf, "  v0 %.2f %s", it.jump.v0, it.jump.high_arc ? "high" : "low");
     s += buf;
   }
-  if (it.duration > 0) {
-    std::snprintf(buf, sizeof buf, "  %.2f s", it.duration);
+  if (it.beats > 0) {
+    std::snprintf(buf, sizeof buf, "  %.2f beats", it.beats);
     s += buf;
   }
   return s;
@@ -192,9 +192,9 @@ void draw_routine_panel(EditorUi& ui) {
         changed = true;
       }
     }
-    float dur = static_cast<float>(it.duration);
-    if (ImGui::DragFloat("length s (0: default)", &dur, 0.01f, 0.0f, 30.0f, "%.2f")) {
-      it.duration = dur;
+    float dur = static_cast<float>(it.beats);
+    if (ImGui::DragFloat("length, beats (0: default)", &dur, 0.05f, 0.0f, 64.0f, "%.2f")) {
+      it.beats = dur;
       changed = true;
     }
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();

@@ -3,6 +3,7 @@
 #include "core/action_graph.h"
 #include "core/jump.h"
 #include "core/posers.h"
+#include "core/rhythm.h"
 
 #include <algorithm>
 #include <cmath>
@@ -74,7 +75,10 @@ class Builder {
   // `routine` is the items to generate (perf.routine, or one item a planner tries);
   // `first_index` the routine index of routine[0] (for messages and jump spans).
   Builder(const Performance& perf, std::span<const RoutineItem> routine, const Skeleton& sk, int first_index = 0)
-      : perf_(perf), routine_(routine), first_index_(first_index), sk_(sk) {}
+      : perf_(perf), routine_(routine), first_index_(first_index), sk_(sk), tempo_(performance_tempo(perf)) {}
+
+  // What generation gave each item (routine_.size() entries once run).
+  std::vector<ItemReport> reports;
 
   // The whole routine from the start stance; `states` (optional) gets the generator's
   // state before every item and at the end.
@@ -118,6 +122,10 @@ class Builder {
   double body_t_ = 0.0, hand_t_ = 0.0;
   std::string prev_action_ = "AS1", prev_gesture_ = "HA1";
   std::optional<ChoreographyError> error_;
+  TempoMap tempo_;             // the performance's, or the default tempo
+  float x_ = 1.0f;             // the exaggeration the current item is generated with
+  std::string clamp_note_;     // what the current item's exaggeration had to clamp
+  ItemReport cur_;             // the current item's report
 
   std::optional<ChoreographyError> run_from(size_t begin, Timeline* out, std::vector<ChoreographyState>* states) {
     if (states) {
@@ -139,15 +147,73 @@ class Builder {
     return std::nullopt;
   }
 
+  // One item with the exaggeration it asks for; where the rig cannot reach that pose
+  // (a poser fails or the item's keys fail the reach check) the factor is clamped to
+  // the largest that works, between 1 and the asked one, and the item's report says so.
   bool item(size_t i) {
     index_ = first_index_ + static_cast<int>(i);
     const RoutineItem& it = routine_[i];
-    switch (it.kind) {
-      case RoutineItem::Kind::action: return action(it);
-      case RoutineItem::Kind::jump: return jump(it);
-      case RoutineItem::Kind::gesture: return gesture(it);
+    if (reports.size() < routine_.size()) reports.resize(routine_.size());
+    const float asked = item_exaggeration(perf_, it);
+    if (asked == 1.0f) return item_at(it, 1.0f, i);
+    ChoreographyState before;
+    save(before);
+    std::string why;
+    if (item_at(it, asked, i) && (why = item_reach()).empty()) return true;
+    if (why.empty() && error_) why = error_->message.substr(error_->message.find(": ") + 2);
+    float good = 1.0f, bad = asked;
+    for (int step = 0; step < 7; ++step) {
+      const float mid = 0.5f * (good + bad);
+      restore(before);
+      if (item_at(it, mid, i) && item_reach().empty()) {
+        good = mid;
+      } else {
+        bad = mid;
+      }
     }
-    return fail("unknown item kind");
+    restore(before);
+    error_.reset();
+    if (!item_at(it, good, i)) return false;
+    ItemReport& r = reports[i];
+    r.clamp = fmt("exaggeration %.2f clamped to %.2f: ", asked, good) + why +
+              (r.clamp.empty() ? std::string() : "; " + r.clamp);
+    return true;
+  }
+
+  // Generates item `it` (index i) at exaggeration x; fills reports[i].
+  bool item_at(const RoutineItem& it, float x, size_t i) {
+    x_ = x;
+    clamp_note_.clear();
+    cur_ = ItemReport{};
+    bool ok = false;
+    switch (it.kind) {
+      case RoutineItem::Kind::action: ok = action(it); break;
+      case RoutineItem::Kind::jump: ok = jump(it); break;
+      case RoutineItem::Kind::gesture: ok = gesture(it); break;
+      default: return fail("unknown item kind");
+    }
+    cur_.exaggerate = x;
+    cur_.clamp = clamp_note_;
+    reports[i] = cur_;
+    return ok;
+  }
+
+  // The reach check over the current item's interval ("" when it passes).
+  std::string item_reach() {
+    Performance check;
+    check.fps = perf_.fps;
+    check.g = perf_.g;
+    check.timeline = std::move(tl_);
+    auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0), cur_.start, cur_.end);
+    tl_ = std::move(check.timeline);
+    return bad ? *bad : std::string();
+  }
+
+  // Back to the generator state `s` saved by save() during this run (keys after it dropped).
+  void restore(const ChoreographyState& s) {
+    for (size_t t = 0; t < s.keys.size(); ++t) tl_.tracks[t].keys.resize(s.keys[t]);
+    tl_.jumps.resize(s.jumps);
+    load(s);
   }
 
   void save(ChoreographyState& s) const {
@@ -284,7 +350,17 @@ class Builder {
       }
       if (!known) return fail("unknown parameter \"" + name + "\" (see docs/choreography.md)");
     }
-    if (!std::isfinite(item.duration) || item.duration < 0.0) return fail("duration must be >= 0 seconds");
+    if (!std::isfinite(item.beats) || item.beats < 0.0) return fail("length must be >= 0 beats");
+    if (!std::isfinite(item.exaggerate) || item.exaggerate < 0.0f || item.exaggerate > kMaxExaggeration) {
+      return fail(fmt("exaggeration %g is outside [0, %g]", item.exaggerate, kMaxExaggeration));
+    }
+    const ItemTiming& tm = item.timing;
+    for (double w : {tm.anticipation, tm.action, tm.reaction, tm.hold}) {
+      if (!std::isfinite(w) || w < 0.0) return fail("timing: phase weights must be >= 0");
+    }
+    if (!std::isfinite(tm.accent) || !std::isfinite(tm.swing) || std::fabs(tm.swing) > kMaxSwing) {
+      return fail(fmt("timing: swing %g is outside [-%g, %g] of a beat", tm.swing, kMaxSwing, kMaxSwing));
+    }
     return true;
   }
 
@@ -335,16 +411,124 @@ class Builder {
     return p;
   }
 
-  // Duration scale so the item lasts item.duration (fixed_time of it is physics).
-  bool scale_for(const RoutineItem& item, double natural, double fixed_time, double* scale) {
-    *scale = 1.0;
-    if (item.duration <= 0.0) return true;
-    if (item.duration <= fixed_time + 0.05) {
-      return fail(fmt("duration %.2f s is shorter than the flight (%.2f s) plus the other phases", item.duration,
-                      fixed_time));
+  // ---- rhythm: how an item's time divides among its phases ---------------------------
+
+  // Per phase (anticipation, action, reaction): a key's time from its predecessor is the
+  // poser's default times `scale`; `pause` is still time before the phase's first key
+  // (all of a phase's time when it has no keys); `hold` still time after the last key.
+  struct Phases {
+    std::array<double, 3> scale{1.0, 1.0, 1.0};
+    std::array<double, 3> pause{0.0, 0.0, 0.0};
+    double hold = 0.0;
+  };
+
+  // The phases of `item` starting at t0: `n` the design seconds of each phase's keys,
+  // `flight` physics seconds at the end of the action phase (a jump's). With the
+  // default length and timing every scale is 1 (the posers' defaults).
+  bool plan_phases(const RoutineItem& item, double t0, const std::array<double, 3>& n, double flight, Phases* out) {
+    *out = Phases{};
+    const ItemTiming& tm = item.timing;
+    if (item.beats <= 0.0 && tm.is_default()) return true;
+    const double natural = n[0] + n[1] + n[2];
+    const double total = item.beats > 0.0 ? beats_to_seconds(tempo_, t0, item.beats) : natural + flight;
+    if (total <= flight + 0.05) {
+      return fail(fmt("length %.2f beats (%.2f s) is shorter than the flight (%.2f s) plus the other phases",
+                      item.beats, total, flight));
     }
-    *scale = (item.duration - fixed_time) / natural;
+    const double ground = total - flight;
+    std::array<double, 4> w = {tm.anticipation, tm.action, tm.reaction, tm.hold};
+    const bool weighted = w[0] + w[1] + w[2] + w[3] > 0.0;
+    if (!weighted) w = {n[0], n[1], n[2], 0.0};
+    std::array<double, 4> s{};
+    if (!weighted && tm.accent < 0.0 && tm.swing == 0.0) {
+      // The design's proportions: one scale (exactly what a length alone always gave).
+      const double scale = ground / natural;
+      out->scale = {scale, scale, scale};
+      return true;
+    }
+    auto split = [](double time, double a, double b, double na, double nb, double* sa, double* sb) {
+      if (a + b <= 0.0) {
+        a = na;
+        b = nb;
+      }
+      if (a + b <= 0.0) {
+        a = 0.0;
+        b = 1.0;
+      }
+      *sa = time * a / (a + b);
+      *sb = time - *sa;
+    };
+    if (tm.accent >= 0.0) {
+      if (item.beats > 0.0 && tm.accent > item.beats + 1e-9) {
+        return fail(fmt("timing: the accent at beat %g is past the item's end (%g beats)", tm.accent, item.beats));
+      }
+      const double at = tm.accent + tm.swing;
+      if (at <= 0.0) return fail(fmt("timing: the accent at beat %g (swing %g) leaves no time before it", tm.accent, tm.swing));
+      const double pre = beats_to_seconds(tempo_, t0, at) - flight;
+      const double post = total - flight - pre;
+      if (pre < 0.05) {
+        return fail(fmt("timing: the accent at beat %g comes %.2f s after the start; the flight alone takes %.2f s",
+                        tm.accent, pre + flight, flight));
+      }
+      if (post < -1e-9) {
+        return fail(fmt("timing: the accent at beat %g (swing %g) is past the item's end", tm.accent, tm.swing));
+      }
+      split(pre, w[0], w[1], n[0], n[1], &s[0], &s[1]);
+      // After the accent: the reaction's keys need time; the rest is hold.
+      if (w[2] + w[3] <= 0.0 && n[2] <= 0.0) {
+        s[2] = 0.0;
+        s[3] = std::max(post, 0.0);
+      } else {
+        split(std::max(post, 0.0), w[2], w[3], n[2], 0.0, &s[2], &s[3]);
+      }
+    } else {
+      const double sum = w[0] + w[1] + w[2] + w[3];
+      for (size_t k = 0; k < 4; ++k) s[k] = ground * w[k] / sum;
+      if (tm.swing != 0.0) {
+        const double d = tm.swing * 60.0 / tempo_.bpm_at_time(t0);
+        const double pre = s[0] + s[1], post = s[2] + s[3];
+        if (pre + d < 0.05 || post - d < 0.0) {
+          return fail(fmt("timing: a swing of %g beats leaves no time %s the accent", tm.swing, 0) +
+                      (d < 0.0 ? " before" : " after"));
+        }
+        for (size_t k = 0; k < 2; ++k) s[k] *= (pre + d) / pre;
+        if (post > 0.0) {
+          for (size_t k = 2; k < 4; ++k) s[k] *= (post - d) / post;
+        }
+      }
+    }
+    static const char* names[3] = {"anticipation", "action", "reaction"};
+    for (size_t k = 0; k < 3; ++k) {
+      if (n[k] > 0.0) {
+        if (s[k] < 1e-3) return fail(std::string("timing leaves no time for the ") + names[k] + " (its keys need some)");
+        out->scale[k] = s[k] / n[k];
+      } else {
+        out->pause[k] = s[k];
+      }
+    }
+    out->hold = s[3];
     return true;
+  }
+
+  // ---- exaggeration ------------------------------------------------------------------
+
+  // Scales the node's posers' amplitude parameters in `params` by the item's factor.
+  void amplify(const GraphNode& node, PoserParams& params) {
+    if (x_ == 1.0f) return;
+    for (const GraphPoser& gp : node.posers) exaggerate_params(gp.poser, params, x_, &clamp_note_);
+  }
+  void note(const std::string& what) {
+    if (clamp_note_.find(what) != std::string::npos) return;
+    clamp_note_ += (clamp_note_.empty() ? "" : "; ") + what;
+  }
+  // After a PT2 key: the crouch the legs allowed, when less than the exaggerated depth.
+  void check_crouch(const glm::vec3& before, const PoserParams& params, int target_pole) {
+    if (x_ <= 1.0f || target_pole >= 0) return;
+    const float asked = poser_param(Poser::PT2, params, "depth");
+    const float got = before.y - st_.pelvis.y;
+    if (got < asked - 0.005f) {
+      note(fmt("crouch %.2f m reached of the %.2f m asked (the legs fold no further)", got, asked));
+    }
   }
 
   bool action(const RoutineItem& item) {
@@ -388,21 +572,46 @@ class Builder {
     std::vector<int> nodes;
     std::string err;
     if (!PlanJob{&g, prev_action_, item.name, &nodes, &err}.run()) return fail(err);
-    double natural = 0.0;
-    for (int n : nodes) natural += poser_duration(g.nodes[static_cast<size_t>(n)].posers[0].poser);
-    double scale = 1.0;
-    if (!scale_for(item, natural, 0.0, &scale)) return false;
+    // Phases: before the free foot moves (anticipation), up to its contact (action), after.
+    std::vector<int> phase(nodes.size(), 1);
+    {
+      int contact = -1, first_foot = -1;
+      for (size_t i = 0; i < nodes.size(); ++i) {
+        const Poser p = g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser;
+        if (p == Poser::PF3) contact = static_cast<int>(i);
+      }
+      for (int i = 0; i < contact; ++i) {
+        const Poser p = g.nodes[static_cast<size_t>(nodes[static_cast<size_t>(i)])].posers[0].poser;
+        if (first_foot < 0 && (p == Poser::PF1 || p == Poser::PF2)) first_foot = i;
+      }
+      if (first_foot < 0) first_foot = contact;
+      for (int i = 0; i < static_cast<int>(nodes.size()) && contact >= 0; ++i) {
+        phase[static_cast<size_t>(i)] = i < first_foot ? 0 : i <= contact ? 1 : 2;
+      }
+    }
+    std::array<double, 3> natural{};
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      natural[static_cast<size_t>(phase[i])] += poser_duration(g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser);
+    }
+    Phases ph;
+    if (!plan_phases(item, body_t_, natural, 0.0, &ph)) return false;
 
     double t = body_t_;
+    cur_.start = t;
+    int last_phase = -1;
     for (size_t i = 0; i < nodes.size(); ++i) {
       const GraphNode& node = g.nodes[static_cast<size_t>(nodes[i])];
       PoserParams params = merged(item, node);
+      amplify(node, params);
+      const size_t k = static_cast<size_t>(phase[i]);
+      for (int skipped = last_phase + 1; skipped <= phase[i]; ++skipped) t += ph.pause[static_cast<size_t>(skipped)];
+      last_phase = phase[i];
       for (const GraphPoser& gp : node.posers) {
         PoserJob job;
         job.poser = gp.poser;
         job.side = gp.side;
         job.params = &params;
-        job.time = t + poser_duration(gp.poser) * scale;
+        job.time = t + poser_duration(gp.poser) * ph.scale[k];
         switch (gp.poser) {
           case Poser::PT1:
             if (i + 1 == nodes.size()) {
@@ -436,152 +645,217 @@ class Builder {
           default:
             break;
         }
+        const glm::vec3 pelvis_before = st_.pelvis;
         if (!pose(job, t)) return false;
+        if (gp.poser == Poser::PT2) check_crouch(pelvis_before, params, job.target_pole);
+        if (gp.poser == Poser::PF3) {
+          cur_.accent = job.time;
+          cur_.contacts.push_back(job.time);
+        }
         t = job.time;
       }
     }
+    for (int skipped = last_phase + 1; skipped <= 2; ++skipped) t += ph.pause[static_cast<size_t>(skipped)];
+    t += ph.hold;
     body_t_ = t;
+    cur_.end = t;
     prev_action_ = item.name;
     return true;
   }
 
-  bool jump(const RoutineItem& item) {
-    if (!check_item_params(item)) return false;
+  // ---- jumps: landing feet, the arc, the plan, then the keys ----------------------------
+
+  // What one jump item needs once its landing and arc are known.
+  struct JumpPlan {
+    const ActionGraph* graph = nullptr;
+    std::string action;                 // the graph action the jump kind plans
+    int left = -1, right = -1;          // landing poles
+    float heading = 0.0f;               // heading at landing
+    std::array<FootState, 2> takeoff{}, land{};
+    glm::vec3 p0{0.0f}, p1{0.0f};       // pelvis at take-off and at landing contact
+    glm::vec3 p_mid{0.0f};              // pelvis at the apex group
+    double flight = 0.0, t_mid = 0.0;   // flight seconds; apex group time after take-off
+    float u_mid = 0.5f;                 // t_mid / flight
+    std::vector<int> nodes;             // the planned graph nodes
+    Phases phases;
+  };
+
+  // The pelvis above the middle of `feet` with the legs at `ext` of their length.
+  std::optional<glm::vec3> pelvis_over(const std::array<FootState, 2>& feet, float yaw, float ext) const {
+    const glm::vec2 at = (xz(feet[0].sole) + xz(feet[1].sole)) * 0.5f;
+    const auto yl = pelvis_height_for(sk_, at, yaw, Side::left, feet[0], ext);
+    const auto yr = pelvis_height_for(sk_, at, yaw, Side::right, feet[1], ext);
+    if (!yl || !yr) return std::nullopt;
+    return glm::vec3(at.x, std::min(*yl, *yr), at.y);
+  }
+
+  // Step 1: the kind, the landing poles, feet and heading.
+  bool jump_landing(const RoutineItem& item, JumpPlan& jp) {
     const ActionGraph& g = stance_graph();
+    jp.graph = &g;
     const auto kind = g.jumps.find(item.name);
     if (kind == g.jumps.end()) {
       std::string known;
       for (const auto& [k, a] : g.jumps) known += (known.empty() ? "" : ", ") + k;
       return fail("unknown jump kind (known: " + known + ")");
     }
+    jp.action = kind->second;
     if (!std::isfinite(item.jump.v0) || !(item.jump.v0 > 0.0f)) return fail("jump v0 must be > 0 m/s");
-    const int left = item.left_pole >= 0 ? item.left_pole : st_.feet[0].pole;
-    const int right = item.right_pole >= 0 ? item.right_pole : st_.feet[1].pole;
-    const Pole* lp = pole_or_fail(left);
-    const Pole* rp = lp ? pole_or_fail(right) : nullptr;
+    jp.left = item.left_pole >= 0 ? item.left_pole : st_.feet[0].pole;
+    jp.right = item.right_pole >= 0 ? item.right_pole : st_.feet[1].pole;
+    const Pole* lp = pole_or_fail(jp.left);
+    const Pole* rp = lp ? pole_or_fail(jp.right) : nullptr;
     if (!lp || !rp) return false;
     const PoserParams& ip = item.params;
-
-    // Landing feet and heading.
     const float spacing = poser_param(Poser::PF3, {}, "spacing");
-    std::array<FootState, 2> land;
     float heading = st_.yaw;
-    if (left != right) {
+    if (jp.left != jp.right) {
       if (auto h = heading_from_feet(lp->top(), rp->top())) heading = *h;
     }
     if (ip.count("heading")) heading = deg_to_rad(ip.at("heading"));
-    heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
-    land[0] = {lp->top(), heading, lp->id};
-    land[1] = {rp->top(), heading, rp->id};
-    if (left == right) {
-      const glm::vec3 off = rotate_yaw(heading, {spacing * 0.5f, 0.0f, 0.0f});
-      land[0].sole += off;
-      land[1].sole -= off;
+    jp.heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+    jp.land[0] = {lp->top(), jp.heading, lp->id};
+    jp.land[1] = {rp->top(), jp.heading, rp->id};
+    if (jp.left == jp.right) {
+      const glm::vec3 off = rotate_yaw(jp.heading, {spacing * 0.5f, 0.0f, 0.0f});
+      jp.land[0].sole += off;
+      jp.land[1].sole -= off;
     }
-    const std::array<FootState, 2> takeoff = st_.feet;
+    jp.takeoff = st_.feet;
+    return true;
+  }
 
-    // The arc: pelvis at take-off and at landing contact.
-    auto pelvis_over = [&](const std::array<FootState, 2>& feet, float yaw, float ext) -> std::optional<glm::vec3> {
-      const glm::vec2 at = (xz(feet[0].sole) + xz(feet[1].sole)) * 0.5f;
-      const auto yl = pelvis_height_for(sk_, at, yaw, Side::left, feet[0], ext);
-      const auto yr = pelvis_height_for(sk_, at, yaw, Side::right, feet[1], ext);
-      if (!yl || !yr) return std::nullopt;
-      return glm::vec3(at.x, std::min(*yl, *yr), at.y);
-    };
-    const auto p0 = pelvis_over(takeoff, st_.yaw, choreo_param(ip, "takeoff_extension"));
-    const auto p1 = pelvis_over(land, heading, choreo_param(ip, "landing_extension"));
+  // Step 2: the ballistic arc between the pelvis at take-off and at landing contact.
+  bool jump_arc(const RoutineItem& item, JumpPlan& jp) {
+    const PoserParams& ip = item.params;
+    const auto p0 = pelvis_over(jp.takeoff, st_.yaw, choreo_param(ip, "takeoff_extension"));
+    const auto p1 = pelvis_over(jp.land, jp.heading, choreo_param(ip, "landing_extension"));
     if (!p0) return fail("the take-off feet are too far apart to jump from");
-    if (!p1) return fail("the landing " + poles_text(left, right) + " are too far apart to land on");
+    if (!p1) return fail("the landing " + poles_text(jp.left, jp.right) + " are too far apart to land on");
+    jp.p0 = *p0;
+    jp.p1 = *p1;
     const double distance = glm::length(xz(*p1) - xz(*p0));
     const double rise = double(p1->y) - double(p0->y);
     JumpSolution sol;
     JumpJob solve{distance, rise, item.jump.v0, perf_.g, &sol};
     if (!solve.run()) {
-      return fail(unreachable_jump_message(poles_text(takeoff[0].pole, takeoff[1].pole),
-                                           poles_text(left, right), distance, rise, item.jump.v0, perf_.g));
+      return fail(unreachable_jump_message(poles_text(jp.takeoff[0].pole, jp.takeoff[1].pole),
+                                           poles_text(jp.left, jp.right), distance, rise, item.jump.v0, perf_.g));
     }
     const JumpArc& arc = item.jump.high_arc ? sol.high : sol.low;
-    const double flight = arc.flight_time;
-    if (rise > 0.0 && arc.apex_time >= flight) {
+    jp.flight = arc.flight_time;
+    if (rise > 0.0 && arc.apex_time >= jp.flight) {
       // Still rising at contact: the feet would come up into the side of the pole.
       return fail(std::string("the ") + (item.jump.high_arc ? "high" : "low") + fmt(" arc at v0 %.2f m/s", item.jump.v0) +
-                  " reaches " + poles_text(left, right) + " while still rising; use the high arc or a lower v0" +
+                  " reaches " + poles_text(jp.left, jp.right) + " while still rising; use the high arc or a lower v0" +
                   fmt(" (least v0 %.2f m/s)", sol.least_v0));
     }
-    double t_mid = arc.apex_time > 0.0 ? arc.apex_time : 0.5 * flight;
-    t_mid = std::clamp(t_mid, 0.25 * flight, 0.75 * flight);
+    double t_mid = arc.apex_time > 0.0 ? arc.apex_time : 0.5 * jp.flight;
+    t_mid = std::clamp(t_mid, 0.25 * jp.flight, 0.75 * jp.flight);
     const glm::dvec3 acc(0.0, -perf_.g, 0.0);
-    const glm::dvec3 v = (glm::dvec3(*p1) - glm::dvec3(*p0)) / flight - acc * (0.5 * flight);
-    const glm::vec3 p_mid = glm::vec3(glm::dvec3(*p0) + v * t_mid + acc * (0.5 * t_mid * t_mid));
-    const float u_mid = static_cast<float>(t_mid / flight);
+    const glm::dvec3 v = (glm::dvec3(*p1) - glm::dvec3(*p0)) / jp.flight - acc * (0.5 * jp.flight);
+    jp.p_mid = glm::vec3(glm::dvec3(*p0) + v * t_mid + acc * (0.5 * t_mid * t_mid));
+    jp.t_mid = t_mid;
+    jp.u_mid = static_cast<float>(t_mid / jp.flight);
+    return true;
+  }
 
-    std::vector<int> nodes;
+  // Step 3: the graph plan (three concurrent groups) and the phases' times.
+  bool jump_plan(const RoutineItem& item, JumpPlan& jp) {
+    const ActionGraph& g = *jp.graph;
     std::string err;
-    if (!PlanJob{&g, prev_action_, kind->second, &nodes, &err}.run()) return fail(err);
+    if (!PlanJob{&g, prev_action_, jp.action, &jp.nodes, &err}.run()) return fail(err);
     int group_nodes = 0;
-    for (int n : nodes) group_nodes += g.nodes[static_cast<size_t>(n)].posers.size() > 1 ? 1 : 0;
+    for (int n : jp.nodes) group_nodes += g.nodes[static_cast<size_t>(n)].posers.size() > 1 ? 1 : 0;
     if (group_nodes != 3) {
       return fail(g.file + ": a jump plan needs 3 concurrent groups (take-off, apex, landing), got " +
                   std::to_string(group_nodes));
     }
-    const double anticipate = choreo_param(ip, "anticipate"), recover = choreo_param(ip, "recover");
-    const double natural = 2 * poser_duration(Poser::PT1) + anticipate + choreo_param(ip, "push") + recover;
-    double scale = 1.0;
-    if (!scale_for(item, natural, flight, &scale)) return false;
+    const PoserParams& ip = item.params;
+    // Anticipation: the first shift and the lowering; action: the push (then the
+    // flight, physics); reaction: the recovery and the last shift.
+    const std::array<double, 3> natural = {poser_duration(Poser::PT1) + choreo_param(ip, "anticipate"),
+                                           choreo_param(ip, "push"),
+                                           choreo_param(ip, "recover") + poser_duration(Poser::PT1)};
+    return plan_phases(item, body_t_, natural, jp.flight, &jp.phases);
+  }
 
-    double t = body_t_;
+  // Step 4a: one concurrent group (take-off, apex or landing): every poser keyed at once.
+  bool jump_group(const RoutineItem& item, const JumpPlan& jp, const GraphNode& node, PoserParams& params,
+                  int group_index, double start_t, double key_t) {
+    const int group = groups_++;
+    const Interp interp = group_index < 2 ? Interp::ballistic : Interp::bezier;
+    const float tuck = std::clamp(choreo_param(item.params, "tuck_height") * x_, 0.0f, 0.5f);
+    if (x_ != 1.0f && choreo_param(item.params, "tuck_height") * x_ > 0.5f) note("jump tuck_height kept at 0.5 m");
+    for (const GraphPoser& gp : node.posers) {
+      PoserJob job;
+      job.poser = gp.poser;
+      job.side = gp.side;
+      job.params = &params;
+      job.time = key_t;
+      if (gp.poser == Poser::PT3) {
+        job.target = group_index == 0 ? jp.p0 : group_index == 1 ? jp.p_mid : jp.p1;
+        job.target_yaw = group_index == 0   ? st_.yaw
+                         : group_index == 1 ? lerp_yaw(st_.yaw, jp.heading, jp.u_mid)
+                                            : jp.heading;
+      } else if (gp.poser == Poser::PF1 && gp.side) {
+        const size_t s = static_cast<size_t>(*gp.side);
+        if (group_index == 0) {
+          job.target = jp.takeoff[s].sole;
+          job.target_yaw = jp.takeoff[s].yaw;
+        } else if (group_index == 1) {
+          // The leg offsets in the heading frame, blended and turned with the body,
+          // so the feet turn with a spinning jump instead of crossing.
+          const float yaw0 = st_.yaw, yaw_mid = lerp_yaw(st_.yaw, jp.heading, jp.u_mid);
+          const glm::vec3 off0 = rotate_yaw(-yaw0, jp.p0 - jp.takeoff[s].sole);
+          const glm::vec3 off1 = rotate_yaw(-jp.heading, jp.p1 - jp.land[s].sole);
+          job.target = jp.p_mid - rotate_yaw(yaw_mid, off0 + (off1 - off0) * jp.u_mid) + glm::vec3(0.0f, tuck, 0.0f);
+          job.target_yaw = lerp_yaw(jp.takeoff[s].yaw, jp.heading, jp.u_mid);
+        } else {
+          job.target = jp.land[s].sole;
+          job.target_yaw = jp.heading;
+        }
+      } else {
+        return fail(jp.graph->file + ": node \"" + node.id + "\": a jump group holds PF1(L), PF1(R) and PT3 only");
+      }
+      // The pelvis must not be moved before the group keys the feet: key it last.
+      if (!pose(job, start_t, nullptr, nullptr, interp, group)) return false;
+    }
+    return true;
+  }
+
+  bool jump(const RoutineItem& item) {
+    if (!check_item_params(item)) return false;
+    JumpPlan jp;
+    if (!jump_landing(item, jp) || !jump_arc(item, jp) || !jump_plan(item, jp)) return false;
+    const ActionGraph& g = *jp.graph;
+    const PoserParams& ip = item.params;
+    const Phases& ph = jp.phases;
+    const double anticipate = choreo_param(ip, "anticipate"), recover = choreo_param(ip, "recover");
+
+    // Step 4: the keys, node by node.
+    double t = body_t_ + ph.pause[0];
+    cur_.start = body_t_;
+    cur_.flight = jp.flight;
     double anticipate_start = t, t_takeoff = 0, t_landing = 0, t_recover = 0;
     int group_index = 0;
     bool after_groups = false;
-    for (size_t i = 0; i < nodes.size(); ++i) {
-      const GraphNode& node = g.nodes[static_cast<size_t>(nodes[i])];
+    for (size_t i = 0; i < jp.nodes.size(); ++i) {
+      const GraphNode& node = g.nodes[static_cast<size_t>(jp.nodes[i])];
       PoserParams params = merged(item, node);
       if (node.posers.size() > 1) {
-        // One concurrent group: every poser keyed at one time.
-        const double key_t = group_index == 0   ? t + choreo_param(ip, "push") * scale
-                             : group_index == 1 ? t_takeoff + t_mid
-                                                : t_takeoff + flight;
-        const double start_t = t;
-        const int group = groups_++;
-        const Interp interp = group_index < 2 ? Interp::ballistic : Interp::bezier;
-        for (const GraphPoser& gp : node.posers) {
-          PoserJob job;
-          job.poser = gp.poser;
-          job.side = gp.side;
-          job.params = &params;
-          job.time = key_t;
-          if (gp.poser == Poser::PT3) {
-            job.target = group_index == 0 ? *p0 : group_index == 1 ? p_mid : *p1;
-            job.target_yaw = group_index == 0 ? st_.yaw : group_index == 1 ? lerp_yaw(st_.yaw, heading, u_mid) : heading;
-          } else if (gp.poser == Poser::PF1 && gp.side) {
-            const size_t s = static_cast<size_t>(*gp.side);
-            if (group_index == 0) {
-              job.target = takeoff[s].sole;
-              job.target_yaw = takeoff[s].yaw;
-            } else if (group_index == 1) {
-              // The leg offsets in the heading frame, blended and turned with the body,
-              // so the feet turn with a spinning jump instead of crossing.
-              const float yaw0 = st_.yaw, yaw_mid = lerp_yaw(st_.yaw, heading, u_mid);
-              const glm::vec3 off0 = rotate_yaw(-yaw0, *p0 - takeoff[s].sole);
-              const glm::vec3 off1 = rotate_yaw(-heading, *p1 - land[s].sole);
-              job.target = p_mid - rotate_yaw(yaw_mid, off0 + (off1 - off0) * u_mid) +
-                           glm::vec3(0.0f, choreo_param(ip, "tuck_height"), 0.0f);
-              job.target_yaw = lerp_yaw(takeoff[s].yaw, heading, u_mid);
-            } else {
-              job.target = land[s].sole;
-              job.target_yaw = heading;
-            }
-          } else {
-            return fail(g.file + ": node \"" + node.id + "\": a jump group holds PF1(L), PF1(R) and PT3 only");
-          }
-          // The pelvis must not be moved before the group keys the feet: key it last.
-          if (!pose(job, start_t, nullptr, nullptr, interp, group)) return false;
-        }
+        amplify(node, params);
+        if (group_index == 0) t += ph.pause[1];
+        const double key_t = group_index == 0   ? t + choreo_param(ip, "push") * ph.scale[1]
+                             : group_index == 1 ? t_takeoff + jp.t_mid
+                                                : t_takeoff + jp.flight;
+        if (!jump_group(item, jp, node, params, group_index, t, key_t)) return false;
         if (group_index == 0) t_takeoff = key_t;
         if (group_index == 2) t_landing = key_t;
         t = key_t;
         ++group_index;
         after_groups = group_index == 3;
+        if (after_groups) t += ph.pause[2];
         continue;
       }
       const Poser p = node.posers[0].poser;
@@ -589,26 +863,29 @@ class Builder {
       job.poser = p;
       job.side = node.posers[0].side;
       job.params = &params;
-      Interp interp = Interp::bezier;
+      const double scale = ph.scale[after_groups ? 2 : 0];
       if (p == Poser::PT1) {
         params["shift"] = 0.0f;
         job.time = t + poser_duration(p) * scale;
-        if (i + 1 == nodes.size()) job.target_yaw = heading;
+        if (i + 1 == jp.nodes.size()) job.target_yaw = jp.heading;
       } else if (p == Poser::PT2 && group_index == 0) {
-        params.try_emplace("depth", 0.14f);
+        params.try_emplace("depth", 0.14f);  // the anticipation dip
         job.time = t + anticipate * scale;
         anticipate_start = t;
       } else if (p == Poser::PT3 && after_groups) {
         // Recover: back to standing height over the landing feet.
-        const auto stand = pelvis_over(land, heading, poser_param(Poser::PT1, {}, "extension"));
-        if (!stand) return fail("cannot stand on the landing " + poles_text(left, right));
+        const auto stand = pelvis_over(jp.land, jp.heading, poser_param(Poser::PT1, {}, "extension"));
+        if (!stand) return fail("cannot stand on the landing " + poles_text(jp.left, jp.right));
         job.target = *stand;
-        job.target_yaw = heading;
+        job.target_yaw = jp.heading;
         job.time = t + recover * scale;
       } else {
         job.time = t + poser_duration(p) * scale;
       }
-      if (!pose(job, t, nullptr, nullptr, interp)) return false;
+      amplify(node, params);
+      const glm::vec3 pelvis_before = st_.pelvis;
+      if (!pose(job, t, nullptr, nullptr, Interp::bezier)) return false;
+      if (p == Poser::PT2) check_crouch(pelvis_before, params, job.target_pole);
       // Push off: accelerate into the take-off rather than stopping at it.
       if (p == Poser::PT2) tl_.track(TrackId::pelvis).keys.back().ease = Ease::ease_in();
       if (p == Poser::PT3 && after_groups) t_recover = job.time;
@@ -621,11 +898,15 @@ class Builder {
     span.landing = t_landing;
     span.recover_end = t_recover;
     span.routine_index = index_;
-    span.from_pole = takeoff[0].pole;
-    span.to_pole = left;
+    span.from_pole = jp.takeoff[0].pole;
+    span.to_pole = jp.left;
     tl_.jumps.push_back(span);
+    t += ph.hold;
     body_t_ = t;
-    prev_action_ = kind->second;
+    cur_.end = t;
+    cur_.accent = t_landing;
+    cur_.contacts.push_back(t_landing);
+    prev_action_ = jp.action;
     return true;
   }
 
@@ -640,29 +921,51 @@ class Builder {
     std::vector<int> nodes;
     std::string err;
     if (!PlanJob{&g, prev_gesture_, item.name, &nodes, &err}.run()) return fail(err);
-    double scale = 1.0;
-    double natural = 0.0;
-    for (int n : nodes) natural += poser_duration(g.nodes[static_cast<size_t>(n)].posers[0].poser);
-    if (!scale_for(item, natural, 0.0, &scale)) return false;
-    double t = std::max(hand_t_, body_t_);
+    // Phases by key: the first anticipates, the last reacts, those between act (the
+    // accent: the last of the action); one key is all action, two: anticipation, action.
+    std::vector<std::pair<int, const GraphPoser*>> keys;  // node, poser
     for (int n : nodes) {
-      const GraphNode& node = g.nodes[static_cast<size_t>(n)];
-      const PoserParams params = merged(item, node);
-      for (const GraphPoser& gp : node.posers) {
-        const double key_t = t + poser_duration(gp.poser) * scale;
-        const int group = groups_++;
-        for (Side s : {Side::left, Side::right}) {
-          PoserJob job;
-          job.poser = gp.poser;
-          job.side = gp.side.value_or(s);
-          job.params = &params;
-          job.time = key_t;
-          if (!pose(job, t, nullptr, nullptr, Interp::bezier, group)) return false;
-        }
-        t = key_t;
-      }
+      for (const GraphPoser& gp : g.nodes[static_cast<size_t>(n)].posers) keys.push_back({n, &gp});
     }
+    auto phase_of = [&](size_t k) -> size_t {
+      if (keys.size() <= 1) return 1;
+      if (k == 0) return 0;
+      if (keys.size() >= 3 && k + 1 == keys.size()) return 2;
+      return 1;
+    };
+    std::array<double, 3> natural{};
+    for (size_t k = 0; k < keys.size(); ++k) natural[phase_of(k)] += poser_duration(keys[k].second->poser);
+    double t = std::max(hand_t_, body_t_);
+    Phases ph;
+    if (!plan_phases(item, t, natural, 0.0, &ph)) return false;
+    cur_.start = t;
+    size_t last_phase = 0;
+    t += ph.pause[0];
+    for (size_t k = 0; k < keys.size(); ++k) {
+      const GraphNode& node = g.nodes[static_cast<size_t>(keys[k].first)];
+      const GraphPoser& gp = *keys[k].second;
+      PoserParams params = merged(item, node);
+      amplify(node, params);
+      const size_t phase = phase_of(k);
+      for (size_t s = last_phase + 1; s <= phase; ++s) t += ph.pause[s];
+      last_phase = std::max(last_phase, phase);
+      const double key_t = t + poser_duration(gp.poser) * ph.scale[phase];
+      const int group = groups_++;
+      for (Side s : {Side::left, Side::right}) {
+        PoserJob job;
+        job.poser = gp.poser;
+        job.side = gp.side.value_or(s);
+        job.params = &params;
+        job.time = key_t;
+        if (!pose(job, t, nullptr, nullptr, Interp::bezier, group)) return false;
+      }
+      if (phase == 1) cur_.accent = key_t;
+      t = key_t;
+    }
+    for (size_t s = last_phase + 1; s <= 2; ++s) t += ph.pause[s];
+    t += ph.hold;
     hand_t_ = t;
+    cur_.end = t;
     prev_gesture_ = item.name;
     return true;
   }
@@ -694,6 +997,8 @@ std::optional<ChoreographyError> generate_timeline(Performance& performance, con
     Timeline out;
     if (auto e = b.run(&out, states)) return e;
     performance.timeline = std::move(out);
+    performance.reports = std::move(b.reports);
+    performance.reports.resize(performance.routine.size());
     return std::nullopt;
   } catch (const std::exception& e) {
     // A broken shipped graph file: stance_graph() / hand_graph() throw with its message.
@@ -728,6 +1033,10 @@ std::optional<ChoreographyError> regenerate_from(Performance& performance, const
     Timeline out;
     if (auto e = b.resume(first, from, std::move(kept), &out, &fresh)) return e;
     performance.timeline = std::move(out);
+    std::vector<ItemReport> reports = std::move(b.reports);
+    reports.resize(performance.routine.size());
+    for (size_t i = 0; i < first && i < performance.reports.size(); ++i) reports[i] = performance.reports[i];
+    performance.reports = std::move(reports);
     *states = std::move(fresh);
     return std::nullopt;
   } catch (const std::exception& e) {

@@ -14,7 +14,15 @@
 namespace meihua {
 
 constexpr std::string_view kPerformanceFormat = "meihua-performance";
-constexpr int kPerformanceVersion = 1;
+constexpr int kPerformanceVersion = 2;  // 2: item lengths in beats, exaggeration and timing
+constexpr int kOldestPerformanceVersion = 1;  // 1: item lengths in seconds (read, converted)
+// The tempo of a performance without a tempo map (and the one version-1 files' seconds are
+// converted at): 120 BPM, a beat every 0.5 s, the first beat at 0 s.
+constexpr double kDefaultBpm = 120.0;
+// Exaggeration factors lie in [0, kMaxExaggeration] (1 = as designed).
+constexpr float kMaxExaggeration = 2.0f;
+// Swing: the accent is moved late (> 0) or early (< 0) by at most this fraction of a beat.
+constexpr double kMaxSwing = 0.5;
 
 // A plum-blossom pole: a vertical cylinder whose top disc a foot stands on.
 struct Pole {
@@ -32,6 +40,20 @@ struct JumpParams {
   bool high_arc = false;  // false: the low root of R = V0² sin 2θ / g; true: the high one
 };
 
+// How an item's length divides among its phases (docs/performance_format.md, "Rhythm"):
+// anticipation (the keys before the foot leaves / the push), action (up to the accent:
+// the foot contact, the landing or a gesture's peak), reaction (after the accent), hold
+// (still at the end). Weights, not beats: all zero = the design's proportions, no hold.
+struct ItemTiming {
+  double anticipation = 0.0, action = 0.0, reaction = 0.0, hold = 0.0;  // each >= 0
+  double accent = -1.0;  // beats from the item's start where the accent falls; < 0: where the weights put it
+  double swing = 0.0;    // the accent late (> 0) or early (< 0) by this fraction of a beat, |swing| <= kMaxSwing
+  bool is_default() const {
+    return anticipation == 0.0 && action == 0.0 && reaction == 0.0 && hold == 0.0 && accent < 0.0 && swing == 0.0;
+  }
+  bool operator==(const ItemTiming&) const = default;
+};
+
 struct RoutineItem {
   enum class Kind : uint8_t { action, jump, gesture };
   Kind kind = Kind::action;
@@ -41,7 +63,10 @@ struct RoutineItem {
   std::string name;
   int left_pole = -1, right_pole = -1;  // poles the feet stand on when the item ends
                                         // (-1: stays where it is)
-  double duration = 0.0;                // seconds; 0 = the posers' defaults
+  double beats = 0.0;                   // length in beats of the tempo map (a jump's includes its
+                                        // flight, which stays physics); 0 = the posers' defaults
+  float exaggerate = 1.0f;              // amplitude factor in [0, kMaxExaggeration], times the global one
+  ItemTiming timing;
   JumpParams jump;                      // jumps only
   std::map<std::string, float> params;  // poser parameters (lift, crouch, ...)
 };
@@ -60,6 +85,18 @@ struct KeyEdit {
   std::optional<Interp> interp; // replaces the generated interpolation
 };
 
+// What generating one routine item gave (derived, not saved): its interval, its accent
+// (foot contact, landing or gesture peak) and, when the rig could not reach the
+// exaggerated pose, the factor it was clamped to and why.
+struct ItemReport {
+  double start = 0.0, end = 0.0;  // seconds
+  double accent = -1.0;           // seconds; -1: the item has none (AS1 stand)
+  std::vector<double> contacts;   // foot contacts and landings, seconds, in time order
+  double flight = 0.0;            // jumps: the flight, seconds (physics)
+  float exaggerate = 1.0f;        // the factor used (the asked one unless clamped)
+  std::string clamp;              // "" or one line: what was clamped and why
+};
+
 struct Performance {
   std::string name = "untitled";
   double fps = 30.0;          // frames per second of playback and export, > 0
@@ -73,6 +110,10 @@ struct Performance {
   std::string audio;              // the drum recording's path as written in the file ("" = none);
                                   // relative to the file's folder (resolve_audio_path)
   std::vector<KeyEdit> edits; // hand edits of generated keys (recorded when the routine changes)
+  float exaggerate = 1.0f;    // the whole routine's amplitude factor in [0, kMaxExaggeration]
+
+  // Derived by generate_timeline (not saved): one per routine item, what its keys came to.
+  std::vector<ItemReport> reports;
 
   // The pole with this id, or nullptr.
   const Pole* find_pole(int id) const;

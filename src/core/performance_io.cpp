@@ -24,6 +24,7 @@ void check_finite(const Performance& perf, std::vector<PerformanceError>& errors
   if (!fin(perf.fps)) bad("/fps", "not a finite number");
   if (!fin(perf.g)) bad("/g", "not a finite number");
   if (!fin(perf.start_yaw)) bad("/start/yaw_deg", "not a finite number");
+  if (!fin(perf.exaggerate)) bad("/rhythm/exaggerate", "not a finite number");
   for (size_t i = 0; i < perf.poles.size(); ++i) {
     const Pole& p = perf.poles[i];
     if (!fin(p.ground.x) || !fin(p.ground.y) || !fin(p.height) || !fin(p.radius)) {
@@ -32,7 +33,9 @@ void check_finite(const Performance& perf, std::vector<PerformanceError>& errors
   }
   for (size_t i = 0; i < perf.routine.size(); ++i) {
     const RoutineItem& r = perf.routine[i];
-    bool ok = fin(r.duration) && fin(r.jump.v0);
+    bool ok = fin(r.beats) && fin(r.jump.v0) && fin(r.exaggerate) && fin(r.timing.anticipation) &&
+              fin(r.timing.action) && fin(r.timing.reaction) && fin(r.timing.hold) && fin(r.timing.accent) &&
+              fin(r.timing.swing);
     for (const auto& [k, v] : r.params) ok = ok && fin(v);
     if (!ok) bad(child("/routine", i), "routine item has a non-finite number");
   }

@@ -222,7 +222,11 @@ class Reader {
   // Returns whether the key's time was read.
   bool read_key(const json& v, const std::string& p, TrackId track, Performance& perf, Key& key);
   void read_jumps(const json& v, const std::string& p, Performance& perf);
+  void read_rhythm(const json& v, const std::string& p, Performance& perf);
+  void read_timing(const json& v, const std::string& p, ItemTiming& timing);
+  std::optional<float> exaggeration(const json& v, const std::string& p);
 
+  int version_ = kPerformanceVersion;
   std::string_view file_;
   const JsonPositionIndex& index_;
 };
@@ -241,13 +245,20 @@ void Reader::read(const json& root, Performance& perf) {
   if (!version) return;
   const auto v = integer(*version, "/version");
   if (!v) return;
-  if (*v != kPerformanceVersion) {
-    error("/version", "unsupported version " + std::to_string(*v) + " (this build reads version " +
-                          std::to_string(kPerformanceVersion) + ")");
+  if (*v < kOldestPerformanceVersion || *v > kPerformanceVersion) {
+    error("/version", "unsupported version " + std::to_string(*v) + " (this build reads versions " +
+                          std::to_string(kOldestPerformanceVersion) + " to " + std::to_string(kPerformanceVersion) +
+                          ")");
     return;
   }
-  unknown_fields(root, "", {"format", "version", "name", "fps", "g", "tempo", "audio", "poles", "start", "routine",
-                            "tracks", "jumps", "edits"});
+  version_ = *v;
+  if (version_ >= 2) {
+    unknown_fields(root, "", {"format", "version", "name", "fps", "g", "tempo", "audio", "rhythm", "poles", "start",
+                              "routine", "tracks", "jumps", "edits"});
+  } else {
+    unknown_fields(root, "", {"format", "version", "name", "fps", "g", "tempo", "audio", "poles", "start", "routine",
+                              "tracks", "jumps", "edits"});
+  }
 
   if (const auto name = member(root, "", "name", false)) {
     if (auto s = text(*name, "/name")) perf.name = *s;
@@ -282,6 +293,71 @@ void Reader::read(const json& root, Performance& perf) {
     read_key_edits(*edits, "/edits", perf, [this](const std::string& p, std::string m) { error(p, std::move(m)); });
   }
   read_tempo_fields(root, index_, file_, perf, errors);  // "tempo", "audio" (tempo_io.cpp)
+  if (version_ >= 2) {
+    if (const auto rhythm = member(root, "", "rhythm", false)) read_rhythm(*rhythm, "/rhythm", perf);
+  } else {
+    // Version 1 gave lengths in seconds: beats at the file's starting tempo (the default
+    // tempo without a tempo map), so the items last what they lasted.
+    const double bpm = perf.tempo ? perf.tempo->settings().bpm : kDefaultBpm;
+    for (RoutineItem& r : perf.routine) r.beats = r.beats * bpm / 60.0;
+  }
+}
+
+std::optional<float> Reader::exaggeration(const json& v, const std::string& p) {
+  const auto f = number(v, p);
+  if (!f) return std::nullopt;
+  if (*f < 0.0 || *f > kMaxExaggeration) {
+    error(p, "exaggeration must lie in [0, " + format_number(kMaxExaggeration) + "] (1 = as designed), got " +
+                 format_number(*f));
+    return std::nullopt;
+  }
+  return static_cast<float>(*f);
+}
+
+void Reader::read_rhythm(const json& v, const std::string& p, Performance& perf) {
+  if (!is_object(v, p, "the rhythm controls")) return;
+  unknown_fields(v, p, {"exaggerate"});
+  if (const auto x = member(v, p, "exaggerate", false)) {
+    if (auto f = exaggeration(*x, child(p, "exaggerate"))) perf.exaggerate = *f;
+  }
+}
+
+void Reader::read_timing(const json& v, const std::string& p, ItemTiming& timing) {
+  if (!is_object(v, p, "the item's timing")) return;
+  unknown_fields(v, p, {"anticipation", "action", "reaction", "hold", "accent", "swing"});
+  const char* names[4] = {"anticipation", "action", "reaction", "hold"};
+  double* weights[4] = {&timing.anticipation, &timing.action, &timing.reaction, &timing.hold};
+  for (int k = 0; k < 4; ++k) {
+    if (const auto w = member(v, p, names[k], false)) {
+      if (auto f = number(*w, child(p, names[k]))) {
+        if (*f < 0.0 || *f > 1e6) {
+          error(child(p, names[k]), std::string("phase weight ") + names[k] + " must lie in [0, 1e6], got " +
+                                        format_number(*f));
+        } else {
+          *weights[k] = *f;
+        }
+      }
+    }
+  }
+  if (const auto a = member(v, p, "accent", false)) {
+    if (auto f = number(*a, child(p, "accent"))) {
+      if (*f < 0.0 || *f > kMaxPerformanceSeconds) {
+        error(child(p, "accent"), "accent must be a beat in [0, 86400] from the item's start, got " + format_number(*f));
+      } else {
+        timing.accent = *f;
+      }
+    }
+  }
+  if (const auto sw = member(v, p, "swing", false)) {
+    if (auto f = number(*sw, child(p, "swing"))) {
+      if (std::fabs(*f) > kMaxSwing) {
+        error(child(p, "swing"), "swing must lie in [-" + format_number(kMaxSwing) + ", " + format_number(kMaxSwing) +
+                                     "] of a beat, got " + format_number(*f));
+      } else {
+        timing.swing = *f;
+      }
+    }
+  }
 }
 
 void Reader::read_poles(const json& v, const std::string& p, Performance& perf) {
@@ -349,7 +425,12 @@ void Reader::read_routine(const json& v, const std::string& p, Performance& perf
     const std::string pp = child(p, i);
     const json& item = v[i];
     if (!is_object(item, pp, "a routine item")) continue;
-    unknown_fields(item, pp, {"kind", "name", "left_pole", "right_pole", "duration", "v0", "high_arc", "params"});
+    if (version_ >= 2) {
+      unknown_fields(item, pp, {"kind", "name", "left_pole", "right_pole", "beats", "v0", "high_arc", "exaggerate",
+                                "timing", "params"});
+    } else {
+      unknown_fields(item, pp, {"kind", "name", "left_pole", "right_pole", "duration", "v0", "high_arc", "params"});
+    }
     RoutineItem r;
     if (const auto kind = member(item, pp, "kind", true)) {
       if (auto s = text(*kind, child(pp, "kind"))) {
@@ -379,15 +460,40 @@ void Reader::read_routine(const json& v, const std::string& p, Performance& perf
     if (const auto rp = member(item, pp, "right_pole", false)) {
       if (auto id = pole_ref(*rp, child(pp, "right_pole"), perf)) r.right_pole = *id;
     }
-    if (const auto d = member(item, pp, "duration", false)) {
-      if (auto f = number(*d, child(pp, "duration"))) {
-        if (*f < 0.0) {
-          error(child(pp, "duration"), "duration must be >= 0 s, got " + format_number(*f));
-        } else if (*f > kMaxPerformanceSeconds) {
-          error(child(pp, "duration"), too_long(*f));
-        } else {
-          r.duration = *f;
+    if (version_ < 2) {
+      // Seconds; Reader::read converts them to beats once the tempo is known.
+      if (const auto d = member(item, pp, "duration", false)) {
+        if (auto f = number(*d, child(pp, "duration"))) {
+          if (*f < 0.0) {
+            error(child(pp, "duration"), "duration must be >= 0 s, got " + format_number(*f));
+          } else if (*f > kMaxPerformanceSeconds) {
+            error(child(pp, "duration"), too_long(*f));
+          } else {
+            r.beats = *f;
+          }
         }
+      }
+    } else if (const auto b = member(item, pp, "beats", false)) {
+      if (auto f = number(*b, child(pp, "beats"))) {
+        if (*f < 0.0) {
+          error(child(pp, "beats"), "length must be >= 0 beats (0: the posers' defaults), got " + format_number(*f));
+        } else if (*f > kMaxPerformanceSeconds) {
+          error(child(pp, "beats"), "length " + format_number(*f) + " beats is past the longest performance a file "
+                                    "may hold (86400 beats)");
+        } else {
+          r.beats = *f;
+        }
+      }
+    }
+    if (const auto x = member(item, pp, "exaggerate", false)) {
+      if (auto f = exaggeration(*x, child(pp, "exaggerate"))) r.exaggerate = *f;
+    }
+    if (const auto tm = member(item, pp, "timing", false)) {
+      read_timing(*tm, child(pp, "timing"), r.timing);
+      if (r.beats > 0.0 && r.timing.accent > r.beats) {
+        error(child(child(pp, "timing"), "accent"), "accent at beat " + format_number(r.timing.accent) +
+                                                       " is past the item's end (" + format_number(r.beats) +
+                                                       " beats)");
       }
     }
     if (const auto v0 = member(item, pp, "v0", false)) {

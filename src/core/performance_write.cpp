@@ -145,6 +145,7 @@ std::string performance_to_json(const Performance& perf) {
   out += ",\n  \"fps\": " + format_number(perf.fps) + ",\n";
   out += "  \"g\": " + format_number(perf.g) + ",\n";
   write_tempo_fields(out, perf);  // "tempo", "audio" (tempo_io.cpp)
+  if (perf.exaggerate != 1.0f) out += "  \"rhythm\": {\"exaggerate\": " + format_number(perf.exaggerate) + "},\n";
 
   out += "  \"poles\": [";
   for (size_t i = 0; i < perf.poles.size(); ++i) {
@@ -179,10 +180,23 @@ std::string performance_to_json(const Performance& perf) {
     w.string("name", r.name);
     if (r.left_pole >= 0) w.integer("left_pole", r.left_pole);
     if (r.right_pole >= 0) w.integer("right_pole", r.right_pole);
-    if (r.duration != 0.0) w.number("duration", r.duration);
+    if (r.beats != 0.0) w.number("beats", r.beats);
     const bool jump = r.kind == RoutineItem::Kind::jump;
     if (jump || r.jump.v0 != default_item.jump.v0) w.real("v0", r.jump.v0);
     if (jump || r.jump.high_arc != default_item.jump.high_arc) w.boolean("high_arc", r.jump.high_arc);
+    if (r.exaggerate != 1.0f) w.real("exaggerate", r.exaggerate);
+    if (!r.timing.is_default()) {
+      w.field("timing");
+      out += '{';
+      ObjectWriter t{out};
+      if (r.timing.anticipation != 0.0) t.number("anticipation", r.timing.anticipation);
+      if (r.timing.action != 0.0) t.number("action", r.timing.action);
+      if (r.timing.reaction != 0.0) t.number("reaction", r.timing.reaction);
+      if (r.timing.hold != 0.0) t.number("hold", r.timing.hold);
+      if (r.timing.accent >= 0.0) t.number("accent", r.timing.accent);
+      if (r.timing.swing != 0.0) t.number("swing", r.timing.swing);
+      out += '}';
+    }
     if (!r.params.empty()) w.params("params", r.params);
     out += '}';
   }

@@ -48,6 +48,8 @@ std::optional<ChoreographyError> generate_routine(const Performance& doc, Genera
   copy.start_right_pole = doc.start_right_pole;
   copy.start_yaw = doc.start_yaw;
   copy.routine = doc.routine;
+  copy.tempo = doc.tempo;            // the rhythm: lengths in beats, exaggeration
+  copy.exaggerate = doc.exaggerate;
   static const Skeleton skeleton;
   std::vector<ChoreographyState> states;
   if (auto e = generate_timeline(copy, skeleton, &states)) return e;
@@ -101,7 +103,7 @@ std::string describe_key_edit(const Performance& doc, const KeyEdit& e) {
 
 static bool same_item(const RoutineItem& a, const RoutineItem& b) {
   return a.kind == b.kind && a.name == b.name && a.left_pole == b.left_pole && a.right_pole == b.right_pole &&
-         a.duration == b.duration && a.jump.v0 == b.jump.v0 && a.jump.high_arc == b.jump.high_arc && a.params == b.params;
+         a.beats == b.beats && a.exaggerate == b.exaggerate && a.timing == b.timing && a.jump.v0 == b.jump.v0 && a.jump.high_arc == b.jump.high_arc && a.params == b.params;
 }
 
 RoutineChange plan_routine_change(const Performance& doc, const GeneratedRoutine& g,

@@ -296,7 +296,7 @@ TEST(Choreography, DurationScalesAnItem) {
   p.routine = {action("AS2", -1, 2)};
   ASSERT_EQ(generate_timeline(p), std::nullopt);
   const double natural = p.timeline.duration();
-  p.routine[0].duration = 2.0 * natural;
+  p.routine[0].beats = 2.0 * natural * kDefaultBpm / 60.0;
   ASSERT_EQ(generate_timeline(p), std::nullopt);
   EXPECT_NEAR(p.timeline.duration(), 2.0 * natural, 1e-6);
   expect_clean(p);

@@ -92,7 +92,7 @@ void expect_same(const Performance& a, const Performance& b) {
     EXPECT_EQ(x.name, y.name);
     EXPECT_EQ(x.left_pole, y.left_pole);
     EXPECT_EQ(x.right_pole, y.right_pole);
-    EXPECT_EQ(x.duration, y.duration);
+    EXPECT_EQ(x.beats, y.beats);
     EXPECT_EQ(x.jump.v0, y.jump.v0);
     EXPECT_EQ(x.jump.high_arc, y.jump.high_arc);
     EXPECT_EQ(x.params, y.params);
@@ -162,7 +162,7 @@ Performance random_performance(uint32_t seed) {
     // Names the graphs know, so the performance would generate.
     r.name = std::array<const char*, 4>{"AS1", "pole", "HA1", "AS4"}[static_cast<size_t>(i)];
     r.left_pole = (i % 2) ? 7 : -1;
-    r.duration = (i % 2) ? 1.0 / 3.0 : 0.0;
+    r.beats = (i % 2) ? 1.0 / 3.0 : 0.0;
     r.jump.v0 = pos(rng) + 1.0f;
     r.jump.high_arc = i == 1;
     if (i == 2) r.params = {{"lift", awkward()}, {"crouch", awkward()}};
@@ -201,6 +201,15 @@ Performance random_performance(uint32_t seed) {
 
 // ---- round trip --------------------------------------------------------------------
 
+// The fixture is a version-1 file: saved, it is version 2 with its one duration
+// (1.5 s) in beats at the default 120 BPM, and otherwise the same bytes.
+std::string as_version_2(std::string text) {
+  text.replace(text.find("\"version\": 1"), 12, "\"version\": 2");
+  const std::string duration = "\"duration\": 1.5";
+  text.replace(text.find(duration), duration.size(), "\"beats\": 3");
+  return text;
+}
+
 TEST(PerformanceIo, FixtureLoadsAndSavesByteIdentical) {
   const std::string text = read_text(data_path("perf_small.json"));
   const PerformanceLoadResult r = parse_performance(text, "perf_small.json");
@@ -224,7 +233,8 @@ TEST(PerformanceIo, FixtureLoadsAndSavesByteIdentical) {
   ASSERT_EQ(p.timeline.jumps.size(), 1u);
   EXPECT_EQ(p.timeline.jumps[0].to_pole, 7);
 
-  EXPECT_EQ(performance_to_json(p), text);  // byte-stable
+  EXPECT_EQ(p.routine[1].beats, 3.0);
+  EXPECT_EQ(performance_to_json(p), as_version_2(text));  // byte-stable but for the version's change
   const PerformanceLoadResult again = parse_performance(performance_to_json(p));
   ASSERT_TRUE(again.ok()) << all_errors(again);
   expect_same(p, *again.performance);
@@ -251,7 +261,7 @@ TEST(PerformanceIo, HandWrittenDegreesStayAsWritten) {
   edited.replace(edited.find(from), from.size(), "\"yaw_deg\": 37}");
   const PerformanceLoadResult r = parse_performance(edited);
   ASSERT_TRUE(r.ok()) << all_errors(r);
-  EXPECT_EQ(performance_to_json(*r.performance), edited);
+  EXPECT_EQ(performance_to_json(*r.performance), as_version_2(edited));
 }
 
 TEST(PerformanceIo, FloatFormattingRoundTripsThroughDouble) {
@@ -291,7 +301,7 @@ TEST(PerformanceIo, UnknownFormatAndVersion) {
   expect_error(f, "/format", 2, 13, "unknown format \"maya-scene\"");
   const PerformanceLoadResult v = load_fixture("bad_version.json");
   ASSERT_EQ(v.errors.size(), 1u) << all_errors(v);
-  expect_error(v, "/version", 3, 14, "unsupported version 2");
+  expect_error(v, "/version", 3, 14, "unsupported version 3 (this build reads versions 1 to 2)");
 }
 
 TEST(PerformanceIo, WrongTypes) {

@@ -87,7 +87,7 @@ sub("format_missing.json", '"format": "meihua-performance",\n', "")
 sub("format_wrong.json", '"meihua-performance"', '"maya-scene"')
 sub("format_not_string.json", '"format": "meihua-performance"', '"format": 1')
 sub("version_missing.json", '"version": 1,\n', "")
-sub("version_2.json", '"version": 1', '"version": 2')
+sub("version_3.json", '"version": 1', '"version": 3')
 sub("version_fraction.json", '"version": 1', '"version": 1.5')
 sub("version_huge.json", '"version": 1', '"version": 99999999999999999999999')
 sub("version_negative_huge.json", '"version": 1', '"version": -9999999999999')
@@ -134,6 +134,23 @@ d = doc(); d["routine"][1]["left_pole"] = 42; dump("routine_unknown_pole.json", 
 d = doc(); d["routine"][2]["params"] = [0.3]; dump("routine_params_array.json", d)
 d = doc(); d["routine"][2]["params"] = {"": 0.3}; dump("routine_params_empty_name.json", d)
 d = doc(); d["routine"][2]["params"] = {"lift": "high"}; dump("routine_params_string.json", d)
+
+# ---- version 2: lengths in beats, exaggeration, timing -------------------------------
+def doc2():
+    d = doc(); d["version"] = 2
+    for r in d["routine"]:
+        if "duration" in r: r["beats"] = r.pop("duration") * 2
+    return d
+dump("ok_version_2.json", doc2())
+d = doc2(); d["routine"][1]["duration"] = 1.5; dump("v2_routine_duration.json", d)
+d = doc2(); d["routine"][1]["beats"] = -2; dump("v2_routine_negative_beats.json", d)
+d = doc2(); d["routine"][1]["exaggerate"] = 2.5; dump("v2_routine_exaggerate_high.json", d)
+d = doc2(); d["rhythm"] = {"exaggerate": -1}; dump("v2_rhythm_exaggerate_negative.json", d)
+d = doc2(); d["rhythm"] = {"swing": 0.1}; dump("v2_rhythm_unknown_field.json", d)
+d = doc2(); d["routine"][1]["timing"] = {"swing": 0.6}; dump("v2_timing_swing_too_far.json", d)
+d = doc2(); d["routine"][1]["timing"] = {"accent": 9}; dump("v2_timing_accent_past_end.json", d)
+d = doc2(); d["routine"][1]["timing"] = {"hold": "long"}; dump("v2_timing_hold_string.json", d)
+d = doc(); d["routine"][1]["beats"] = 3; dump("v1_routine_beats.json", d)
 
 # ---- tracks and keys ----------------------------------------------------------------
 d = doc(); d["tracks"]["tail"] = []; dump("track_unknown.json", d)
