@@ -77,32 +77,7 @@ struct DemoArgs {
 // timeline has at least `min_keys` keys (at most kMaxMinKeys: the option's range).
 constexpr int kMaxMinKeys = 200000;
 void lengthen(Performance& demo, size_t min_keys) {
-  const auto item = [](RoutineItem::Kind kind, const char* name, std::map<std::string, float> params = {}) {
-    RoutineItem r;
-    r.kind = kind;
-    r.name = name;
-    r.params = std::move(params);
-    return r;
-  };
-  using K = RoutineItem::Kind;
-  // Stances and gestures run on their own clocks (the stance graph moves the feet and the
-  // pelvis, the hand graph the lion head), so the cycle holds two stance changes for each
-  // gesture: both end at about the same time.
-  const RoutineItem cycle[] = {item(K::gesture, "HA2"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::action, "AS1"),
-                               item(K::gesture, "HA3"), item(K::action, "AS1", {{"depth", 0.12f}}), item(K::action, "AS1"),
-                               item(K::gesture, "HA4"), item(K::action, "AS1", {{"depth", 0.16f}}), item(K::action, "AS1"),
-                               item(K::gesture, "HA5"), item(K::action, "AS1", {{"depth", 0.12f}}), item(K::action, "AS1")};
-  while (demo.timeline.key_count() < min_keys) {
-    // Add a batch sized from the keys each item has added so far, then regenerate.
-    const size_t have = demo.timeline.key_count();
-    const size_t per_item = std::max<size_t>(1, have / std::max<size_t>(1, demo.routine.size()));
-    const size_t batch = std::max<size_t>(6, (min_keys - have) / per_item + 1);
-    for (size_t i = 0; i < batch; ++i) demo.routine.push_back(cycle[(demo.routine.size() + i) % std::size(cycle)]);
-    if (auto error = generate_timeline(demo)) {
-      throw CommandError(kExitFailure, "demo: the lengthened routine does not generate: " + error->message);
-    }
-    if (demo.timeline.key_count() <= have) throw CommandError(kExitFailure, "demo: the lengthened routine adds no keys");
-  }
+  if (auto error = lengthen_demo(demo, min_keys)) throw CommandError(kExitFailure, "demo: " + *error);
 }
 
 int run_demo(const DemoArgs& args) {

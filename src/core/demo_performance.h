@@ -8,6 +8,9 @@
 
 #include "core/performance.h"
 
+#include <optional>
+#include <string>
+
 namespace meihua {
 
 // The demo with its generated keys. Never fails (tests/core/demo_performance_tests.cc
@@ -17,5 +20,10 @@ Performance make_demo_performance();
 
 // The same stage and routine without keys (timeline empty), e.g. to regenerate.
 Performance make_demo_routine();
+
+// Appends in-place items (stands and gestures, no pole changes) to `demo`'s routine and
+// regenerates until its timeline has at least `min_keys` keys (`meihua demo --min-keys`).
+// Returns the error when the lengthened routine does not generate or adds no keys.
+std::optional<std::string> lengthen_demo(Performance& demo, size_t min_keys);
 
 }  // namespace meihua
