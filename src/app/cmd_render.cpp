@@ -5,6 +5,7 @@
 #include "app/render_checks.h"
 #include "app/render_command.h"
 #include "app/spawn.h"
+#include "app/video_audio.h"
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
@@ -243,11 +244,23 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
     }
     // An argument vector, never a shell: no character of a path is interpreted. "file:"
     // keeps ffmpeg from reading a name like "pipe:x" or "-y" as anything but a file.
-    const std::vector<std::string> argv = {
+    std::vector<std::string> argv = {
         "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", std::to_string(fps),
-        "-start_number", std::to_string(first), "-i", (std::filesystem::path(o.out_dir) / "frame_%05d.png").string(),
-        "-frames:v", std::to_string(total), "-c:v", "libx264", "-pix_fmt", "yuv420p",
-        "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "file:" + o.video};
+        "-start_number", std::to_string(first), "-i", (std::filesystem::path(o.out_dir) / "frame_%05d.png").string()};
+    // The drum the performance names, cut to the rendered frames (app/video_audio.h).
+    const VideoAudio drum = video_audio(source->performance(), o.file);
+    if (!drum.warning.empty()) std::fprintf(stderr, "%s\n", drum.warning.c_str());
+    for (std::string& a : audio_input_args(drum, static_cast<double>(first) / fps, total / fps)) argv.push_back(std::move(a));
+    // With sound the output's length (-t, set there) limits the frames: ffmpeg's
+    // -frames:v would also cut the audio at its first packets.
+    const std::vector<std::string> audio_out = audio_output_args(drum, total / fps);
+    if (audio_out.empty()) {
+      argv.push_back("-frames:v");
+      argv.push_back(std::to_string(total));
+    }
+    for (const std::string& a : audio_out) argv.push_back(a);
+    for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"}) argv.push_back(a);
+    argv.push_back("file:" + o.video);
     std::string spawn_error;
     const int status = run_program(argv, &spawn_error);
     if (status != 0) {
