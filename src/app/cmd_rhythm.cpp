@@ -194,7 +194,7 @@ const bool registered = register_command({"rhythm",
 // thread's CPU time, median of the runs.
 void bench_rhythm(nlohmann::json& report, const BenchOptions& options) {
   static const Skeleton skeleton;
-  Performance demo = make_demo_routine();
+  Performance demo = make_demo_performance();
   if (lengthen_demo(demo, 1000) || pin_item_beats(demo, skeleton)) {
     std::fprintf(stderr, "bench: rhythm: the 1000-key demo does not generate\n");
     return;
