@@ -341,22 +341,37 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
   TempoSettings s;
   s.first_beat = beats[0];
   s.beats_per_bar = performance.tempo ? performance.tempo->settings().beats_per_bar : 4;
+  // A new tempo only where the one in force would put the next beat more than
+  // kBeatTolerance from the drum's: so a steady drum gives few changes, and every beat of
+  // the map lies within the tolerance of the drum's (far inside half a frame).
+  constexpr double kBeatTolerance = 0.5e-3;
+  double seg_beat = 0.0, seg_time = beats[0], seg_bpm = 0.0;
   for (size_t k = 0; k + 1 < beats.size(); ++k) {
     const double gap = beats[k + 1] - beats[k];
     if (!(gap > 0.0) || !std::isfinite(gap)) {
       out.error = fmt("beat %.0f (%.3f s) does not come after the one before it", double(k + 1), beats[k + 1]);
       return out;
     }
-    const double bpm = 60.0 / gap;
-    if (bpm < kMinBpm || bpm > kMaxBpm) {
+    if (60.0 / gap < kMinBpm || 60.0 / gap > kMaxBpm) {
       out.error = fmt("beats %.0f and %.0f are %.3f s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
       return out;
     }
     if (k == 0) {
-      s.bpm = bpm;
-    } else if (std::fabs(bpm - (s.changes.empty() ? s.bpm : s.changes.back().bpm)) > 1e-9) {
-      s.changes.push_back({static_cast<double>(k), bpm});
+      s.bpm = seg_bpm = 60.0 / gap;
+      continue;
     }
+    const double at_k = seg_time + (double(k) - seg_beat) * 60.0 / seg_bpm;  // the map's beat k
+    const double predicted = at_k + 60.0 / seg_bpm;
+    if (std::fabs(predicted - beats[k + 1]) <= kBeatTolerance) continue;
+    const double bpm = 60.0 / (beats[k + 1] - at_k);
+    if (bpm < kMinBpm || bpm > kMaxBpm) {
+      out.error = fmt("beats %.0f and %.0f are %.3f s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
+      return out;
+    }
+    s.changes.push_back({static_cast<double>(k), bpm});
+    seg_beat = static_cast<double>(k);
+    seg_time = at_k;
+    seg_bpm = bpm;
   }
   if (s.changes.size() > kMaxTempoChanges) {
     out.error = "fit to the drum: more than " + std::to_string(kMaxTempoChanges) + " tempo changes";

@@ -92,8 +92,8 @@ struct FitReport {
   std::string error;      // "" on success; else one line, the performance unchanged
 };
 // Retimes the routine so that every foot contact and landing falls on a beat of `beats`
-// (seconds, increasing; at least two): the tempo map becomes one that passes through
-// every beat (a tempo change at each), and each item's length and accent are set to
+// (seconds, increasing; at least two): the tempo map becomes one whose every beat lies
+// within 0.5 ms of the drum's (a tempo change wherever the drum drifts further), and each item's length and accent are set to
 // whole beats so its accent falls on the first beat it can reach. Regenerates.
 FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats);
 // The largest distance of any contact of a generated performance from its nearest beat.
