@@ -3,6 +3,7 @@
 #include "ui/panels_routine.h"
 #include "ui/sprites.h"
 
+#include "core/exit_codes.h"
 #include "render/image_io.h"
 #include "render/resources.h"
 #include "render/scene_renderer.h"
@@ -30,9 +31,9 @@ namespace {
 // The process exit code for a renderer failure: 3 no device, 2 a bad request (e.g. a
 // --device that names no device), 1 anything else.
 int exit_code_of(const render::Status& s) {
-  if (s.code == render::Status::no_device) return 3;
-  if (s.code == render::Status::bad_request) return 2;
-  return 1;
+  if (s.code == render::Status::no_device) return kExitNoDevice;
+  if (s.code == render::Status::bad_request) return kExitUsage;
+  return kExitFailure;
 }
 
 std::string g_glfw_error;
@@ -255,14 +256,14 @@ struct Failure {
 std::optional<Failure> open_window(Window& w, const std::string& title, const EditorOptions& options) {
   glfwSetErrorCallback(glfw_error);
   if (!glfwInit()) {
-    return Failure{3, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
+    return Failure{kExitNoDevice, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
                           " (run under X11, or xvfb-run)"};
   }
-  if (!glfwVulkanSupported()) return Failure{3, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)"};
+  if (!glfwVulkanSupported()) return Failure{kExitNoDevice, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)"};
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
   w.window = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
-  if (!w.window) return Failure{3, "edit: cannot open a window: " + g_glfw_error};
+  if (!w.window) return Failure{kExitNoDevice, "edit: cannot open a window: " + g_glfw_error};
 
   uint32_t ext_count = 0;
   const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
@@ -271,7 +272,7 @@ std::optional<Failure> open_window(Window& w, const std::string& title, const Ed
   for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
   if (render::Status s = render::createInstance(w.instance, io_opts); !s) return Failure{exit_code_of(s), "edit: " + s.message};
   if (glfwCreateWindowSurface(w.instance.instance, w.window, nullptr, &w.surface) != VK_SUCCESS) {
-    return Failure{3, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error};
+    return Failure{kExitNoDevice, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error};
   }
   render::DeviceOptions dev_opts;
   dev_opts.surface = w.surface;
@@ -284,7 +285,7 @@ std::optional<Failure> open_window(Window& w, const std::string& title, const Ed
   std::string sc_error;
   const bool vsync = options.bench_frames <= 0;
   if (!createSwapchain(w.swapchain, device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
-    return Failure{3, "edit: " + sc_error};
+    return Failure{kExitNoDevice, "edit: " + sc_error};
   }
   w.make_semaphores();
   w.pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
@@ -592,8 +593,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     result.message = std::move(message);
     return result;
   };
-  if (options.width < 320 || options.height < 240) return fail(2, "edit: the window must be at least 320x240");
-  if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(2, "edit: --viewport-scale must be in (0, 1]");
+  if (options.width < 320 || options.height < 240) return fail(kExitUsage, "edit: the window must be at least 320x240");
+  if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(kExitUsage, "edit: --viewport-scale must be in (0, 1]");
 
   // ---- start-up ----
   auto w = std::make_unique<Window>();
@@ -722,7 +723,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
 
     if (shoot) {
       std::string error;
-      if (!write_screenshot(*w, options.screenshot, &error)) return fail(1, "edit: " + error);
+      if (!write_screenshot(*w, options.screenshot, &error)) return fail(kExitFailure, "edit: " + error);
       break;
     }
     ++frame;
@@ -737,7 +738,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   w.reset();
   result.validation_errors = render::validation_counts().errors;
   if (result.validation_errors > 0 && result.exit_code == 0) {
-    return fail(1, "edit: the Vulkan validation layers reported " + std::to_string(result.validation_errors) + " error(s)");
+    return fail(kExitFailure, "edit: the Vulkan validation layers reported " + std::to_string(result.validation_errors) + " error(s)");
   }
   return result;
 }

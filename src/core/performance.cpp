@@ -10,6 +10,8 @@ Performance stage_of(const Performance& doc) {
   stage.start_left_pole = doc.start_left_pole;
   stage.start_right_pole = doc.start_right_pole;
   stage.start_yaw = doc.start_yaw;
+  stage.tempo = doc.tempo;
+  stage.exaggerate = doc.exaggerate;
   return stage;
 }
 

@@ -120,8 +120,9 @@ struct Performance {
 };
 
 // The stage of `doc` in a fresh Performance: fps, g, the poles, the start stance and
-// heading; no routine, keys, tempo, audio or edits (what generating a routine on that
-// stage starts from).
+// heading, and the rhythm a routine is generated at (the tempo map, which turns item
+// lengths in beats into seconds, and the whole routine's exaggeration); no routine,
+// keys, audio or edits (what generating a routine on that stage starts from).
 Performance stage_of(const Performance& doc);
 
 }  // namespace meihua

@@ -3,19 +3,14 @@
 #include "core/jump.h"
 #include "core/routine_edits.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 
 namespace meihua {
 namespace {
-
-std::string fmt(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c, d);
-  return buf;
-}
 
 // Amplitudes and the value that means "none of it". The rise of PT3 is measured from
 // the horse stance PT1 holds; a gesture's raise and thrust from the hold (PH2).
@@ -137,7 +132,7 @@ void exaggerate_params(Poser poser, PoserParams& params, float x, std::string* c
     const float kept = std::clamp(wanted, p->min, p->max);
     if (kept != wanted && clamped) {
       const std::string what = std::string(poser_name(poser)) + " " + key +
-                               fmt(" %.3g -> %.3g (its ", wanted, kept) + (kept == p->max ? "largest)" : "least)");
+                               fmt::format(" {:.3g} -> {:.3g} (its ", wanted, kept) + (kept == p->max ? "largest)" : "least)");
       if (clamped->find(what) == std::string::npos) *clamped += (clamped->empty() ? "" : "; ") + what;
     }
     params[key] = kept;
@@ -212,7 +207,7 @@ BeatLanding land_on_beat(const Performance& perf, size_t index, float max_v0) {
   JumpSolution sol;
   JumpJob least{distance, rise, max_v0, perf.g, &sol};
   if (!(max_v0 > 0.0f) || !least.run()) {
-    out.why = fmt("no v0 up to %.2f m/s makes this jump (%.2f m, rise %.2f m)", max_v0, distance, rise);
+    out.why = fmt::format("no v0 up to {:.2f} m/s makes this jump ({:.2f} m, rise {:.2f} m)", max_v0, distance, rise);
     return out;
   }
   // The flight of each arc over v0 in [least, max] (the low arc shortens with v0, the
@@ -238,7 +233,7 @@ BeatLanding land_on_beat(const Performance& perf, size_t index, float max_v0) {
     }
   }
   if (longest < 0.0) {
-    out.why = fmt("no v0 up to %.2f m/s makes this jump without reaching the pole still rising", max_v0);
+    out.why = fmt::format("no v0 up to {:.2f} m/s makes this jump without reaching the pole still rising", max_v0);
     return out;
   }
   const TempoMap tempo = performance_tempo(perf);
@@ -277,9 +272,9 @@ BeatLanding land_on_beat(const Performance& perf, size_t index, float max_v0) {
       }
     }
   }
-  out.why = fmt("no v0 up to %.2f m/s lands on a beat: the next beat is %.3f s after take-off, flights of %.3f to ",
+  out.why = fmt::format("no v0 up to {:.2f} m/s lands on a beat: the next beat is {:.3f} s after take-off, flights of {:.3f} to ",
                 max_v0, tempo.time_at(first_beat) - span->takeoff, shortest) +
-            fmt("%.3f s are possible", longest);
+            fmt::format("{:.3f} s are possible", longest);
   return out;
 }
 
@@ -349,11 +344,11 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
   for (size_t k = 0; k + 1 < beats.size(); ++k) {
     const double gap = beats[k + 1] - beats[k];
     if (!(gap > 0.0) || !std::isfinite(gap)) {
-      out.error = fmt("beat %.0f (%.3f s) does not come after the one before it", double(k + 1), beats[k + 1]);
+      out.error = fmt::format("beat {:.0f} ({:.3f} s) does not come after the one before it", double(k + 1), beats[k + 1]);
       return out;
     }
     if (60.0 / gap < kMinBpm || 60.0 / gap > kMaxBpm) {
-      out.error = fmt("beats %.0f and %.0f are %.3f s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
+      out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
       return out;
     }
     if (k == 0) {
@@ -365,7 +360,7 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
     if (std::fabs(predicted - beats[k + 1]) <= kBeatTolerance) continue;
     const double bpm = 60.0 / (beats[k + 1] - at_k);
     if (bpm < kMinBpm || bpm > kMaxBpm) {
-      out.error = fmt("beats %.0f and %.0f are %.3f s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
+      out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
       return out;
     }
     s.changes.push_back({static_cast<double>(k), bpm});

@@ -6,10 +6,11 @@
 #include "core/posers.h"
 #include "core/sampler.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <queue>
 #include <set>
 #include <unordered_map>
@@ -21,12 +22,6 @@ namespace {
 constexpr float kDeg = kPi / 180.0f;
 constexpr int kActionCount = 7;  // AS1..AS7: index 0..6
 constexpr double kTie = 1e-9;
-
-std::string fmt(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c, d);
-  return buf;
-}
 
 glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
 
@@ -1180,12 +1175,12 @@ RouteResult Planner::run() {
                                                                   std::to_string(rq_.to.right);
     std::string msg = "no route to " + to_text;
     if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
-    if (r.expanded >= budget) msg += fmt(" within %g states", double(rq_.max_expansions));
+    if (r.expanded >= budget) msg += fmt::format(" within {:g} states", double(rq_.max_expansions));
     if (std::isfinite(gap.least_v0)) {
       msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
-             fmt(" (distance %.2f m, rise %.2f m) cannot be crossed: a jump needs v0 %.2f m/s (--max-v0 %.2f)",
+             fmt::format(" (distance {:.2f} m, rise {:.2f} m) cannot be crossed: a jump needs v0 {:.2f} m/s (--max-v0 {:.2f})",
                  gap.distance, gap.rise, gap.least_v0, rq_.max_v0) +
-             fmt(", a step a reach of %.2f m (the longest step here reached %.2f m)", gap.distance, gap.longest_step);
+             fmt::format(", a step a reach of {:.2f} m (the longest step here reached {:.2f} m)", gap.distance, gap.longest_step);
     } else {
       msg += ": every pole towards it was reached, but no stance on the goal poles works (they may be too far "
              "apart to stand on, or the feet would cross)";
@@ -1346,6 +1341,8 @@ std::optional<std::string> route_performance_states(const RouteRequest& request,
     const glm::vec2 d = l->ground - r->ground;
     p.start_yaw = glm::length(d) >= 0.2f ? yaw_of(glm::vec3(-d.y, 0.0f, d.x)) : request.stage->start_yaw;
   }
+  p.tempo = request.stage->tempo;  // the prefix's lengths in beats, and its exaggeration
+  p.exaggerate = request.stage->exaggerate;
   p.routine = request.prefix;
   for (const RouteMove& m : result.moves) p.routine.push_back(m.item);
   std::vector<ChoreographyState> own;

@@ -42,8 +42,6 @@ Key apply(const Key& generated, const KeyEdit& e) {
 std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out) {
   Performance copy = stage_of(doc);
   copy.routine = doc.routine;
-  copy.tempo = doc.tempo;            // the rhythm: lengths in beats, exaggeration
-  copy.exaggerate = doc.exaggerate;
   static const Skeleton skeleton;
   std::vector<ChoreographyState> states;
   if (auto e = generate_timeline(copy, skeleton, &states)) return e;

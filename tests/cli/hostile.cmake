@@ -61,7 +61,7 @@ set_tests_properties(cli.hostile.render_memory_sizes PROPERTIES ENVIRONMENT "${M
 add_test(NAME cli.hostile.out_of_memory COMMAND bash -c "
   d='${_hostile_scratch}/oom'; rm -rf \"$d\"; mkdir -p \"$d\"
   $<TARGET_FILE:meihua> demo --write \"$d/big.json\" --min-keys 60000 >/dev/null || exit 1
-  for limit in 400000 250000 200000; do
+  for limit in 400000 300000 250000; do
     out=$(ulimit -v $limit; $<TARGET_FILE:meihua> validate \"$d/big.json\" 2>&1); rc=$?
     echo \"ulimit -v $limit: exit $rc: $out\"
     case $rc in

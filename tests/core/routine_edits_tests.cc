@@ -76,6 +76,39 @@ TEST(RoutineEdits, ChangingItem7KeepsTheEditOfItem3ToTheByte) {
   EXPECT_EQ(performance_to_json(*r.performance), text);
 }
 
+// A routine change regenerates at the document's tempo (item lengths are in beats): the
+// keys are those of generating the changed routine from scratch, at 80 BPM, not at the
+// default tempo; and an item with a length in beats keeps it.
+TEST(RoutineEdits, AChangeRegeneratesAtTheDocumentsTempo) {
+  Performance doc = make_demo_performance();
+  TempoSettings slow;
+  slow.bpm = 80.0;
+  doc.tempo = TempoMap(slow);
+  doc.routine[9].beats = 3.0;
+  GeneratedRoutine g;
+  ASSERT_FALSE(generate_routine(doc, &g));
+  doc.timeline = g.keys;
+  std::vector<RoutineItem> routine = doc.routine;
+  routine[7].params["swing"] = 0.2f;
+  if (routine[7].kind != RoutineItem::Kind::gesture) routine[7].params = {{"depth", 0.12f}};
+  ASSERT_FALSE(change_routine(doc, g, routine));
+
+  Performance fresh = doc;  // the whole document generated anew, tempo and all
+  ASSERT_FALSE(generate_timeline(fresh));
+  const Timeline& want = fresh.timeline;
+  EXPECT_NEAR(doc.timeline.duration(), want.duration(), 1e-9);
+  EXPECT_GT(doc.timeline.duration(), 0.0);
+  for (size_t t = 0; t < doc.timeline.tracks.size(); ++t) {
+    const auto& got = doc.timeline.tracks[t].keys;
+    const auto& exp = want.tracks[t].keys;
+    ASSERT_EQ(got.size(), exp.size()) << "track " << t;
+    for (size_t k = 0; k < got.size(); ++k) EXPECT_NEAR(got[k].time, exp[k].time, 1e-9) << "track " << t << " key " << k;
+  }
+  // Item 9 lasts its 3 beats at 80 BPM: 2.25 s.
+  ASSERT_GT(fresh.reports.size(), 9u);
+  EXPECT_NEAR(fresh.reports[9].end - fresh.reports[9].start, 2.25, 1e-6);
+}
+
 TEST(RoutineEdits, AChangedItemDropsItsEditsAndSaysSo) {
   Performance doc = make_demo_performance();
   GeneratedRoutine g;

@@ -164,7 +164,10 @@ TEST(AudioEdit, WritesThePathRelativeToTheFilesFolderAndRefusesControlCharacters
 
 // A drum track written to disk and named by the document.
 struct DrumFixture : ::testing::Test {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / "meihua_rhythm_drum";
+  // One folder per test: ctest runs these in parallel processes.
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              (std::string("meihua_rhythm_drum_") +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
   EditorModel m;
   void SetUp() override {
     std::filesystem::create_directories(dir);
