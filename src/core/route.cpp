@@ -569,7 +569,10 @@ class Planner {
       }
       std::vector<char> done(relax_.size(), 0);
       while (!queue.empty()) {
-        const auto [c, k] = queue.top();
+        // Not a structured binding: the lambda below uses c, and clang before 16 cannot
+        // capture a binding.
+        const Cost c = queue.top().first;
+        const int k = queue.top().second;
         queue.pop();
         if (done[static_cast<size_t>(k)]) continue;
         done[static_cast<size_t>(k)] = 1;
