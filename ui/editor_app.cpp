@@ -215,9 +215,12 @@ void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale
                 model.view.has_range() ? model.view.range_out : -1.0, model.view.speed, ui.show_keys ? 1 : 0, ui.onion_skin ? 1 : 0,
                 ui.motion_trails ? 1 : 0);
   text += line;
-  std::snprintf(line, sizeof line, "geometry rhythm bpm %.3f first_beat %.4f audio %d beats %.3f taps %zu snap %s\n",
+  std::snprintf(line, sizeof line,
+                "geometry rhythm bpm %.3f first_beat %.4f audio %d beats %.3f taps %zu snap %s exaggerate %.3f tempo_changes %zu sound %d\n",
                 model.doc.tempo ? model.doc.tempo->settings().bpm : 0.0, model.doc.tempo ? model.doc.tempo->settings().first_beat : 0.0,
-                ui.audio.loaded() ? 1 : 0, ui.audio.beats ? ui.audio.beats->bpm : 0.0, ui.tap.count(), beat_snap_name(ui.beat_snap));
+                ui.audio.loaded() ? 1 : 0, ui.audio.beats ? ui.audio.beats->bpm : 0.0, ui.tap.count(), beat_snap_name(ui.beat_snap),
+                static_cast<double>(model.doc.exaggerate), model.doc.tempo ? model.doc.tempo->settings().changes.size() : size_t{0},
+                ui.audio.playback && ui.audio.playback->audible() ? 1 : 0);
   text += line;
   text += "geometry status " + (model.status.empty() ? std::string("-") : model.status) + "\n";
   text += direct_geometry(ui, k);

@@ -72,7 +72,10 @@ void EditorModel::reset(Performance performance, std::string file_path) {
   doc = std::move(performance);
   path = std::move(file_path);
   history.clear();
-  ++epoch;
+  // Unique across models: caches keyed by (epoch, revision) never mistake one model's
+  // document for another's that was made at the same address.
+  static uint64_t epochs = 0;
+  epoch = ++epochs;
   saved_revision = history.revision();
   autosaved_revision = saved_revision;
   selection = {};

@@ -76,7 +76,7 @@ struct EditorModel {
   bool ripple = false;           // retiming moves every later key along
   std::vector<JumpStatus> jumps; // one per timeline.jumps entry
   std::string status;            // last message for the status bar (errors of commands)
-  uint64_t epoch = 0;            // counts reset(): a revision names a state within one epoch
+  uint64_t epoch = 0;            // new at each reset(), unique across models: a revision names a state within one epoch
 
   // Autosave: every `autosave_interval` seconds while there are unsaved edits the
   // document is written to autosave_path() (removed again on save).

@@ -23,6 +23,7 @@ DocumentParts capture(const Performance& doc, PartMask parts) {
     out.poles = doc.poles;
     out.tempo = doc.tempo;
     out.audio = doc.audio;
+    out.exaggerate = doc.exaggerate;
   }
   return out;
 }
@@ -46,6 +47,7 @@ void restore(Performance& doc, const DocumentParts& copy) {
     doc.poles = copy.poles;
     doc.tempo = copy.tempo;
     doc.audio = copy.audio;
+    doc.exaggerate = copy.exaggerate;
   }
 }
 

@@ -28,7 +28,7 @@ constexpr PartMask track_part(TrackId id) { return PartMask{1} << static_cast<un
 constexpr PartMask kAllTracks = (PartMask{1} << kTrackCount) - 1;
 constexpr PartMask kJumpsPart = PartMask{1} << kTrackCount;        // timeline.jumps
 constexpr PartMask kRoutinePart = PartMask{1} << (kTrackCount + 1); // routine + start poles/yaw
-constexpr PartMask kSettingsPart = PartMask{1} << (kTrackCount + 2); // name, fps, g, poles, tempo, audio
+constexpr PartMask kSettingsPart = PartMask{1} << (kTrackCount + 2); // name, fps, g, poles, tempo, audio, exaggeration
 constexpr PartMask kWholeDocument = kAllTracks | kJumpsPart | kRoutinePart | kSettingsPart;
 
 // A copy of some parts of a document.
@@ -45,6 +45,7 @@ struct DocumentParts {
   std::vector<Pole> poles;
   std::optional<TempoMap> tempo;  // with the settings
   std::string audio;
+  float exaggerate = 1.0f;  // the whole routine's, with the settings
 };
 // Copies `parts` of `doc`; restore() writes them back (other parts are left alone).
 DocumentParts capture(const Performance& doc, PartMask parts);

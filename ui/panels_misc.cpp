@@ -595,7 +595,7 @@ constexpr ShortcutLine kShortcuts[] = {
     {"F / Shift+F", "frame the stage / the performer"},
     {"C", "camera follows the performer (smoothed)"},
     {"O / Shift+T", "onion skin (ghosts at the neighbouring keys) / motion trails (feet, lion head)"},
-    {"T", "tap tempo: press on the beat (four taps or more; while playing at 1x it also places the first beat)"},
+    {"T", "tap tempo: press on the beat (the tempo from the second tap on; while playing at 1x the taps also place the bar lines)"},
     {"F1", "this list"},
     {"Esc", "close a menu, a dialog or this list; cancel a grab"},
     {"Mouse: viewport", "drag orbit, right / middle drag pan, wheel zoom; numpad 4 6 8 2 orbit, +/- zoom, . frame performer"},

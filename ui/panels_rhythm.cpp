@@ -1,5 +1,6 @@
 // The Rhythm panel and the beat in the timeline.
 #include "ui/editor_ui.h"
+#include "ui/panels_routine.h"
 
 #include "audio/tempo_fit.h"
 
@@ -18,6 +19,14 @@ struct RhythmPanel {
   uint64_t merge = 0;
   bool synced = false;
 };
+
+// The timing every item shares, or the first item's when they differ (*same false).
+ItemTiming shared_timing(const Performance& doc, bool* same) {
+  *same = true;
+  if (doc.routine.empty()) return {};
+  for (const RoutineItem& i : doc.routine) *same = *same && i.timing == doc.routine.front().timing;
+  return doc.routine.front().timing;
+}
 RhythmPanel& panel() {
   static RhythmPanel p;
   return p;
@@ -140,7 +149,7 @@ void draw_rhythm_panel(EditorUi& ui) {
     p.synced = true;
   }
   ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 20, ui.layout.curves.y + 40), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(420, 330), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(440, 430), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Rhythm", &rhythm_panel_open())) {
     ImGui::End();
     return;
@@ -172,13 +181,61 @@ void draw_rhythm_panel(EditorUi& ui) {
     }
     if (!s.changes.empty()) ImGui::TextDisabled("%zu tempo change%s later in the routine", s.changes.size(), s.changes.size() == 1 ? "" : "s");
     if (ImGui::Button("Tap (T)")) tap_tempo(ui, glfwGetTime());
-    tip("Press on the beat, four times or more; while playing at 1x it also sets the first beat");
+    tip("Press on the beat a few times: the tempo follows from the second tap on; while playing at 1x the taps also place the bar lines");
     ImGui::SameLine();
     const auto tapped = ui.tap.bpm();
     if (tapped) ImGui::Text("%.1f BPM from %zu taps", *tapped, ui.tap.count());
     else ImGui::TextDisabled("%zu taps", ui.tap.count());
     ImGui::SameLine();
     draw_snap_selector(ui);
+  }
+  ImGui::Separator();
+  // ---- exaggeration and timing of the whole routine ----
+  float x = m.doc.exaggerate;
+  ImGui::SetNextItemWidth(160);
+  const bool x_changed = ImGui::SliderFloat("exaggeration", &x, 0.0f, kMaxExaggeration, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemActivated()) p.merge = next_merge_id();
+  if (x_changed) set_exaggeration(m, x, p.merge);
+  note_direct_rect("rhythm_exaggeration");
+  tip("The whole routine's amplitude: 0 no crouch, lift, lean or head motion, 1 as designed, 2 twice (times each item's own; "
+      "what the rig cannot reach is clamped and said). Ctrl+click to type");
+  if (!m.doc.routine.empty()) {
+    bool same = true;
+    ItemTiming t = shared_timing(m.doc, &same);
+    ImGui::TextDisabled(same ? "timing of every item" : "timing (the items differ: this is the first item's)");
+    bool changed = false;
+    auto weight = [&](const char* label, double* w, const char* help) {
+      ImGui::SetNextItemWidth(70);
+      const double lo = 0.0, hi = 8.0;
+      changed |= ImGui::DragScalar(label, ImGuiDataType_Double, w, 0.01f, &lo, &hi, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+      if (ImGui::IsItemActivated()) p.merge = next_merge_id();
+      tip(help);
+    };
+    weight("antic.", &t.anticipation, "Weight of the anticipation (before the foot leaves, the push); all four 0: the design's proportions");
+    ImGui::SameLine();
+    weight("action", &t.action, "Weight of the action (up to the accent: the contact, the landing, the gesture's peak)");
+    ImGui::SameLine();
+    weight("react.", &t.reaction, "Weight of the reaction (after the accent)");
+    ImGui::SameLine();
+    weight("hold", &t.hold, "Weight of the still hold at the end of each item");
+    float swing = static_cast<float>(t.swing);
+    ImGui::SetNextItemWidth(160);
+    const bool swung = ImGui::SliderFloat("swing, beats", &swing, -static_cast<float>(kMaxSwing), static_cast<float>(kMaxSwing), "%.2f",
+                                          ImGuiSliderFlags_AlwaysClamp);
+    if (ImGui::IsItemActivated()) p.merge = next_merge_id();
+    if (swung) {
+      t.swing = swing;
+      changed = true;
+    }
+    tip("Every accent late (> 0) or early (< 0) by this fraction of a beat");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Design timing")) {
+      t = ItemTiming{};
+      p.merge = 0;
+      changed = true;
+    }
+    tip("Every item back to the design's phase proportions, no swing, the accent where the phases put it");
+    if (changed) set_timing_of_all(m, t, p.merge);
   }
   ImGui::Separator();
   // ---- the drum ----
@@ -210,6 +267,10 @@ void draw_rhythm_panel(EditorUi& ui) {
         if (set_tempo(m, audio::tempo_from_beats(b.beats, bar))) m.status = "tempo map fitted to the drum's beats";
       }
       tip("Set the tempo map from the detected beats: their tempo, the first beat, and tempo changes where the drum drifts");
+      ImGui::SameLine();
+      if (ImGui::Button("Fit the routine to the drum")) fit_to_drum(m, b.beats);
+      note_direct_rect("fit_to_drum");
+      tip("Retime the routine so that every foot contact and landing falls on a drum beat (the tempo map follows the drum; undoable)");
     } else if (!ui.audio.beats_error.empty()) {
       ImGui::TextDisabled("beats: %s", ui.audio.beats_error.c_str());
     }

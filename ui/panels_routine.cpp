@@ -72,6 +72,7 @@ void draw_routine_view_menu_items(EditorUi&) {
   ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
   note_direct_rect("menu_stage_panel");
   ImGui::MenuItem("Rhythm panel", nullptr, &rhythm_panel_open());
+  note_direct_rect("menu_rhythm_panel");
 }
 
 void draw_new_stage_menu_items(EditorUi& ui) {
@@ -169,6 +170,55 @@ void draw_open_dialog(EditorUi& ui) {
   ImGui::EndPopup();
 }
 
+// The item's rhythm: what it came to (beats, seconds, the exaggeration used and any
+// clamp), its own exaggeration and timing, and for a jump "Land on the beat". True when
+// `it` was changed (the caller applies it as one edit with `merge`).
+static bool draw_item_rhythm(EditorModel& m, RoutineItem& it, size_t index, uint64_t& merge, float max_v0) {
+  bool changed = false;
+  const std::vector<ItemRhythm>& rhythm = item_rhythm(m);
+  if (index < rhythm.size()) {
+    const ItemRhythm& r = rhythm[index];
+    ImGui::TextDisabled("%.2f beats, %.3f s (from %.3f s); exaggeration %.2f", r.beats, r.end - r.start, r.start, r.exaggerate);
+    if (!r.clamp.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 190, 90, 255));
+      ImGui::TextWrapped("clamped: %s", r.clamp.c_str());
+      ImGui::PopStyleColor();
+    }
+  }
+  const bool x_changed = ImGui::SliderFloat("exaggeration##item", &it.exaggerate, 0.0f, kMaxExaggeration, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemActivated()) merge = next_merge_id();
+  note_direct_rect("item_exaggeration");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("This item's amplitude, times the whole routine's (Rhythm panel); ctrl+click to type");
+  changed |= x_changed;
+  if (ImGui::TreeNode("timing##item")) {
+    auto drag = [&](const char* label, double* v, double lo, double hi, const char* help) {
+      ImGui::SetNextItemWidth(90);
+      changed |= ImGui::DragScalar(label, ImGuiDataType_Double, v, 0.01f, &lo, &hi, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+      if (ImGui::IsItemActivated()) merge = next_merge_id();
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", help);
+    };
+    ItemTiming& t = it.timing;
+    drag("anticipation", &t.anticipation, 0.0, 8.0, "Weight of the anticipation; all four 0: the design's proportions");
+    ImGui::SameLine();
+    drag("action", &t.action, 0.0, 8.0, "Weight of the action, up to the accent");
+    drag("reaction", &t.reaction, 0.0, 8.0, "Weight of the reaction, after the accent");
+    ImGui::SameLine();
+    drag("hold", &t.hold, 0.0, 8.0, "Weight of the still hold at the end");
+    drag("accent beat", &t.accent, -1.0, 64.0, "Beats from the item's start where the accent falls (the contact, the landing); -1: where the phases put it");
+    ImGui::SameLine();
+    drag("swing", &t.swing, -kMaxSwing, kMaxSwing, "The accent late (> 0) or early (< 0) by this fraction of a beat");
+    ImGui::TreePop();
+  }
+  if (it.kind == RoutineItem::Kind::jump) {
+    if (ImGui::Button("Land on the beat")) land_on_beat(m, index, max_v0);
+    note_direct_rect("land_on_beat");
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip("Pick the V0 (either arc, up to the max v0 below: %.2f m/s) whose flight lands the feet on the next beat", max_v0);
+    }
+  }
+  return changed;
+}
+
 void draw_routine_panel(EditorUi& ui) {
   draw_open_dialog(ui);
   if (!routine_panel_open()) return;
@@ -218,6 +268,7 @@ void draw_routine_panel(EditorUi& ui) {
     }
   }
   ImGui::EndChild();
+  note_direct_rect("routine_items");  // the list's visible part (its items scroll inside)
   if (problem.index >= 0) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
     ImGui::TextWrapped("%s", problem.reason.c_str());
@@ -332,6 +383,7 @@ void draw_routine_panel(EditorUi& ui) {
       changed = true;
     }
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();
+    changed |= draw_item_rhythm(m, it, index, p.merge, s.max_v0);
     if (changed) {
       const std::string dropped = edits_dropped_by(m, [&] {
         auto r = routine;

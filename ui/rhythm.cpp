@@ -1,10 +1,15 @@
 #include "ui/rhythm.h"
 
+#include "core/rhythm.h"
+#include "core/rig.h"
 #include "ui/editor_model.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 namespace meihua::ui {
 
@@ -108,6 +113,66 @@ std::optional<TempoSettings> TapTempo::apply(const TempoSettings& base) const {
 
 // ---- edits --------------------------------------------------------------------------
 
+namespace {
+
+const Skeleton& skeleton() {
+  static const Skeleton s;
+  return s;
+}
+
+// A rhythm edit: `change` sets controls of the whole document on `doc` (a copy of the
+// model's) and regenerates it, returning "" or why it cannot; one history entry over the
+// whole document (keys, jumps, routine, tempo, exaggeration).
+Result rhythm_edit(EditorModel& model, std::string_view label, uint64_t merge,
+                   const std::function<std::string(Performance& doc)>& change) {
+  std::string error;
+  const bool done = model.history.perform(
+      model.doc, label, kWholeDocument,
+      [&](Performance& doc) {
+        Performance next = doc;
+        error = change(next);
+        if (!error.empty()) return false;
+        doc = std::move(next);
+        return true;
+      },
+      merge);
+  if (!done) return command_failed(model, error.empty() ? std::string(label) + ": nothing changed" : error);
+  model.refresh();
+  return {};
+}
+
+std::string error_text(std::string_view what, const ChoreographyError& e) {
+  return std::string(what) + ": " + e.message;
+}
+
+// `doc` takes the rhythm that a core operation gave `changed` (the routine's lengths,
+// timing and jumps, the tempo map, the exaggeration) and is regenerated with doc's hand
+// edits kept, their time offsets scaled with their items (the core operation itself
+// regenerates without them).
+std::string keep_hand_edits(Performance& doc, const Performance& changed, std::string_view what) {
+  Performance next = doc;
+  next.routine = changed.routine;
+  next.tempo = changed.tempo;
+  next.exaggerate = changed.exaggerate;
+  if (const auto e = regenerate_rhythm(doc, next, skeleton())) return error_text(what, *e);
+  doc = std::move(next);
+  return "";
+}
+
+// The clamps of a regenerated document in one status line ("" when none).
+std::string clamp_text(const Performance& doc) {
+  std::string out;
+  size_t n = 0;
+  for (size_t i = 0; i < doc.reports.size(); ++i) {
+    if (doc.reports[i].clamp.empty()) continue;
+    if (++n <= 2) out += (out.empty() ? "" : "; ") + ("routine[" + std::to_string(i) + "] " + doc.reports[i].clamp);
+  }
+  if (n > 2) out += fmt::format(" and {} more items", n - 2);
+  return out.empty() ? out : "clamped to the rig's reach: " + out;
+}
+
+}  // namespace
+
 Result set_tempo(EditorModel& model, const std::optional<TempoSettings>& tempo, uint64_t merge) {
   if (tempo) {
     if (const auto problem = check_tempo(*tempo)) {
@@ -116,15 +181,132 @@ Result set_tempo(EditorModel& model, const std::optional<TempoSettings>& tempo, 
   }
   const std::optional<TempoMap> next = tempo ? std::optional<TempoMap>(TempoMap(*tempo)) : std::nullopt;
   if (next == model.doc.tempo) return {};
-  const bool done = model.history.perform(
-      model.doc, tempo ? (model.doc.tempo ? "change tempo" : "add tempo map") : "remove tempo map", kSettingsPart,
-      [&](Performance& doc) {
-        doc.tempo = next;
-        return true;
-      },
-      merge);
-  model.refresh();
-  return {done, ""};
+  std::string left;  // why the keys were left as they were
+  const Result r = rhythm_edit(
+      model, tempo ? (model.doc.tempo ? "change tempo" : "add tempo map") : "remove tempo map", merge,
+      [&](Performance& doc) -> std::string {
+        if (!doc.routine.empty()) {
+          Performance retimed = doc;
+          if (const auto e = meihua::set_tempo(retimed, skeleton(), next); !e) {
+            doc = std::move(retimed);
+            return "";
+          } else {
+            left = e->message;
+          }
+        }
+        doc.tempo = next;  // nothing to retime, or a routine that does not generate
+        return "";
+      });
+  if (r && !left.empty()) model.status = "tempo set; the keys were not retimed: " + left;
+  return r;
+}
+
+Result set_exaggeration(EditorModel& model, float x, uint64_t merge) {
+  if (!std::isfinite(x) || x < 0.0f || x > kMaxExaggeration) {
+    return command_failed(model, fmt::format("exaggeration: {} is outside 0 to {}", x, kMaxExaggeration));
+  }
+  if (x == model.doc.exaggerate) return {};
+  const Result r = rhythm_edit(model, "exaggeration", merge, [&](Performance& doc) -> std::string {
+    Performance next = doc;
+    next.exaggerate = x;
+    if (const auto e = regenerate_rhythm(doc, next, skeleton())) return error_text("exaggeration", *e);
+    doc = std::move(next);
+    return "";
+  });
+  if (r) model.status = clamp_text(model.doc);
+  return r;
+}
+
+Result set_timing_of_all(EditorModel& model, const ItemTiming& t, uint64_t merge) {
+  for (double w : {t.anticipation, t.action, t.reaction, t.hold}) {
+    if (!std::isfinite(w) || w < 0.0 || w > 1e6) return command_failed(model, "timing: a phase weight must be a number from 0 up");
+  }
+  if (!std::isfinite(t.accent) || t.accent > 1e6) return command_failed(model, "timing: the accent must be a beat of the item, or none");
+  if (!std::isfinite(t.swing) || std::fabs(t.swing) > kMaxSwing) {
+    return command_failed(model, fmt::format("timing: swing must be within -{0} to {0} of a beat", kMaxSwing));
+  }
+  if (model.doc.routine.empty()) return command_failed(model, "timing: the routine has no items");
+  if (std::all_of(model.doc.routine.begin(), model.doc.routine.end(), [&](const RoutineItem& i) { return i.timing == t; })) return {};
+  return rhythm_edit(model, "timing of every item", merge, [&](Performance& doc) -> std::string {
+    Performance next = doc;
+    for (RoutineItem& item : next.routine) item.timing = t;
+    if (const auto e = regenerate_rhythm(doc, next, skeleton())) return error_text("timing", *e);
+    doc = std::move(next);
+    return "";
+  });
+}
+
+Result fit_to_drum(EditorModel& model, const std::vector<double>& beats) {
+  if (beats.size() < 2) return command_failed(model, "fit to the drum: the drum has fewer than two beats");
+  if (model.doc.routine.empty()) return command_failed(model, "fit to the drum: the routine has no items");
+  for (size_t k = 1; k < beats.size(); ++k) {
+    if (!std::isfinite(beats[k - 1]) || !(beats[k] > beats[k - 1])) return command_failed(model, "fit to the drum: the beats are not in order");
+  }
+  // A routine longer than the recording: the drum's last tempo goes on after its last
+  // beat (the mean interval of its last eight beats), so the later contacts still fall on
+  // beats that continue the drum.
+  std::vector<double> grid = beats;
+  const double end = 2.0 * model.doc.timeline.duration() + 30.0;
+  const size_t tail = std::min<size_t>(8, beats.size() - 1);
+  const double step = (beats.back() - beats[beats.size() - 1 - tail]) / static_cast<double>(tail);
+  while (grid.back() < end && grid.size() < 100000 && step > 0.0) grid.push_back(grid.back() + step);
+  const bool extended = grid.size() > beats.size();
+  FitReport report;
+  const Result r = rhythm_edit(model, "fit to the drum", 0, [&](Performance& doc) -> std::string {
+    Performance fitted = doc;
+    report = fit_to_beats(fitted, skeleton(), grid);
+    if (!report.error.empty()) return "fit to the drum: " + report.error;
+    return keep_hand_edits(doc, fitted, "fit to the drum");
+  });
+  if (r) {
+    model.status = fmt::format("fitted {} item{} to the drum: every contact within {:.1f} ms of a beat", report.items,
+                               report.items == 1 ? "" : "s", report.worst * 1e3);
+    if (extended && model.doc.timeline.duration() > beats.back()) {
+      model.status += fmt::format(" (the routine outlasts the recording by {:.1f} s: its last contacts are on the drum's tempo, continued)",
+                                  model.doc.timeline.duration() - beats.back());
+    }
+  }
+  return r;
+}
+
+Result land_on_beat(EditorModel& model, size_t index, float max_v0) {
+  if (index >= model.doc.routine.size()) return command_failed(model, "land on the beat: no routine item " + std::to_string(index));
+  if (!(max_v0 > 0.0f) || max_v0 > 100.0f) return command_failed(model, "land on the beat: the largest V0 must be in (0, 100] m/s");
+  BeatLanding l;
+  const Result r = rhythm_edit(model, "land on the beat", 0, [&](Performance& doc) -> std::string {
+    Performance landed = doc;
+    l = apply_land_on_beat(landed, skeleton(), index, max_v0);
+    if (!l.ok) return "land on the beat: " + l.why;
+    return keep_hand_edits(doc, landed, "land on the beat");
+  });
+  if (r) {
+    model.status = fmt::format("routine[{}] lands on the beat at {:.3f} s: V0 {:.2f} m/s, {} arc, flight {:.3f} s", index, l.beat_time,
+                               l.v0, l.high_arc ? "high" : "low", l.flight);
+  }
+  return r;
+}
+
+const std::vector<ItemRhythm>& item_rhythm(const EditorModel& model) {
+  static const EditorModel* seen_model = nullptr;
+  static uint64_t seen_epoch = ~uint64_t{0}, seen_revision = 0;
+  static size_t seen_size = 0;
+  static std::vector<ItemRhythm> out;
+  if (seen_model == &model && seen_epoch == model.epoch && seen_revision == model.history.revision() &&
+      seen_size == model.history.size()) {
+    return out;
+  }
+  seen_model = &model;
+  seen_epoch = model.epoch;
+  seen_revision = model.history.revision();
+  seen_size = model.history.size();
+  out.clear();
+  Performance doc = model.doc;
+  if (doc.routine.empty() || generate_timeline(doc, skeleton())) return out;
+  const TempoMap tempo = performance_tempo(doc);
+  for (const ItemReport& r : doc.reports) {
+    out.push_back({r.start, r.end, tempo.beat_at(r.end) - tempo.beat_at(r.start), r.exaggerate, r.clamp});
+  }
+  return out;
 }
 
 Result set_audio_path(EditorModel& model, const std::string& audio) {

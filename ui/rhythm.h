@@ -55,8 +55,39 @@ class TapTempo {
 };
 
 // Undoable edits (one history entry each; `merge` folds a drag into one).
+//
+// The rhythm controls regenerate the routine (core/rhythm.h): hand edits stay on their
+// keys with their time offsets scaled by their item's new length. When the routine
+// cannot be generated (an empty stage, an item that does not generate) a tempo change
+// still sets the map and says the keys were left as they were; the other controls are
+// refused.
+
 // Sets, changes or (nullopt) removes the tempo map; refuses settings check_tempo refuses.
+// Every item keeps its length in beats (items of the posers' default length are first
+// given the beats they last now), so the routine is retimed.
 Result set_tempo(EditorModel& model, const std::optional<TempoSettings>& tempo, uint64_t merge = 0);
+// The whole routine's exaggeration, in [0, kMaxExaggeration]. What the rig cannot reach
+// is clamped and said in model.status (and per item: item_clamps).
+Result set_exaggeration(EditorModel& model, float x, uint64_t merge = 0);
+// The same timing (phase weights, accent, swing) for every item of the routine.
+Result set_timing_of_all(EditorModel& model, const ItemTiming& timing, uint64_t merge = 0);
+// Retimes the routine so that every foot contact and landing falls on one of `beats`
+// (seconds, increasing: the drum's); the tempo map follows the drum. When the routine
+// outlasts the recording, the drum's last tempo continues after its last beat.
+Result fit_to_drum(EditorModel& model, const std::vector<double>& beats);
+// Jump item `index`: the V0 and arc (up to max_v0) whose flight lands on a beat.
+Result land_on_beat(EditorModel& model, size_t index, float max_v0 = 8.0f);
+
+// What the exaggeration of each routine item came to, for the routine panel: the factor
+// used and the clamp line ("" when nothing was clamped). Empty when the routine does
+// not generate. Generated once per document state.
+struct ItemRhythm {
+  double start = 0.0, end = 0.0;  // seconds
+  double beats = 0.0;             // its length in beats of the tempo map
+  float exaggerate = 1.0f;
+  std::string clamp;
+};
+const std::vector<ItemRhythm>& item_rhythm(const EditorModel& model);
 // Names a drum recording (as it will be written in the file: relative to the file's folder
 // when it is inside it) or, with "", none.
 Result set_audio_path(EditorModel& model, const std::string& audio);

@@ -57,3 +57,11 @@ foreach(mode layout input rhythm)
     "${MEIHUA_CLI_ENV};MEIHUA_XVFB_TUNABLES=${MEIHUA_XVFB_TUNABLES};MEIHUA_MAKE_DRUM=$<TARGET_FILE:meihua_make_drum>"
     SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()
+# The rhythm controls in the window (tests/ui/rhythm_window_test.sh): a drum loaded, the
+# routine fitted to it, a jump's exaggeration raised, played with the sound, saved, and
+# rendered to an MP4 with the drum in it.
+add_test(NAME cli.edit.rhythm_window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/rhythm_window_test.sh
+  $<TARGET_FILE:meihua> ${CMAKE_BINARY_DIR}/test-scratch/rhythm-window)
+set_tests_properties(cli.edit.rhythm_window PROPERTIES ENVIRONMENT
+  "${MEIHUA_CLI_ENV};MEIHUA_XVFB_TUNABLES=${MEIHUA_XVFB_TUNABLES};MEIHUA_MAKE_DRUM=$<TARGET_FILE:meihua_make_drum>"
+  SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

@@ -6,6 +6,8 @@
 #include "ui_fixture.h"
 
 #include "audio/synth.h"
+#include "core/demo_performance.h"
+#include "core/rhythm.h"
 
 #include <gtest/gtest.h>
 
@@ -247,6 +249,189 @@ TEST_F(DrumFixture, PlaybackFollowsTheAudioClockAndStopsWithThePlayhead) {
   EXPECT_TRUE(a.playback->playing());
   a.follow(m, 0.2 + EditorAudio::kSnippetSeconds + 0.01);
   EXPECT_FALSE(a.playback->playing());
+}
+
+// ---- the rhythm controls regenerate the routine -----------------------------------------
+
+// The demo as the editor has it: generated keys, 120 BPM.
+EditorModel demo_model() {
+  EditorModel m;
+  Performance doc = make_demo_performance();
+  m.reset(std::move(doc), "");
+  return m;
+}
+
+std::vector<double> key_times(const Performance& doc) {
+  std::vector<double> out;
+  for (const auto& t : doc.timeline.tracks)
+    for (const Key& k : t.keys) out.push_back(k.time);
+  return out;
+}
+
+TEST(RhythmEdit, HalvingTheTempoRetimesTheRoutineAsOneUndoableEdit) {
+  EditorModel m = demo_model();
+  ASSERT_FALSE(m.doc.routine.empty());
+  const std::vector<double> before = key_times(m.doc);
+  const double length = m.doc.timeline.duration();
+  TempoSettings s = m.doc.tempo ? m.doc.tempo->settings() : TempoSettings{};
+  const double bpm = s.bpm;
+  s.bpm = bpm / 2.0;
+  ASSERT_TRUE(set_tempo(m, s)) << m.status;
+  // Every item keeps its beats, so the routine lasts about twice as long (jump flights stay physics).
+  EXPECT_GT(m.doc.timeline.duration(), 1.6 * length);
+  for (const RoutineItem& i : m.doc.routine) EXPECT_GT(i.beats, 0.0);
+  const std::vector<ItemRhythm>& r = item_rhythm(m);
+  ASSERT_EQ(r.size(), m.doc.routine.size());
+  for (size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(r[i].beats, m.doc.routine[i].beats, 1e-6) << "routine[" << i << "]";
+  EXPECT_EQ(m.history.size(), 1u);
+  ASSERT_TRUE(undo(m));
+  EXPECT_EQ(key_times(m.doc), before);
+  EXPECT_FALSE(m.dirty());
+}
+
+TEST(RhythmEdit, ATempoOnARoutineThatDoesNotGenerateStillSetsTheMapAndSaysSo) {
+  EditorModel m = demo_model();
+  Performance doc = m.doc;
+  doc.routine[3].left_pole = doc.routine[3].right_pole = 9999;  // no such pole
+  m.reset(std::move(doc), "");
+  const std::vector<double> before = key_times(m.doc);
+  TempoSettings s;
+  s.bpm = 90.0;
+  ASSERT_TRUE(set_tempo(m, s));
+  EXPECT_DOUBLE_EQ(m.doc.tempo->settings().bpm, 90.0);
+  EXPECT_EQ(key_times(m.doc), before);
+  EXPECT_NE(m.status.find("not retimed"), std::string::npos) << m.status;
+}
+
+TEST(RhythmEdit, ExaggerationRegeneratesLiveReportsClampsAndRefusesOutOfRange) {
+  EditorModel m = demo_model();
+  const std::vector<double> before = key_times(m.doc);
+  const Performance original = m.doc;
+  const uint64_t merge = next_merge_id();
+  for (float x : {1.2f, 1.6f, 2.0f}) ASSERT_TRUE(set_exaggeration(m, x, merge)) << m.status;
+  EXPECT_EQ(m.history.size(), 1u);  // a drag: one entry
+  EXPECT_FLOAT_EQ(m.doc.exaggerate, 2.0f);
+  // The pelvis travels further: some key moved.
+  bool moved = false;
+  const auto& a = original.timeline.track(TrackId::pelvis).keys;
+  const auto& b = m.doc.timeline.track(TrackId::pelvis).keys;
+  for (size_t k = 0; k < std::min(a.size(), b.size()); ++k) moved |= glm::length(a[k].position - b[k].position) > 1e-3f;
+  EXPECT_TRUE(moved);
+  // The factors used, and any clamp named on its item and in the status.
+  const std::vector<ItemRhythm>& r = item_rhythm(m);
+  ASSERT_EQ(r.size(), m.doc.routine.size());
+  bool any_clamp = false;
+  for (const ItemRhythm& i : r) {
+    EXPECT_LE(i.exaggerate, 2.0f);
+    any_clamp |= !i.clamp.empty();
+  }
+  EXPECT_EQ(any_clamp, m.status.find("clamped") != std::string::npos) << m.status;
+  EXPECT_FALSE(set_exaggeration(m, 2.5f));
+  EXPECT_FALSE(set_exaggeration(m, std::nanf("")));
+  EXPECT_FLOAT_EQ(m.doc.exaggerate, 2.0f);
+  ASSERT_TRUE(undo(m));
+  EXPECT_FLOAT_EQ(m.doc.exaggerate, 1.0f);
+  EXPECT_EQ(key_times(m.doc), before);
+}
+
+TEST(RhythmEdit, TimingOfEveryItemIsOneEdit) {
+  EditorModel m = demo_model();
+  ItemTiming t;
+  t.swing = 0.25;
+  t.hold = 0.5;
+  t.anticipation = t.action = t.reaction = 1.0;
+  ASSERT_TRUE(set_timing_of_all(m, t)) << m.status;
+  for (const RoutineItem& i : m.doc.routine) EXPECT_EQ(i.timing, t);
+  EXPECT_EQ(m.history.size(), 1u);
+  t.swing = 0.9;  // beyond half a beat
+  EXPECT_FALSE(set_timing_of_all(m, t));
+  t.swing = 0.0;
+  t.hold = -1.0;
+  EXPECT_FALSE(set_timing_of_all(m, t));
+  EXPECT_EQ(m.history.size(), 1u);
+  ASSERT_TRUE(undo(m));
+  for (const RoutineItem& i : m.doc.routine) EXPECT_TRUE(i.timing.is_default());
+}
+
+TEST(RhythmEdit, FitToTheDrumPutsEveryContactOnABeat) {
+  EditorModel m = demo_model();
+  // A drum at 100 BPM that starts at 0.31 s and drifts a little late.
+  std::vector<double> beats;
+  for (int k = 0; k < 200; ++k) beats.push_back(0.31 + k * 0.6 + k * k * 1e-5);
+  ASSERT_TRUE(fit_to_drum(m, beats)) << m.status;
+  EXPECT_NE(m.status.find("fitted"), std::string::npos) << m.status;
+  Performance p = m.doc;
+  ASSERT_FALSE(generate_timeline(p));
+  EXPECT_LT(worst_contact_offset(p, beats), 0.5 / m.doc.fps);
+  ASSERT_TRUE(m.doc.tempo);
+  EXPECT_NEAR(m.doc.tempo->settings().bpm, 100.0, 1.0);
+  EXPECT_EQ(m.history.size(), 1u);
+  EXPECT_FALSE(fit_to_drum(m, {1.0}));  // not a drum
+  EXPECT_FALSE(fit_to_drum(m, {1.0, 0.5, 2.0}));  // not in order
+  ASSERT_TRUE(undo(m));
+  EXPECT_FALSE(m.dirty());
+}
+
+TEST(RhythmEdit, LandOnTheBeatPicksAV0WhoseLandingIsABeat) {
+  EditorModel m = demo_model();
+  size_t jump = m.doc.routine.size();
+  for (size_t i = 0; i < m.doc.routine.size() && jump == m.doc.routine.size(); ++i) {
+    if (m.doc.routine[i].kind == RoutineItem::Kind::jump) jump = i;
+  }
+  ASSERT_LT(jump, m.doc.routine.size());
+  ASSERT_TRUE(land_on_beat(m, jump, 8.0f)) << m.status;
+  Performance p = m.doc;
+  ASSERT_FALSE(generate_timeline(p));
+  const TempoMap tempo = performance_tempo(p);
+  const double landing_beat = tempo.beat_at(p.reports[jump].accent);
+  EXPECT_NEAR(landing_beat, std::round(landing_beat), 1e-3) << m.status;
+  EXPECT_EQ(m.history.size(), 1u);
+  // Not a jump; a V0 limit that cannot make the jump.
+  size_t step = jump == 0 ? 1 : 0;
+  EXPECT_FALSE(land_on_beat(m, step));
+  EXPECT_FALSE(land_on_beat(m, jump, 0.1f));
+  EXPECT_EQ(m.history.size(), 1u);
+}
+
+// A hand edit (a pelvis key lowered 2 cm) stays on its key through the rhythm controls.
+TEST(RhythmEdit, HandEditsSurviveExaggerationTheDrumFitAndLandingOnTheBeat) {
+  Performance doc = make_demo_performance();
+  doc.timeline.track(TrackId::pelvis).keys[12].position.y -= 0.02f;
+  EditorModel m;
+  m.reset(std::move(doc), "");
+  auto lowered = [&] {
+    for (const KeyEdit& e : m.doc.edits) {
+      if (e.track == TrackId::pelvis && std::abs(e.offset.y + 0.02f) < 1e-4f) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(set_exaggeration(m, 1.3f)) << m.status;
+  EXPECT_TRUE(lowered()) << "after the exaggeration";
+  std::vector<double> beats;
+  for (int k = 0; k < 200; ++k) beats.push_back(0.2 + k * 0.55);
+  ASSERT_TRUE(fit_to_drum(m, beats)) << m.status;
+  EXPECT_TRUE(lowered()) << "after the fit";
+  size_t jump = 0;
+  while (jump < m.doc.routine.size() && m.doc.routine[jump].kind != RoutineItem::Kind::jump) ++jump;
+  ASSERT_LT(jump, m.doc.routine.size());
+  ASSERT_TRUE(land_on_beat(m, jump, 8.0f)) << m.status;
+  EXPECT_TRUE(lowered()) << "after landing on the beat";
+}
+
+// A drum shorter than the routine: the contacts after its last beat fall on its tempo,
+// continued, and the status says so.
+TEST(RhythmEdit, ADrumShorterThanTheRoutineGoesOnAtItsLastTempo) {
+  EditorModel m = demo_model();
+  ASSERT_GT(m.doc.timeline.duration(), 12.0);
+  std::vector<double> beats;
+  for (int k = 0; k < 16; ++k) beats.push_back(0.5 + k * 0.6);  // 100 BPM, 9.5 s
+  ASSERT_TRUE(fit_to_drum(m, beats)) << m.status;
+  EXPECT_NE(m.status.find("outlasts the recording"), std::string::npos) << m.status;
+  std::vector<double> continued = beats;
+  while (continued.back() < 3.0 * m.doc.timeline.duration()) continued.push_back(continued.back() + 0.6);
+  Performance p = m.doc;
+  ASSERT_FALSE(generate_timeline(p));
+  EXPECT_LT(worst_contact_offset(p, continued), 0.5 / m.doc.fps);
 }
 
 }  // namespace
