@@ -190,7 +190,8 @@ const bool registered = register_command({"rhythm",
 // routine of `meihua demo --min-keys 1000` (lengths pinned to beats first, as `meihua
 // rhythm` does): the tempo halved (rhythm_tempo_regenerate_ms), the exaggeration raised
 // to 1.5 with its clamps (rhythm_exaggerate_regenerate_ms), and the whole set_tempo()
-// call with its pinning and the hand-edit bookkeeping (rhythm_set_tempo_ms). The
+// call with its pinning and the hand-edit bookkeeping (rhythm_set_tempo_ms), and the
+// exaggeration changed as the editor does it, a hand edit kept (rhythm_exaggerate_edit_ms). The
 // thread's CPU time, median of the runs.
 void bench_rhythm(nlohmann::json& report, const BenchOptions& options) {
   static const Skeleton skeleton;
@@ -223,6 +224,15 @@ void bench_rhythm(nlohmann::json& report, const BenchOptions& options) {
     return !generate_timeline(doc, skeleton);
   });
   time("rhythm_set_tempo_ms", [&](Performance& doc) { return !set_tempo(doc, skeleton, TempoMap(half)); });
+  // The exaggeration as the editor's slider changes it: regenerated with the hand edits
+  // carried over (one of them here, a pelvis key lowered 2 cm).
+  Performance edited = demo;
+  edited.timeline.track(TrackId::pelvis).keys[10].position.y -= 0.02f;
+  time("rhythm_exaggerate_edit_ms", [&](Performance&) {
+    Performance next = edited;
+    next.exaggerate = 1.5f;
+    return !regenerate_rhythm(edited, next, skeleton) && next.edits.size() == 1;
+  });
 }
 
 const bool bench_registered = register_bench("rhythm", bench_rhythm, 72);

@@ -48,17 +48,32 @@ Key apply_edit(const Key& generated, const KeyEdit& e, double time_scale) {
 
 }  // namespace
 
-std::optional<ChoreographyError> regenerate_rhythm(const Performance& old, Performance& next,
-                                                          const Skeleton& skeleton) {
+namespace {
+
+// The generation of a document as it stands (not its hand-edited keys): keys, the state
+// before each item, and each item's report. ok false when it does not generate.
+struct OldGeneration {
+  bool ok = false;
+  GeneratedRoutine g;
+  std::vector<ItemReport> reports;
+};
+OldGeneration generate_old(const Performance& old, const Skeleton& skeleton) {
+  OldGeneration out;
+  Performance tmp = stage_of(old);
+  tmp.routine = old.routine;
+  if (generate_timeline(tmp, skeleton, &out.g.states)) return out;
+  out.g.keys = std::move(tmp.timeline);
+  out.reports = std::move(tmp.reports);
+  out.ok = true;
+  return out;
+}
+
+// regenerate_rhythm with old's generation already known (one generation fewer).
+std::optional<ChoreographyError> regenerate_from_old(const Performance& old, const OldGeneration& before, Performance& next,
+                                                     const Skeleton& skeleton) {
   std::vector<KeyEdit> edits;
-  GeneratedRoutine before;
-  if (generate_routine(old, &before)) before.states.clear();
-  std::vector<ItemReport> old_reports;
-  if (!before.states.empty()) {
-    edits = diff_key_edits(old, before);
-    Performance tmp = old;
-    if (!generate_timeline(tmp, skeleton)) old_reports = tmp.reports;
-  }
+  if (before.ok) edits = diff_key_edits(old, before.g);
+  const std::vector<ItemReport>& old_reports = before.reports;
   std::vector<ChoreographyState> states;
   if (auto e = generate_timeline(next, skeleton, &states)) return e;
   if (edits.empty()) {
@@ -88,6 +103,22 @@ std::optional<ChoreographyError> regenerate_rhythm(const Performance& old, Perfo
   }
   next.edits = diff_key_edits(next, fresh);
   return std::nullopt;
+}
+
+// Gives each item with beats == 0 the beats it lasts in `reports` (a generation at `tempo`).
+void pin_beats_from(std::vector<RoutineItem>& routine, const std::vector<ItemReport>& reports, const TempoMap& tempo) {
+  for (size_t i = 0; i < routine.size() && i < reports.size(); ++i) {
+    RoutineItem& item = routine[i];
+    if (item.beats > 0.0) continue;
+    item.beats = tempo.beat_at(reports[i].end) - tempo.beat_at(reports[i].start);
+  }
+}
+
+}  // namespace
+
+std::optional<ChoreographyError> regenerate_rhythm(const Performance& old, Performance& next,
+                                                          const Skeleton& skeleton) {
+  return regenerate_from_old(old, generate_old(old, skeleton), next, skeleton);
 }
 
 // ---- tempo ---------------------------------------------------------------------------
@@ -144,13 +175,7 @@ void exaggerate_params(Poser poser, PoserParams& params, float x, std::string* c
 std::optional<ChoreographyError> pin_item_beats(Performance& performance, const Skeleton& skeleton) {
   Performance next = performance;
   if (auto e = generate_timeline(next, skeleton)) return e;
-  const TempoMap tempo = performance_tempo(next);
-  for (size_t i = 0; i < next.routine.size() && i < next.reports.size(); ++i) {
-    RoutineItem& item = next.routine[i];
-    if (item.beats > 0.0) continue;
-    const ItemReport& r = next.reports[i];
-    item.beats = tempo.beat_at(r.end) - tempo.beat_at(r.start);
-  }
+  pin_beats_from(next.routine, next.reports, performance_tempo(next));
   if (auto e = generate_timeline(next, skeleton)) return e;
   performance = std::move(next);
   return std::nullopt;
@@ -158,11 +183,18 @@ std::optional<ChoreographyError> pin_item_beats(Performance& performance, const 
 
 std::optional<ChoreographyError> set_tempo(Performance& performance, const Skeleton& skeleton,
                                            std::optional<TempoMap> tempo) {
-  Performance pinned = performance;
-  if (auto e = pin_item_beats(pinned, skeleton)) return e;
-  Performance next = pinned;
+  // One generation of the routine as it stands serves the pinning (each item's length in
+  // beats at the old tempo) and the hand edits (their keys and offsets), as the items'
+  // lengths in beats do not change what the old tempo generates.
+  const OldGeneration before = generate_old(performance, skeleton);
+  if (!before.ok) {
+    Performance check = performance;
+    if (auto e = generate_timeline(check, skeleton)) return e;
+  }
+  Performance next = performance;
+  pin_beats_from(next.routine, before.reports, performance_tempo(performance));
   next.tempo = std::move(tempo);
-  if (auto e = regenerate_rhythm(performance, next, skeleton)) return e;
+  if (auto e = regenerate_from_old(performance, before, next, skeleton)) return e;
   performance = std::move(next);
   return std::nullopt;
 }

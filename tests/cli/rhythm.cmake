@@ -158,7 +158,7 @@ if(MODE STREQUAL "bench")
   # The figures of the rhythm section: the 1000-key demo, each time positive.
   run(bench --quick --json --only rhythm)
   expect_ok("bench --only rhythm")
-  foreach(key rhythm_tempo_regenerate_ms rhythm_exaggerate_regenerate_ms rhythm_set_tempo_ms)
+  foreach(key rhythm_tempo_regenerate_ms rhythm_exaggerate_regenerate_ms rhythm_set_tempo_ms rhythm_exaggerate_edit_ms)
     string(JSON ms ERROR_VARIABLE missing GET "${out}" ${key})
     if(missing OR NOT ms GREATER 0)
       message(FATAL_ERROR "no positive ${key} in ${out}\n${err}")
