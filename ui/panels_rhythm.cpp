@@ -148,8 +148,10 @@ void draw_rhythm_panel(EditorUi& ui) {
     std::snprintf(p.audio_path, sizeof p.audio_path, "%s", m.doc.audio.c_str());
     p.synced = true;
   }
-  ImGui::SetNextWindowPos(ImVec2(ui.layout.curves.x + 20, ui.layout.curves.y + 40), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(440, 430), ImGuiCond_FirstUseEver);
+  // Over the viewport's left side (the Routine panel takes the right column).
+  const Rect& vp = ui.layout.viewport;
+  ImGui::SetNextWindowPos(ImVec2(vp.x + 8, vp.y + 28), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(std::min(420.0f, vp.w - 16), std::min(420.0f, vp.h - 36)), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Rhythm", &rhythm_panel_open())) {
     ImGui::End();
     return;
@@ -211,11 +213,10 @@ void draw_rhythm_panel(EditorUi& ui) {
       if (ImGui::IsItemActivated()) p.merge = next_merge_id();
       tip(help);
     };
-    weight("antic.", &t.anticipation, "Weight of the anticipation (before the foot leaves, the push); all four 0: the design's proportions");
+    weight("anticipation", &t.anticipation, "Weight of the anticipation (before the foot leaves, the push); all four 0: the design's proportions");
     ImGui::SameLine();
     weight("action", &t.action, "Weight of the action (up to the accent: the contact, the landing, the gesture's peak)");
-    ImGui::SameLine();
-    weight("react.", &t.reaction, "Weight of the reaction (after the accent)");
+    weight("reaction    ", &t.reaction, "Weight of the reaction (after the accent)");
     ImGui::SameLine();
     weight("hold", &t.hold, "Weight of the still hold at the end of each item");
     float swing = static_cast<float>(t.swing);

@@ -378,11 +378,12 @@ void draw_routine_panel(EditorUi& ui) {
       ImGui::PopStyleColor();
     }
     float dur = static_cast<float>(it.beats);
-    if (ImGui::DragFloat("length, beats (0: default)", &dur, 0.05f, 0.0f, 64.0f, "%.2f")) {
+    if (ImGui::DragFloat("length, beats", &dur, 0.05f, 0.0f, 64.0f, "%.2f")) {
       it.beats = dur;
       changed = true;
     }
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The item's length in beats of the tempo map; 0: the posers' default length");
     changed |= draw_item_rhythm(m, it, index, p.merge, s.max_v0);
     if (changed) {
       const std::string dropped = edits_dropped_by(m, [&] {
