@@ -5,6 +5,7 @@
 // animation) or BVH (the skeleton's motion). Both may be given at once. Prints what was
 // written, which spans were baked and the largest error against `meihua sample`.
 #include "app/command.h"
+#include "app/performance_input.h"
 #include "core/choreography.h"
 #include "core/demo_performance.h"
 #include "core/performance_io.h"
@@ -182,16 +183,10 @@ int run_export(const ExportOptions& o) {
     }
   }
 
-  Performance perf;
-  if (o.file.empty()) {
-    perf = make_demo_performance();
-  } else {
-    PerformanceLoadResult r = load_performance(o.file);
-    if (!r.ok()) {
-      for (const PerformanceError& e : r.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
-      return kExitUsage;
-    }
-    perf = std::move(*r.performance);
+  std::optional<Performance> loaded = load_performance_or_demo(o.file);
+  if (!loaded) return kExitUsage;
+  Performance perf = std::move(*loaded);
+  if (!o.file.empty()) {
     const std::vector<PerformanceError> jumps = check_routine_jumps_of_file(perf, o.file);
     if (!jumps.empty()) {
       for (const PerformanceError& e : jumps) std::fprintf(stderr, "%s\n", e.to_string().c_str());

@@ -20,6 +20,7 @@
 #include "bench/lib/timing.h"
 #include "app/arg_checks.h"
 #include "app/command.h"
+#include "app/performance_input.h"
 #include "audio/beats.h"
 #include "audio/decode.h"
 #include "audio/performance_audio.h"
@@ -65,17 +66,9 @@ audio::BeatResult track(const audio::DecodedAudio& decoded, const std::string& p
 
 int run_rhythm(const RhythmOptions& o) {
   static const Skeleton skeleton;
-  Performance perf;
-  if (o.file.empty()) {
-    perf = make_demo_performance();
-  } else {
-    PerformanceLoadResult r = load_performance(o.file);
-    if (!r.ok()) {
-      for (const PerformanceError& e : r.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
-      return kExitUsage;
-    }
-    perf = std::move(*r.performance);
-  }
+  std::optional<Performance> loaded = load_performance_or_demo(o.file);
+  if (!loaded) return kExitUsage;
+  Performance perf = std::move(*loaded);
   // The keys as the file has them (hand edits included) are what the edits are kept from.
   const Performance old = perf;
 

@@ -6,6 +6,7 @@
 // "duration"}...], "expanded"}. No route: exit 2 with the gap that could not be crossed.
 #include "bench/lib/timing.h"
 #include "app/command.h"
+#include "app/performance_input.h"
 #include "core/demo_performance.h"
 #include "core/stage_layout.h"
 #include "core/performance_io.h"
@@ -64,12 +65,9 @@ RouteStance parse_stance(const std::string& text, const char* option) {
 
 Performance load_stage(const std::string& file) {
   if (file.empty()) return make_demo_routine();
-  PerformanceLoadResult r = load_performance(file);
-  if (!r.ok()) {
-    for (const PerformanceError& e : r.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
-    throw CommandError(kExitUsage, "route: " + file + " does not load");
-  }
-  return std::move(*r.performance);
+  std::optional<Performance> p = load_performance_or_demo(file);
+  if (!p) throw CommandError(kExitUsage, "route: " + file + " does not load");
+  return std::move(*p);
 }
 
 int run_route(const RouteOptions& o) {

@@ -4,6 +4,7 @@
 // "planted"}, ...]} (indented for one frame, one line for several); joint names as in
 // `meihua rig`; rotations are quaternions [x, y, z, w]; numbers rounded to 1e-6.
 #include "app/command.h"
+#include "app/performance_input.h"
 #include "core/choreography.h"
 #include "core/demo_performance.h"
 #include "core/performance_io.h"
@@ -47,19 +48,11 @@ Json frame_json(const PoseSample& s) {
 
 // The performance to sample, or nullopt after printing every located error.
 std::optional<Performance> load_or_demo(const std::string& file) {
-  if (file.empty()) {
-    Performance demo = make_demo_performance();
-    if (demo.timeline.key_count() == 0) {
-      if (auto err = generate_timeline(demo)) throw CommandError(kExitFailure, "sample: the demo does not generate: " + err->message);
-    }
-    return demo;
+  std::optional<Performance> p = load_performance_or_demo(file);
+  if (p && file.empty() && p->timeline.key_count() == 0) {
+    if (auto err = generate_timeline(*p)) throw CommandError(kExitFailure, "sample: the demo does not generate: " + err->message);
   }
-  PerformanceLoadResult r = load_performance(file);
-  if (!r.ok()) {
-    for (const PerformanceError& e : r.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
-    return std::nullopt;
-  }
-  return std::move(*r.performance);
+  return p;
 }
 
 void print_summary_line(const PoseSample& s) {

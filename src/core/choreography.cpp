@@ -678,11 +678,7 @@ class Builder {
 
   // The pelvis above the middle of `feet` with the legs at `ext` of their length.
   std::optional<glm::vec3> pelvis_over(const std::array<FootState, 2>& feet, float yaw, float ext) const {
-    const glm::vec2 at = (xz(feet[0].sole) + xz(feet[1].sole)) * 0.5f;
-    const auto yl = pelvis_height_for(sk_, at, yaw, Side::left, feet[0], ext);
-    const auto yr = pelvis_height_for(sk_, at, yaw, Side::right, feet[1], ext);
-    if (!yl || !yr) return std::nullopt;
-    return glm::vec3(at.x, std::min(*yl, *yr), at.y);
+    return pelvis_over_feet(sk_, feet, yaw, ext);
   }
 
   // Step 1: the kind, the landing poles, feet and heading.

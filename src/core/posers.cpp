@@ -185,6 +185,15 @@ std::optional<float> pelvis_height_for(const Skeleton& sk, const glm::vec2& pelv
   return ankle.y - hip.y + std::sqrt(h2);
 }
 
+std::optional<glm::vec3> pelvis_over_feet(const Skeleton& skeleton, const std::array<FootState, 2>& feet, float yaw,
+                                          float extension) {
+  const glm::vec2 at = (glm::vec2(feet[0].sole.x, feet[0].sole.z) + glm::vec2(feet[1].sole.x, feet[1].sole.z)) * 0.5f;
+  const auto yl = pelvis_height_for(skeleton, at, yaw, Side::left, feet[0], extension);
+  const auto yr = pelvis_height_for(skeleton, at, yaw, Side::right, feet[1], extension);
+  if (!yl || !yr) return std::nullopt;
+  return glm::vec3(at.x, std::min(*yl, *yr), at.y);
+}
+
 glm::vec3 sole_on_pole(const Pole& pole, Side side, const FootState& other, float yaw, float spacing) {
   glm::vec3 sole = pole.top();
   if (other.pole != pole.id) return sole;

@@ -79,6 +79,10 @@ glm::vec3 shoulder_in_heading_frame(const Skeleton& skeleton, Side side);
 // has at most `extension` of its length, or nullopt when the foot is too far sideways.
 std::optional<float> pelvis_height_for(const Skeleton& skeleton, const glm::vec2& pelvis_xz, float yaw, Side side,
                                        const FootState& foot, float extension);
+// The pelvis over the middle of both feet at heading `yaw`, as high as both legs allow
+// with at most `extension` of their length; nullopt when a foot is too far sideways.
+std::optional<glm::vec3> pelvis_over_feet(const Skeleton& skeleton, const std::array<FootState, 2>& feet, float yaw,
+                                          float extension);
 // The sole point of a foot set on `pole` at heading `yaw`: the top centre, or, when the
 // other foot already stands on that pole, beside it towards this foot's side (kept
 // inside the disc).

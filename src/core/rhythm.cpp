@@ -36,20 +36,6 @@ const PoserParam* find_param(Poser poser, std::string_view name) {
 // The routine item's span in seconds, from a generated report.
 double span_of(const ItemReport& r) { return r.end - r.start; }
 
-Key apply_edit(const Key& generated, const KeyEdit& e, double time_scale) {
-  Key k = generated;
-  k.time += e.dt * time_scale;
-  k.position += e.offset;
-  k.yaw += e.dyaw;
-  if (e.ease) k.ease = *e.ease;
-  if (e.interp) k.interp = *e.interp;
-  return k;
-}
-
-}  // namespace
-
-namespace {
-
 // The generation of a document as it stands (not its hand-edited keys): keys, the state
 // before each item, and each item's report. ok false when it does not generate.
 struct OldGeneration {
@@ -95,7 +81,7 @@ std::optional<ChoreographyError> regenerate_from_old(const Performance& old, con
       scale = span_of(next.reports[static_cast<size_t>(e.item)]) / span_of(old_reports[static_cast<size_t>(e.item)]);
     }
     if (k < end && k < keys.size()) {
-      const Key edited = apply_edit(keys[k], e, scale);
+      const Key edited = apply_key_edit(keys[k], e, scale);
       if ((k == 0 || edited.time > keys[k - 1].time) && (k + 1 >= keys.size() || edited.time < keys[k + 1].time)) {
         keys[k] = edited;
       }

@@ -624,11 +624,7 @@ class Planner {
 
   // ---- moves ------------------------------------------------------------------------
   std::optional<glm::vec3> pelvis_over(const std::array<FootState, 2>& feet, float yaw, float ext) const {
-    const glm::vec2 at = (xz(feet[0].sole) + xz(feet[1].sole)) * 0.5f;
-    const auto yl = pelvis_height_for(sk_, at, yaw, Side::left, feet[0], ext);
-    const auto yr = pelvis_height_for(sk_, at, yaw, Side::right, feet[1], ext);
-    if (!yl || !yr) return std::nullopt;
-    return glm::vec3(at.x, std::min(*yl, *yr), at.y);
+    return pelvis_over_feet(sk_, feet, yaw, ext);
   }
 
   // The arc of a jump: variant 0 the fastest that lands, 1 halfway to the least V0.

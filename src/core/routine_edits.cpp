@@ -27,17 +27,17 @@ size_t first_key(const GeneratedRoutine& g, size_t t, int item) {
   return item < 0 ? 0 : g.states[static_cast<size_t>(item)].keys[t];
 }
 
-Key apply(const Key& generated, const KeyEdit& e) {
+}  // namespace
+
+Key apply_key_edit(const Key& generated, const KeyEdit& e, double time_scale) {
   Key k = generated;
-  k.time += e.dt;
+  k.time += e.dt * time_scale;
   k.position += e.offset;
   k.yaw += e.dyaw;
   if (e.ease) k.ease = *e.ease;
   if (e.interp) k.interp = *e.interp;
   return k;
 }
-
-}  // namespace
 
 std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out) {
   Performance copy = stage_of(doc);
@@ -179,7 +179,7 @@ std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRouti
     auto& keys = out.tracks[t].keys;
     bool ok = k < end && k < keys.size();
     if (ok) {
-      const Key edited = apply(next.keys.tracks[t].keys[k], e);
+      const Key edited = apply_key_edit(next.keys.tracks[t].keys[k], e);
       ok = (k == 0 || edited.time > keys[k - 1].time) && (k + 1 >= keys.size() || edited.time < keys[k + 1].time);
       if (ok) keys[k] = edited;
     }
@@ -222,7 +222,7 @@ std::optional<ChoreographyError> change_stage(Performance& doc, GeneratedRoutine
     auto& keys = next.timeline.tracks[t].keys;
     bool ok = k < end && k < keys.size();
     if (ok) {
-      const Key edited = apply(keys[k], e);
+      const Key edited = apply_key_edit(keys[k], e);
       ok = (k == 0 || edited.time > keys[k - 1].time) && (k + 1 >= keys.size() || edited.time < keys[k + 1].time);
       if (ok) keys[k] = edited;
     }

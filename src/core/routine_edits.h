@@ -31,6 +31,11 @@ struct GeneratedRoutine {
 // Generates doc's routine without touching doc. Error as generate_timeline.
 std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out);
 
+// A generated key with a hand edit applied: its time moved by e.dt * time_scale (the
+// scale of its item's length, when the rhythm changed it), its position, yaw, ease and
+// interpolation as edited.
+Key apply_key_edit(const Key& generated, const KeyEdit& e, double time_scale = 1.0);
+
 // The hand edits of `doc.timeline` against `generated`: for each track whose key count
 // matches, each key that differs from its generated key. Tracks that do not match are
 // named in *unmapped (optional).
