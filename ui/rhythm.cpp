@@ -242,28 +242,19 @@ Result fit_to_drum(EditorModel& model, const std::vector<double>& beats) {
   for (size_t k = 1; k < beats.size(); ++k) {
     if (!std::isfinite(beats[k - 1]) || !(beats[k] > beats[k - 1])) return command_failed(model, "fit to the drum: the beats are not in order");
   }
-  // A routine longer than the recording: the drum's last tempo goes on after its last
-  // beat (the mean interval of its last eight beats), so the later contacts still fall on
-  // beats that continue the drum.
-  std::vector<double> grid = beats;
-  const double end = 2.0 * model.doc.timeline.duration() + 30.0;
-  const size_t tail = std::min<size_t>(8, beats.size() - 1);
-  const double step = (beats.back() - beats[beats.size() - 1 - tail]) / static_cast<double>(tail);
-  while (grid.back() < end && grid.size() < 100000 && step > 0.0) grid.push_back(grid.back() + step);
-  const bool extended = grid.size() > beats.size();
   FitReport report;
   const Result r = rhythm_edit(model, "fit to the drum", 0, [&](Performance& doc) -> std::string {
     Performance fitted = doc;
-    report = fit_to_beats(fitted, skeleton(), grid);
+    report = fit_to_beats(fitted, skeleton(), beats);
     if (!report.error.empty()) return "fit to the drum: " + report.error;
     return keep_hand_edits(doc, fitted, "fit to the drum");
   });
   if (r) {
     model.status = fmt::format("fitted {} item{} to the drum: every contact within {:.1f} ms of a beat", report.items,
                                report.items == 1 ? "" : "s", report.worst * 1e3);
-    if (extended && model.doc.timeline.duration() > beats.back()) {
+    if (report.outlasts > 0.0) {
       model.status += fmt::format(" (the routine outlasts the recording by {:.1f} s: its last contacts are on the drum's tempo, continued)",
-                                  model.doc.timeline.duration() - beats.back());
+                                  report.outlasts);
     }
   }
   return r;

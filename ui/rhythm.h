@@ -73,7 +73,8 @@ Result set_exaggeration(EditorModel& model, float x, uint64_t merge = 0);
 Result set_timing_of_all(EditorModel& model, const ItemTiming& timing, uint64_t merge = 0);
 // Retimes the routine so that every foot contact and landing falls on one of `beats`
 // (seconds, increasing: the drum's); the tempo map follows the drum. When the routine
-// outlasts the recording, the drum's last tempo continues after its last beat.
+// outlasts the recording, the drum's last tempo continues after its last beat (the
+// status says by how long).
 Result fit_to_drum(EditorModel& model, const std::vector<double>& beats);
 // Jump item `index`: the V0 and arc (up to max_v0) whose flight lands on a beat.
 Result land_on_beat(EditorModel& model, size_t index, float max_v0 = 8.0f);

@@ -134,6 +134,10 @@ int run_rhythm(const RhythmOptions& o) {
     std::snprintf(buf, sizeof buf, "; fitted %zu items to %zu %s beats, worst contact %.4f s from a beat", fit.items,
                   beats.size(), drum ? "drum" : "tempo", fit.worst);
     fitted = buf;
+    if (fit.outlasts > 0.0) {
+      std::snprintf(buf, sizeof buf, " (the routine outlasts the drum by %.1f s: its last tempo continued)", fit.outlasts);
+      fitted += buf;
+    }
   }
 
   if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "rhythm: " + *err);

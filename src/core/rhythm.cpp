@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace meihua {
 namespace {
@@ -354,11 +355,13 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
   TempoSettings s;
   s.first_beat = beats[0];
   s.beats_per_bar = performance.tempo ? performance.tempo->settings().beats_per_bar : 4;
-  // A new tempo only where the one in force would put the next beat more than
-  // kBeatTolerance from the drum's: so a steady drum gives few changes, and every beat of
-  // the map lies within the tolerance of the drum's (far inside half a frame).
+  // A new tempo only where no one tempo keeps the next beat within kBeatTolerance of the
+  // drum's: each segment of the map runs from a beat (at the map's time for it) at the
+  // one period that fits the most beats after it, all within the tolerance (the
+  // intersection of each beat's interval of periods). So a steady drum gives one tempo,
+  // however its beats jitter inside the tolerance, and every beat of the map lies within
+  // the tolerance of the drum's (far inside half a frame).
   constexpr double kBeatTolerance = 0.5e-3;
-  double seg_beat = 0.0, seg_time = beats[0], seg_bpm = 0.0;
   for (size_t k = 0; k + 1 < beats.size(); ++k) {
     const double gap = beats[k + 1] - beats[k];
     if (!(gap > 0.0) || !std::isfinite(gap)) {
@@ -369,22 +372,33 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
       out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
       return out;
     }
-    if (k == 0) {
-      s.bpm = seg_bpm = 60.0 / gap;
-      continue;
+  }
+  size_t seg = 0;           // the segment's first beat
+  double seg_time = beats[0];  // the map's time of it
+  while (seg + 1 < beats.size()) {
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    size_t j = seg + 1;
+    for (; j < beats.size(); ++j) {
+      const double n = static_cast<double>(j - seg);
+      const double jlo = std::max(lo, (beats[j] - kBeatTolerance - seg_time) / n);
+      const double jhi = std::min(hi, (beats[j] + kBeatTolerance - seg_time) / n);
+      if (jlo > jhi) break;
+      lo = jlo, hi = jhi;
     }
-    const double at_k = seg_time + (double(k) - seg_beat) * 60.0 / seg_bpm;  // the map's beat k
-    const double predicted = at_k + 60.0 / seg_bpm;
-    if (std::fabs(predicted - beats[k + 1]) <= kBeatTolerance) continue;
-    const double bpm = 60.0 / (beats[k + 1] - at_k);
-    if (bpm < kMinBpm || bpm > kMaxBpm) {
-      out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
+    const size_t last = j - 1;  // beats seg..last fit one period
+    const double period = 0.5 * (lo + hi);
+    const double bpm = 60.0 / period;
+    if (!(bpm >= kMinBpm && bpm <= kMaxBpm)) {
+      out.error = fmt::format("beats {} to {} need a tempo outside 20 to 400 BPM", seg, last);
       return out;
     }
-    s.changes.push_back({static_cast<double>(k), bpm});
-    seg_beat = static_cast<double>(k);
-    seg_time = at_k;
-    seg_bpm = bpm;
+    if (seg == 0) {
+      s.bpm = bpm;
+    } else {
+      s.changes.push_back({static_cast<double>(seg), bpm});
+    }
+    seg_time += static_cast<double>(last - seg) * period;
+    seg = last;
   }
   if (s.changes.size() > kMaxTempoChanges) {
     out.error = "fit to the drum: more than " + std::to_string(kMaxTempoChanges) + " tempo changes";
@@ -437,7 +451,15 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
     out.items = 0;
     return out;
   }
-  out.worst = worst_contact_offset(next, beats);
+  // After the drum's last beat the map goes on at its last tempo: the contacts there are
+  // on those beats.
+  std::vector<double> grid(beats.begin(), beats.end());
+  const double end = next.timeline.duration() + 60.0 / kMinBpm;
+  for (double k = static_cast<double>(beats.size()); grid.back() < end && grid.size() < 1000000; k += 1.0) {
+    grid.push_back(tempo.time_at(k));
+  }
+  out.worst = worst_contact_offset(next, grid);
+  out.outlasts = std::max(0.0, next.timeline.duration() - beats.back());
   next.edits.clear();
   performance = std::move(next);
   return out;

@@ -89,12 +89,15 @@ BeatLanding apply_land_on_beat(Performance& performance, const Skeleton& skeleto
 struct FitReport {
   size_t items = 0;       // items with a contact that were fitted
   double worst = 0.0;     // largest |contact - nearest beat| after the fit, seconds
+  double outlasts = 0.0;  // seconds the fitted routine lasts past the last beat given (0: none)
   std::string error;      // "" on success; else one line, the performance unchanged
 };
 // Retimes the routine so that every foot contact and landing falls on a beat of `beats`
 // (seconds, increasing; at least two): the tempo map becomes one whose every beat lies
 // within 0.5 ms of the drum's (a tempo change wherever the drum drifts further), and each item's length and accent are set to
-// whole beats so its accent falls on the first beat it can reach. Regenerates.
+// whole beats so its accent falls on the first beat it can reach. Regenerates. A routine
+// longer than the recording goes on at the tempo map's last tempo (the drum's last):
+// its later contacts fall on those beats, and `worst` counts them.
 FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats);
 // The largest distance of any contact of a generated performance from its nearest beat.
 double worst_contact_offset(const Performance& performance, std::span<const double> beats);

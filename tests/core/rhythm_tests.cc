@@ -345,6 +345,25 @@ TEST(Rhythm, AfterFitToTheDrumEveryContactIsWithinHalfAFrameOfABeat) {
   EXPECT_TRUE(q.timeline.tracks[0].keys.empty());
 }
 
+// A steady drum whose beats jitter inside the tolerance is one tempo, not a change every
+// few beats; a drum shorter than the routine goes on at its last tempo.
+TEST(Rhythm, FitToASteadyShortDrumIsOneTempoThatGoesOnAfterIt) {
+  std::vector<double> beats;
+  for (int k = 0; k < 24; ++k) beats.push_back(0.41 + 0.6 * k + 0.0003 * std::sin(1.7 * k));  // 100 BPM, 14 s
+  Performance p = make_demo_routine();
+  const FitReport fit = fit_to_beats(p, skeleton(), beats);
+  ASSERT_TRUE(fit.error.empty()) << fit.error;
+  ASSERT_TRUE(p.tempo);
+  EXPECT_TRUE(p.tempo->settings().changes.empty()) << p.tempo->settings().changes.size() << " tempo changes";
+  EXPECT_NEAR(p.tempo->settings().bpm, 100.0, 0.01);
+  for (size_t k = 0; k < beats.size(); ++k) EXPECT_NEAR(p.tempo->time_at(static_cast<double>(k)), beats[k], 0.5e-3);
+  EXPECT_GT(fit.outlasts, 10.0);  // the demo routine lasts well over 24 s
+  std::vector<double> continued = beats;
+  while (continued.back() < beats.back() + fit.outlasts + 5.0) continued.push_back(continued.back() + 0.6);
+  EXPECT_LE(worst_contact_offset(p, continued), 0.5 / p.fps);
+  EXPECT_LE(fit.worst, 0.5 / p.fps);
+}
+
 // ---- the file ------------------------------------------------------------------------
 
 std::vector<std::string> error_lines(const PerformanceLoadResult& r) {
