@@ -41,12 +41,18 @@ for ((i = 0; i < trials; i++)); do
     delay_us=$(( (RANDOM * 32768 + RANDOM) % (span_us * 11 / 10 + 1) ))
     sleep "$(printf '0.%06d' "$delay_us")"
   else
-    # Once the temporary exists (the write has begun), within the next few milliseconds.
+    # Once the temporary exists (the write has begun): at once (every other time: on a
+    # fast machine the write is over before `sleep` has even started), or within the next
+    # few milliseconds.
     deadline=$(( $(date +%s%N) + span_us * 3000 ))
     while ! compgen -G "$dir/.perf.json.*.meihua-tmp" >/dev/null && kill -0 "$pid" 2>/dev/null &&
           [ "$(date +%s%N)" -lt "$deadline" ]; do :; done
-    delay_us=$(( RANDOM % 3000 ))
-    sleep "$(printf '0.%06d' "$delay_us")"
+    if (( i % 4 == 1 )); then
+      delay_us=0
+    else
+      delay_us=$(( RANDOM % 3000 ))
+      sleep "$(printf '0.%06d' "$delay_us")"
+    fi
   fi
   if kill -KILL "$pid" 2>/dev/null; then :; fi
   if wait "$pid" 2>/dev/null; then
