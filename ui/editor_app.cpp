@@ -135,15 +135,11 @@ struct Window {
     if (imgui_glfw) ImGui_ImplGlfw_Shutdown();
     if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
     if (device.device) {
-      if (readback.buffer) render::destroyBuffer(readback, device);
-      if (viewport_image.image) render::destroyImage(viewport_image, device);
+      render::destroyHandles(device, readback, viewport_image);
       if (renderer_made) render::destroySceneRenderer(renderer, device);
-      if (imgui_pool) vkDestroyDescriptorPool(device.device, imgui_pool, nullptr);
-      for (VkSemaphore s : rendered) vkDestroySemaphore(device.device, s, nullptr);
-      if (acquired) vkDestroySemaphore(device.device, acquired, nullptr);
-      if (fence) vkDestroyFence(device.device, fence, nullptr);
-      if (timestamps) vkDestroyQueryPool(device.device, timestamps, nullptr);
-      if (pool) vkDestroyCommandPool(device.device, pool, nullptr);
+      render::destroyHandle(device, imgui_pool);
+      for (VkSemaphore& s : rendered) render::destroyHandle(device, s);
+      render::destroyHandles(device, acquired, fence, timestamps, pool);
       destroySwapchain(swapchain, device, true);
       render::destroyDevice(device);
     }
@@ -154,14 +150,9 @@ struct Window {
   }
 
   void make_semaphores() {
-    for (VkSemaphore s : rendered) vkDestroySemaphore(device.device, s, nullptr);
+    for (VkSemaphore& s : rendered) render::destroyHandle(device, s);
     rendered.clear();
-    VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    for (size_t i = 0; i < swapchain.images.size(); ++i) {
-      VkSemaphore s = VK_NULL_HANDLE;
-      VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &s));
-      rendered.push_back(s);
-    }
+    for (size_t i = 0; i < swapchain.images.size(); ++i) rendered.push_back(render::createSemaphore(device));
   }
 };
 
@@ -292,22 +283,10 @@ std::optional<Failure> open_window(Window& w, const std::string& title, const Ed
   }
   w.make_semaphores();
   w.pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = w.pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(device.device, &ai, &w.cmd));
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-  VK_CHECK(vkCreateFence(device.device, &fi, nullptr, &w.fence));
-  VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  VK_CHECK(vkCreateSemaphore(device.device, &si, nullptr, &w.acquired));
-  if (options.bench_frames > 0 && device.properties.limits.timestampComputeAndGraphics) {
-    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qi.queryCount = 4;
-    VK_CHECK(vkCreateQueryPool(device.device, &qi, nullptr, &w.timestamps));
-  }
+  w.cmd = render::allocateCommandBuffer(device, w.pool);
+  w.fence = render::createFence(device, VK_FENCE_CREATE_SIGNALED_BIT);
+  w.acquired = render::createSemaphore(device);
+  if (options.bench_frames > 0) w.timestamps = render::createTimestampPool(device, 4);
   return std::nullopt;
 }
 
@@ -435,7 +414,7 @@ std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, 
   }
   *direct = v.rw == v.w && v.rh == v.h && w.renderer.options.color_format == w.swapchain.srgb_twin;
   if (!*direct && (w.viewport_image.width != v.w || w.viewport_image.height != v.h)) {
-    if (w.viewport_image.image) render::destroyImage(w.viewport_image, device);
+    render::destroyHandle(device, w.viewport_image);
     render::createImage(w.viewport_image, device, v.w, v.h, w.swapchain.srgb_twin,
                         VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
   }
@@ -650,7 +629,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
       }
       w->make_semaphores();
       ImGui_ImplVulkan_SetMinImageCount(w->swapchain.min_image_count);
-      if (w->readback.buffer) render::destroyBuffer(w->readback, device);
+      render::destroyHandle(device, w->readback);
       recreate = false;
     }
 

@@ -1,54 +1,53 @@
 #include "ui/history.h"
 
+#include <tuple>
+
 namespace meihua::ui {
+
+namespace {
+
+// What the routine and settings parts hold, as tuples of references: DocumentParts names
+// its copies as Performance names the fields, so one list serves both directions.
+constexpr auto routine_fields = [](auto& x) {
+  return std::tie(x.routine, x.start_left_pole, x.start_right_pole, x.start_yaw, x.edits);
+};
+constexpr auto settings_fields = [](auto& x) { return std::tie(x.name, x.fps, x.g, x.poles, x.tempo, x.audio, x.exaggerate); };
+
+// Track i's keys, the jump spans: in a Performance they sit in its timeline.
+std::vector<Key>& keys_of(Performance& doc, size_t i) { return doc.timeline.tracks[i].keys; }
+const std::vector<Key>& keys_of(const Performance& doc, size_t i) { return doc.timeline.tracks[i].keys; }
+std::vector<Key>& keys_of(DocumentParts& copy, size_t i) { return copy.tracks[i]; }
+const std::vector<Key>& keys_of(const DocumentParts& copy, size_t i) { return copy.tracks[i]; }
+auto& jumps_of(auto& x) {
+  if constexpr (requires { x.timeline; }) {
+    return x.timeline.jumps;
+  } else {
+    return x.jumps;
+  }
+}
+
+// Copies `parts` from a document to a copy (capture) or back (restore).
+template <class From, class To>
+void copy_parts(const From& from, To& to, PartMask parts) {
+  for (size_t i = 0; i < static_cast<size_t>(kTrackCount); ++i) {
+    if (parts & track_part(static_cast<TrackId>(i))) keys_of(to, i) = keys_of(from, i);
+  }
+  if (parts & kJumpsPart) jumps_of(to) = jumps_of(from);
+  if (parts & kRoutinePart) routine_fields(to) = routine_fields(from);
+  if (parts & kSettingsPart) settings_fields(to) = settings_fields(from);
+}
+
+}  // namespace
 
 DocumentParts capture(const Performance& doc, PartMask parts) {
   DocumentParts out;
   out.parts = parts;
-  for (int i = 0; i < kTrackCount; ++i) {
-    if (parts & track_part(static_cast<TrackId>(i))) out.tracks[static_cast<size_t>(i)] = doc.timeline.tracks[static_cast<size_t>(i)].keys;
-  }
-  if (parts & kJumpsPart) out.jumps = doc.timeline.jumps;
-  if (parts & kRoutinePart) {
-    out.routine = doc.routine;
-    out.start_left_pole = doc.start_left_pole;
-    out.start_right_pole = doc.start_right_pole;
-    out.start_yaw = doc.start_yaw;
-    out.edits = doc.edits;
-  }
-  if (parts & kSettingsPart) {
-    out.name = doc.name;
-    out.fps = doc.fps;
-    out.g = doc.g;
-    out.poles = doc.poles;
-    out.tempo = doc.tempo;
-    out.audio = doc.audio;
-    out.exaggerate = doc.exaggerate;
-  }
+  copy_parts(doc, out, parts);
   return out;
 }
 
 void restore(Performance& doc, const DocumentParts& copy) {
-  for (int i = 0; i < kTrackCount; ++i) {
-    if (copy.parts & track_part(static_cast<TrackId>(i))) doc.timeline.tracks[static_cast<size_t>(i)].keys = copy.tracks[static_cast<size_t>(i)];
-  }
-  if (copy.parts & kJumpsPart) doc.timeline.jumps = copy.jumps;
-  if (copy.parts & kRoutinePart) {
-    doc.routine = copy.routine;
-    doc.start_left_pole = copy.start_left_pole;
-    doc.start_right_pole = copy.start_right_pole;
-    doc.start_yaw = copy.start_yaw;
-    doc.edits = copy.edits;
-  }
-  if (copy.parts & kSettingsPart) {
-    doc.name = copy.name;
-    doc.fps = copy.fps;
-    doc.g = copy.g;
-    doc.poles = copy.poles;
-    doc.tempo = copy.tempo;
-    doc.audio = copy.audio;
-    doc.exaggerate = copy.exaggerate;
-  }
+  copy_parts(copy, doc, copy.parts);
 }
 
 namespace {

@@ -9,12 +9,7 @@ namespace meihua::ui {
 namespace {
 
 bool sample(const EditorModel& m, const Skeleton& skeleton, double t, PoseSample& out) {
-  SamplePoseJob job;
-  job.performance = &m.doc;
-  job.skeleton = &skeleton;
-  job.time = t;
-  job.output = &out;
-  return job.run();
+  return sample_pose(m.doc, skeleton, t, out);
 }
 
 }  // namespace

@@ -82,12 +82,7 @@ bool SceneFrameJob::run() const {
   render::SceneFrame& f = *output;
   PoseSample local_pose;
   PoseSample& p = pose ? *pose : local_pose;
-  SamplePoseJob sample;
-  sample.performance = &m.doc;
-  sample.skeleton = skeleton;
-  sample.time = m.view.playhead;
-  sample.output = &p;
-  const bool sampled = sample.run();
+  const bool sampled = sample_pose(m.doc, *skeleton, m.view.playhead, p);
   f.joint_model.clear();
   if (sampled) {
     f.joint_model.assign(p.model.begin(), p.model.end());

@@ -160,14 +160,10 @@ SkinnedMesh gpu_skinning_mesh(const Skeleton& skeleton) {
 std::vector<glm::mat4> demo_jump_palette(const Skeleton& skeleton) {
   const Performance performance = make_demo_performance();
   PoseSample pose;
-  SamplePoseJob job;
-  job.performance = &performance;
-  job.skeleton = &skeleton;
   const auto& jumps = performance.timeline.jumps;
-  job.time = jumps.empty() ? 0.5 * performance.timeline.duration() : 0.5 * (jumps[0].takeoff + jumps[0].landing);
-  job.output = &pose;
+  const double t = jumps.empty() ? 0.5 * performance.timeline.duration() : 0.5 * (jumps[0].takeoff + jumps[0].landing);
   std::vector<glm::mat4> palette(kJointCount, glm::mat4(1.0f));
-  if (job.run()) SkinningPaletteJob{pose.model, skeleton.inverse_bind_model(), palette}.run();
+  if (sample_pose(performance, skeleton, t, pose)) SkinningPaletteJob{pose.model, skeleton.inverse_bind_model(), palette}.run();
   return palette;
 }
 

@@ -46,17 +46,33 @@ std::vector<double> beat_times(double bpm, double first_beat, double seconds) {
   return beats;
 }
 
-}  // namespace
-
-SynthTrack click_track(double bpm, double first_beat, double seconds, int sample_rate, int beats_per_bar) {
+// Silence `seconds` long with the beats of `bpm` from `first_beat` marked.
+SynthTrack silent_track(double bpm, double first_beat, double seconds, int sample_rate) {
   SynthTrack out;
   out.sample_rate = sample_rate;
   out.samples.assign(static_cast<size_t>(seconds * sample_rate), 0.0f);
   out.beats = beat_times(bpm, first_beat, seconds);
+  return out;
+}
+
+// Where beat `t` falls in its bar: 0 for the downbeat, up to beats_per_bar - 1; and which
+// bar (negative before first_beat).
+struct BarPosition {
+  int64_t in_bar, bar;
+};
+BarPosition bar_position(double t, double first_beat, double period, int beats_per_bar) {
+  const auto index = static_cast<int64_t>(std::llround((t - first_beat) / period));
+  const int64_t in_bar = ((index % beats_per_bar) + beats_per_bar) % beats_per_bar;
+  return {in_bar, (index - in_bar) / beats_per_bar};
+}
+
+}  // namespace
+
+SynthTrack click_track(double bpm, double first_beat, double seconds, int sample_rate, int beats_per_bar) {
+  SynthTrack out = silent_track(bpm, first_beat, seconds, sample_rate);
   const double period = 60.0 / bpm;
   for (double t : out.beats) {
-    const auto index = static_cast<int64_t>(std::llround((t - first_beat) / period));
-    const bool downbeat = ((index % beats_per_bar) + beats_per_bar) % beats_per_bar == 0;
+    const bool downbeat = bar_position(t, first_beat, period, beats_per_bar).in_bar == 0;
     const double freq = downbeat ? 2600.0 : 2000.0, amp = downbeat ? 0.8 : 0.6;
     add_hit(out.samples, sample_rate, t, 0.02, [&](double u) {
       return amp * std::sin(kTwoPi * freq * u) * std::exp(-u / 0.003);
@@ -67,10 +83,7 @@ SynthTrack click_track(double bpm, double first_beat, double seconds, int sample
 }
 
 SynthTrack drum_pattern(double bpm, double first_beat, double seconds, int sample_rate, int beats_per_bar) {
-  SynthTrack out;
-  out.sample_rate = sample_rate;
-  out.samples.assign(static_cast<size_t>(seconds * sample_rate), 0.0f);
-  out.beats = beat_times(bpm, first_beat, seconds);
+  SynthTrack out = silent_track(bpm, first_beat, seconds, sample_rate);
   const double period = 60.0 / bpm;
   Noise hiss{777u};
   // A low drum: a falling 120 -> 60 Hz tone with a 2 ms noisy attack.
@@ -88,9 +101,7 @@ SynthTrack drum_pattern(double bpm, double first_beat, double seconds, int sampl
     return [amp, &hiss](double u) { return amp * hiss.next() * std::exp(-u / 0.015); };
   };
   for (double t : out.beats) {
-    const auto index = static_cast<int64_t>(std::llround((t - first_beat) / period));
-    const int64_t in_bar = ((index % beats_per_bar) + beats_per_bar) % beats_per_bar;
-    const int64_t bar = (index - in_bar) / beats_per_bar;
+    const auto [in_bar, bar] = bar_position(t, first_beat, period, beats_per_bar);
     add_hit(out.samples, sample_rate, t, 0.5, drum(in_bar == 0 ? 1.0 : 0.7));
     add_hit(out.samples, sample_rate, t + period / 2, 0.1, tick(0.3));
     if (in_bar == beats_per_bar - 1 && bar % 2 == 1) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <tuple>
 
 namespace meihua {
 namespace {
@@ -212,24 +213,16 @@ class Builder {
     load(s);
   }
 
+  // The generator fields a ChoreographyState keeps, and their copies in `s`.
+  auto state_fields() { return std::tie(st_, body_t_, hand_t_, prev_action_, prev_gesture_, groups_); }
+  auto state_fields() const { return std::tie(st_, body_t_, hand_t_, prev_action_, prev_gesture_, groups_); }
+  static auto saved_fields(auto& s) { return std::tie(s.pose, s.body_t, s.hand_t, s.prev_action, s.prev_gesture, s.groups); }
   void save(ChoreographyState& s) const {
-    s.pose = st_;
-    s.body_t = body_t_;
-    s.hand_t = hand_t_;
-    s.prev_action = prev_action_;
-    s.prev_gesture = prev_gesture_;
-    s.groups = groups_;
+    saved_fields(s) = state_fields();
     for (size_t t = 0; t < s.keys.size(); ++t) s.keys[t] = tl_.tracks[t].keys.size();
     s.jumps = tl_.jumps.size();
   }
-  void load(const ChoreographyState& s) {
-    st_ = s.pose;
-    body_t_ = s.body_t;
-    hand_t_ = s.hand_t;
-    prev_action_ = s.prev_action;
-    prev_gesture_ = s.prev_gesture;
-    groups_ = s.groups;
-  }
+  void load(const ChoreographyState& s) { state_fields() = saved_fields(s); }
 
   bool fail(const std::string& what) {
     std::string label = "routine[" + std::to_string(index_) + "]";
@@ -884,15 +877,9 @@ class Builder {
       t = job.time;
     }
     st_.support = Side::left;
-    JumpSpan span;
-    span.anticipate_start = anticipate_start;
-    span.takeoff = t_takeoff;
-    span.landing = t_landing;
-    span.recover_end = t_recover;
-    span.routine_index = index_;
-    span.from_pole = jp.takeoff[0].pole;
-    span.to_pole = jp.left;
-    tl_.jumps.push_back(span);
+    tl_.jumps.push_back(JumpSpan{.anticipate_start = anticipate_start, .takeoff = t_takeoff, .landing = t_landing,
+                                 .recover_end = t_recover, .routine_index = index_, .from_pole = jp.takeoff[0].pole,
+                                 .to_pole = jp.left});
     t += ph.hold;
     body_t_ = t;
     cur_.end = t;

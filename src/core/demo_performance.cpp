@@ -50,22 +50,16 @@ RoutineItem action(const char* name, int left = -1, int right = -1,
 
 RoutineItem jump(const char* kind, int left, int right, float v0, bool high_arc = false,
                  std::initializer_list<std::pair<const char*, float>> params = {}) {
-  RoutineItem it;
+  RoutineItem it = action(kind, left, right, params);
   it.kind = RoutineItem::Kind::jump;
-  it.name = kind;
-  it.left_pole = left;
-  it.right_pole = right;
   it.jump.v0 = v0;
   it.jump.high_arc = high_arc;
-  for (const auto& [k, v] : params) it.params[k] = v;
   return it;
 }
 
 RoutineItem gesture(const char* name, std::initializer_list<std::pair<const char*, float>> params = {}) {
-  RoutineItem it;
+  RoutineItem it = action(name, -1, -1, params);
   it.kind = RoutineItem::Kind::gesture;
-  it.name = name;
-  for (const auto& [k, v] : params) it.params[k] = v;
   return it;
 }
 

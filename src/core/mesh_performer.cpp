@@ -14,16 +14,6 @@ namespace {
 
 using namespace mesh_detail;
 
-// Costume palette (sRGB).
-// Costume palette (sRGB).
-constexpr Color kSkin{224, 172, 134, 255};
-constexpr Color kHair{28, 22, 20, 255};
-constexpr Color kTop{24, 24, 28, 255};
-constexpr Color kRed{196, 22, 30, 255};
-constexpr Color kGold{236, 178, 32, 255};
-constexpr Color kShoe{16, 16, 18, 255};
-constexpr Color kSole{232, 230, 222, 255};
-
 // A cross-section along a part's axis: centre offset from the axis (model space) and
 // the two radii along the part's u and v directions.
 struct Station {
@@ -183,34 +173,34 @@ Color part_color(const PartSpec& p, const glm::vec3& q, float cos_phi, float sin
       const float neck = sk.bind_position(joint::neck).y / h;
       const float head = sk.bind_position(joint::head).y / h;
       const float sash_lo = pelvis + 0.35f * (spine - pelvis), sash_hi = spine - 0.005f;
-      if (q.y < sash_lo) return kGold;
-      if (q.y < sash_hi) return kRed;
-      if (q.y < neck - 0.004f) return kTop;
-      if (q.y < neck + 0.004f) return kRed;  // collar
+      if (q.y < sash_lo) return Palette::gold;
+      if (q.y < sash_hi) return Palette::red;
+      if (q.y < neck - 0.004f) return Palette::top;
+      if (q.y < neck + 0.004f) return Palette::red;  // collar
       // Hairline: high over the forehead, down to the ears at the sides, lower at the back.
       const float front = std::clamp((q.z - sk.bind_position(joint::head).z / h) / 0.06f, -1.0f, 1.0f);
       const float hairline = head + 0.06f + 0.025f * std::max(front, 0.0f) + 0.04f * std::min(front, 0.0f);
-      return mix_color(kSkin, kHair, smoothstep(hairline - 0.006f, hairline + 0.006f, q.y));
+      return mix_color(Palette::skin, Palette::hair, smoothstep(hairline - 0.006f, hairline + 0.006f, q.y));
     }
     case PartKind::arm: {
       const float wrist = std::abs(sk.bind_position(joint::left_wrist).x) / h;
       const float ax = std::abs(q.x);
-      if (ax < wrist - 0.035f) return kTop;
-      if (ax < wrist - 0.005f) return kRed;
-      return kSkin;
+      if (ax < wrist - 0.035f) return Palette::top;
+      if (ax < wrist - 0.005f) return Palette::red;
+      return Palette::skin;
     }
     case PartKind::leg: {
-      if (q.y > 0.075f) return kGold;
-      if (q.y > 0.055f) return kRed;
-      return kShoe;
+      if (q.y > 0.075f) return Palette::gold;
+      if (q.y > 0.055f) return Palette::red;
+      return Palette::shoe;
     }
     case PartKind::thumb:
-      return kSkin;
+      return Palette::skin;
     case PartKind::foot:
       (void)cos_phi;
-      return sin_phi < -0.55f ? kSole : kShoe;
+      return sin_phi < -0.55f ? Palette::sole : Palette::shoe;
   }
-  return kSkin;
+  return Palette::skin;
 }
 
 void extra_weights(const PartSpec& p, const glm::vec3& q, const Skeleton& sk, Influences& out, float& rest) {

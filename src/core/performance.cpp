@@ -1,17 +1,15 @@
 #include "core/performance.h"
 
+#include <tuple>
+
 namespace meihua {
 
 Performance stage_of(const Performance& doc) {
+  constexpr auto stage_fields = [](auto& p) {
+    return std::tie(p.fps, p.g, p.poles, p.start_left_pole, p.start_right_pole, p.start_yaw, p.tempo, p.exaggerate);
+  };
   Performance stage;
-  stage.fps = doc.fps;
-  stage.g = doc.g;
-  stage.poles = doc.poles;
-  stage.start_left_pole = doc.start_left_pole;
-  stage.start_right_pole = doc.start_right_pole;
-  stage.start_yaw = doc.start_yaw;
-  stage.tempo = doc.tempo;
-  stage.exaggerate = doc.exaggerate;
+  stage_fields(stage) = stage_fields(doc);
   return stage;
 }
 

@@ -1,68 +1,62 @@
 #include "core/posers.h"
 
+#include "core/embedded.h"
+
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <deque>
+#include <stdexcept>
 
 namespace meihua {
 namespace {
 
-// Defaults for a 1.70 m performer: a deep horse stance, high knee lifts.
-constexpr PoserParam kPF1[] = {
-    {"clearance", 0.28f, 0.05f, 1.0f, "least horizontal distance of the free sole from the support sole, m"},
-    {"height", 0.15f, 0.0f, 1.0f, "clearance point height above the higher of the foot and the target top, m"},
-    {"max_extension", 0.95f, 0.3f, 0.97f, "the free leg is drawn in to at most this extension"},
+// The parameter table, data/poser_params.json (embedded): read once, on first use. The
+// views in `rows` point into `strings`, which never changes after loading.
+struct ParamTable {
+  std::deque<std::string> strings;
+  std::vector<PoserParam> rows;  // each poser's together
+  std::array<std::span<const PoserParam>, kPoserCount> by_poser{};
 };
-constexpr PoserParam kPF2[] = {
-    {"lift", 0.30f, 0.0f, 0.8f, "how high the free foot is lifted above the higher of its pole and the target, m"},
-    {"tuck", 0.35f, 0.0f, 1.0f, "fraction of the way the lifted foot is drawn in under its hip"},
-    {"min_extension", 0.45f, 0.2f, 0.9f, "the lift stops before the leg folds below this extension"},
-};
-constexpr PoserParam kPF3[] = {
-    {"spacing", 0.13f, 0.0f, 0.3f, "sole spacing when both feet share one pole top, m"},
-    {"max_extension", 0.97f, 0.3f, 0.99f, "a target farther than this extension is an error"},
-};
-constexpr PoserParam kPT1[] = {
-    {"shift", 0.35f, 0.0f, 1.0f, "fraction of the way from the feet's middle to the support sole (0: the middle)"},
-    {"extension", 0.88f, 0.4f, 0.97f, "support leg extension (0.88: horse stance)"},
-    {"free_extension", 0.95f, 0.4f, 0.97f, "the other leg's extension at most"},
-    {"min_extension", 0.70f, 0.3f, 0.95f, "the shift is reduced until the support leg is at least this extended"},
-};
-constexpr PoserParam kPT2[] = {
-    {"depth", 0.10f, 0.0f, 0.6f, "how far the pelvis lowers, m"},
-    {"min_extension", 0.55f, 0.2f, 0.9f, "no leg folds below this extension"},
-    {"reach_extension", 0.93f, 0.4f, 0.97f, "with a target pole: low enough that the free leg reaches it at this extension"},
-};
-constexpr PoserParam kPT3[] = {
-    {"extension", 0.93f, 0.4f, 0.97f, "support leg extension when risen"},
-    {"lean", 0.45f, 0.0f, 1.0f, "fraction of the way from the support sole towards the target sole"},
-    {"max_extension", 0.95f, 0.4f, 0.97f, "every other leg's extension at most"},
-    {"turn", 0.5f, 0.0f, 1.0f, "fraction of the turn to the target heading made at this key"},
-};
-constexpr PoserParam kPH1[] = {
-    {"width", 0.17f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.78f, -0.2f, 1.2f, "palm height above the pelvis, m"},
-    {"forward", 0.24f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
-};
-constexpr PoserParam kPH2[] = {
-    {"width", 0.19f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.50f, -0.2f, 1.2f, "palm height above the pelvis (the hold: the lion head before the face), m"},
-    {"forward", 0.32f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
-    {"drop", 0.0f, 0.0f, 0.5f, "how far below the hold the hands go, m"},
-};
-constexpr PoserParam kPH3[] = {
-    {"width", 0.18f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.52f, -0.2f, 1.2f, "palm height above the pelvis, m"},
-    {"forward", 0.30f, -0.2f, 0.7f, "palm distance in front of the pelvis, m"},
-    {"swing", 0.22f, 0.0f, 0.5f, "sideways travel of both hands, m"},
-    {"direction", 1.0f, -1.0f, 1.0f, "+1 swings to the left, -1 to the right"},
-};
-constexpr PoserParam kPH4[] = {
-    {"width", 0.15f, 0.0f, 0.4f, "palm distance from the body's middle plane, m"},
-    {"height", 0.52f, -0.2f, 1.2f, "palm height above the pelvis, m"},
-    {"reach", 0.42f, 0.0f, 0.7f, "palm distance in front of the pelvis, m"},
-};
+
+// A broken table is a build defect (the posers tests load it), never a user's input.
+[[noreturn]] void bad_table(const std::string& what) {
+  throw std::logic_error("data/poser_params.json: " + what);
+}
+
+ParamTable load_param_table() {
+  const nlohmann::json doc = nlohmann::json::parse(embedded_file("poser_params.json"), nullptr, false);
+  if (!doc.is_object()) bad_table("not a JSON object");
+  ParamTable table;
+  std::array<std::pair<size_t, size_t>, kPoserCount> ranges{};
+  for (const auto& [key, list] : doc.items()) {
+    if (key == "about") continue;
+    const std::optional<Poser> poser = parse_poser(key);
+    if (!poser || *poser == Poser::manual || !list.is_array()) bad_table("\"" + key + "\" is not a poser's list");
+    ranges[static_cast<size_t>(*poser)] = {table.rows.size(), list.size()};
+    for (const nlohmann::json& row : list) {
+      const auto number = [&](const char* field) { return row.at(field).get<float>(); };
+      table.strings.push_back(row.at("name").get<std::string>());
+      const std::string_view name = table.strings.back();
+      table.strings.push_back(row.at("doc").get<std::string>());
+      const PoserParam p{name, number("default"), number("min"), number("max"), table.strings.back()};
+      if (!(p.min <= p.value && p.value <= p.max)) bad_table(key + "." + std::string(name) + ": default outside [min, max]");
+      table.rows.push_back(p);
+    }
+  }
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    table.by_poser[i] = std::span<const PoserParam>(table.rows).subspan(ranges[i].first, ranges[i].second);
+  }
+  return table;
+}
+
+const ParamTable& param_table() {
+  static const ParamTable table = load_param_table();
+  return table;
+}
 
 constexpr float kMinLimbMargin = 0.02f;  // metres beyond |L1 - L2| a limb keeps folded
 
@@ -93,20 +87,9 @@ float pelvis_floor_for(const Skeleton& sk, const glm::vec2& pelvis_xz, float yaw
 }  // namespace
 
 std::span<const PoserParam> poser_params(Poser poser) {
-  switch (poser) {
-    case Poser::PF1: return kPF1;
-    case Poser::PF2: return kPF2;
-    case Poser::PF3: return kPF3;
-    case Poser::PT1: return kPT1;
-    case Poser::PT2: return kPT2;
-    case Poser::PT3: return kPT3;
-    case Poser::PH1: return kPH1;
-    case Poser::PH2: return kPH2;
-    case Poser::PH3: return kPH3;
-    case Poser::PH4: return kPH4;
-    case Poser::manual: break;
-  }
-  return {};
+  const auto i = static_cast<size_t>(poser);
+  const ParamTable& table = param_table();
+  return i < table.by_poser.size() ? table.by_poser[i] : std::span<const PoserParam>();
 }
 
 float poser_param(Poser poser, const PoserParams& params, std::string_view name) {

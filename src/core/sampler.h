@@ -76,6 +76,11 @@ struct SamplePoseJob {
   bool run() const;
 };
 
+// SamplePoseJob in one call: the pose at `time`, with joint limits, into `output`.
+inline bool sample_pose(const Performance& performance, const Skeleton& skeleton, double time, PoseSample& output) {
+  return SamplePoseJob{&performance, &skeleton, time, true, &output}.run();
+}
+
 // Number of frames that sample [0, duration] at `fps`: frame i is at i / fps, the last
 // one at or before `duration` (at least 1). 0 when fps is not > 0, duration < 0 or the
 // count would pass 1e9.

@@ -151,6 +151,22 @@ MEIHUA_INLINE_AVX2 __m256 normalize_lanes(__m256 r) {
   return _mm256_mul_ps(r, y);
 }
 
+// The job's streams as flat pointers for the SIMD loops; the normals are null unless
+// kNormals.
+struct RawStreams {
+  const float* pos;
+  const float* nrm;
+  const uint8_t* jnt;
+  const float* wgt;
+  float* out_pos;
+  float* out_nrm;
+};
+template <bool kNormals>
+RawStreams raw_streams(const SkinningJob& job) {
+  return {&job.positions[0].x, kNormals ? &job.normals[0].x : nullptr, &job.joints[0].x, &job.weights[0].x,
+          &job.out_positions[0].x, kNormals ? &job.out_normals[0].x : nullptr};
+}
+
 // Two vertices per iteration so the halves of both fold in one add and both normals
 // normalise in one go. Outputs are written 16 bytes at a time: the 4th lane spills
 // into the next vertex (rewritten right after), which is why the caller keeps the
@@ -158,12 +174,7 @@ MEIHUA_INLINE_AVX2 __m256 normalize_lanes(__m256 r) {
 template <bool kNormals>
 MEIHUA_TARGET_AVX2 void lbs_avx2(const SkinningJob& job, size_t count) {
   const float* pal = &job.palette[0][0][0];
-  const float* pos = &job.positions[0].x;
-  const float* nrm = kNormals ? &job.normals[0].x : nullptr;
-  const uint8_t* jnt = &job.joints[0].x;
-  const float* wgt = &job.weights[0].x;
-  float* out_pos = &job.out_positions[0].x;
-  float* out_nrm = kNormals ? &job.out_normals[0].x : nullptr;
+  const auto [pos, nrm, jnt, wgt, out_pos, out_nrm] = raw_streams<kNormals>(job);
   const __m256 one_hi = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
   const __m256 zero = _mm256_setzero_ps();
   size_t i = 0;
@@ -293,12 +304,7 @@ MEIHUA_INLINE_AVX2 void dq_blend_soa(const DualQuat* dq, const uint8_t* j, const
 template <bool kNormals>
 MEIHUA_TARGET_AVX2 size_t dqs_avx2(const SkinningJob& job, const DualQuat* dq) {
   const size_t blocks = job.positions.size() / 8;
-  const float* pos = &job.positions[0].x;
-  const float* nrm = kNormals ? &job.normals[0].x : nullptr;
-  const uint8_t* jnt = &job.joints[0].x;
-  const float* wgt = &job.weights[0].x;
-  float* out_pos = &job.out_positions[0].x;
-  float* out_nrm = kNormals ? &job.out_normals[0].x : nullptr;
+  const auto [pos, nrm, jnt, wgt, out_pos, out_nrm] = raw_streams<kNormals>(job);
   const __m256 tiny = _mm256_set1_ps(1e-30f);
   const __m256 one = _mm256_set1_ps(1.0f);
   for (size_t blk = 0; blk < blocks; ++blk) {

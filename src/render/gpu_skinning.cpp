@@ -125,18 +125,8 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
     bindings.push_back(binding(gpu::kSkinPaletteBinding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
     bindings.push_back(binding(gpu::kSkinVertexTexelBinding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER));
   }
-  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = static_cast<uint32_t>(bindings.size());
-  set_info.pBindings = bindings.data();
-  VK_CHECK(vkCreateDescriptorSetLayout(device.device, &set_info, nullptr, &result.set_layout));
-
-  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(gpu::SkinPush)};
-  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &result.set_layout;
-  layout_info.pushConstantRangeCount = 1;
-  layout_info.pPushConstantRanges = &push;
-  VK_CHECK(vkCreatePipelineLayout(device.device, &layout_info, nullptr, &result.pipeline_layout));
+  createLayouts(device, bindings, {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(gpu::SkinPush)}, result.set_layout,
+                result.pipeline_layout);
 
   const std::span<const uint32_t> code = path == GpuSkinLayout::exact
                                              ? std::span<const uint32_t>(spv_skin_exact_comp)
@@ -157,7 +147,7 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
     pipe.layout = result.pipeline_layout;
     VK_CHECK(vkCreateComputePipelines(device.device, VK_NULL_HANDLE, 1, &pipe, nullptr, &result.pipelines[method]));
   }
-  vkDestroyShaderModule(device.device, module, nullptr);
+  destroyHandle(device, module);
 
   const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
   createSingleDescriptorSet(device, result.set_layout, sizes, result.descriptor_pool, result.set);
@@ -186,18 +176,9 @@ void createSkinningPass(SkinningPass& result, const Device& device, VkCommandPoo
 }
 
 void destroySkinningPass(SkinningPass& pass, const Device& device) {
-  if (pass.descriptor_pool) vkDestroyDescriptorPool(device.device, pass.descriptor_pool, nullptr);
-  for (VkPipeline p : pass.pipelines) {
-    if (p) vkDestroyPipeline(device.device, p, nullptr);
-  }
-  if (pass.pipeline_layout) vkDestroyPipelineLayout(device.device, pass.pipeline_layout, nullptr);
-  if (pass.set_layout) vkDestroyDescriptorSetLayout(device.device, pass.set_layout, nullptr);
-  if (pass.palette_view) vkDestroyBufferView(device.device, pass.palette_view, nullptr);
-  if (pass.input_view) vkDestroyBufferView(device.device, pass.input_view, nullptr);
-  destroyBuffer(pass.dual_quats, device);
-  destroyBuffer(pass.palette, device);
-  destroyBuffer(pass.output, device);
-  destroyBuffer(pass.input, device);
+  destroyHandles(device, pass.descriptor_pool, pass.pipelines[0], pass.pipelines[1], pass.pipeline_layout,
+                 pass.set_layout, pass.palette_view, pass.input_view, pass.dual_quats, pass.palette, pass.output,
+                 pass.input);
   pass = {};
 }
 

@@ -8,25 +8,13 @@ namespace meihua::render {
 void createOffscreen(Offscreen& result, const Device& device) {
   result = {};
   result.pool = createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
-  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  alloc.commandPool = result.pool;
-  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  alloc.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(device.device, &alloc, &result.cmd));
-  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(device.device, &fence, nullptr, &result.fence));
-  if (device.properties.limits.timestampComputeAndGraphics) {
-    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    q.queryCount = 2;
-    VK_CHECK(vkCreateQueryPool(device.device, &q, nullptr, &result.timestamps));
-  }
+  result.cmd = allocateCommandBuffer(device, result.pool);
+  result.fence = createFence(device);
+  result.timestamps = createTimestampPool(device, 2);
 }
 
 void destroyOffscreen(Offscreen& o, const Device& device) {
-  if (o.timestamps) vkDestroyQueryPool(device.device, o.timestamps, nullptr);
-  if (o.fence) vkDestroyFence(device.device, o.fence, nullptr);
-  if (o.pool) vkDestroyCommandPool(device.device, o.pool, nullptr);
+  destroyHandles(device, o.timestamps, o.fence, o.pool);
   o = {};
 }
 

@@ -35,12 +35,7 @@ SceneFrame PerformanceScene::frame(double t, float aspect) const {
   f.time = static_cast<float>(t);
 
   PoseSample pose;
-  SamplePoseJob job;
-  job.performance = &performance_;
-  job.skeleton = &skeleton_;
-  job.time = t;
-  job.output = &pose;
-  if (job.run()) {
+  if (sample_pose(performance_, skeleton_, t, pose)) {
     f.joint_model.assign(pose.model.begin(), pose.model.end());
     f.lion_head = pose.lion_head.matrix();
   }

@@ -117,6 +117,20 @@ void createSingleDescriptorSet(const Device& device, VkDescriptorSetLayout layou
   VK_CHECK(vkAllocateDescriptorSets(device.device, &alloc, &set));
 }
 
+void createLayouts(const Device& device, std::span<const VkDescriptorSetLayoutBinding> bindings, VkPushConstantRange push,
+                   VkDescriptorSetLayout& set_layout, VkPipelineLayout& pipeline_layout) {
+  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  set_info.bindingCount = static_cast<uint32_t>(bindings.size());
+  set_info.pBindings = bindings.data();
+  VK_CHECK(vkCreateDescriptorSetLayout(device.device, &set_info, nullptr, &set_layout));
+  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layout_info.setLayoutCount = 1;
+  layout_info.pSetLayouts = &set_layout;
+  layout_info.pushConstantRangeCount = 1;
+  layout_info.pPushConstantRanges = &push;
+  VK_CHECK(vkCreatePipelineLayout(device.device, &layout_info, nullptr, &pipeline_layout));
+}
+
 VkCommandPool createCommandPool(const Device& device, VkCommandPoolCreateFlags flags) {
   VkCommandPoolCreateInfo info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   info.flags = flags;
@@ -126,28 +140,79 @@ VkCommandPool createCommandPool(const Device& device, VkCommandPoolCreateFlags f
   return pool;
 }
 
-void submitAndWait(const Device& device, VkCommandPool pool, const std::function<void(VkCommandBuffer)>& record) {
+VkCommandBuffer allocateCommandBuffer(const Device& device, VkCommandPool pool) {
   VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   alloc.commandPool = pool;
   alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   alloc.commandBufferCount = 1;
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   VK_CHECK(vkAllocateCommandBuffers(device.device, &alloc, &cmd));
+  return cmd;
+}
+
+VkFence createFence(const Device& device, VkFenceCreateFlags flags) {
+  VkFenceCreateInfo info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  info.flags = flags;
+  VkFence fence = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateFence(device.device, &info, nullptr, &fence));
+  return fence;
+}
+
+VkSemaphore createSemaphore(const Device& device) {
+  VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VkSemaphore semaphore = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateSemaphore(device.device, &info, nullptr, &semaphore));
+  return semaphore;
+}
+
+VkQueryPool createTimestampPool(const Device& device, uint32_t count) {
+  if (!device.properties.limits.timestampComputeAndGraphics) return VK_NULL_HANDLE;
+  VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  info.queryCount = count;
+  VkQueryPool pool = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateQueryPool(device.device, &info, nullptr, &pool));
+  return pool;
+}
+
+// One body for every handle type: vkDestroyX(device, handle, nullptr) when not null.
+template <class Handle, class Destroy>
+static void destroyWith(const Device& device, Handle& handle, Destroy destroy) {
+  if (handle) destroy(device.device, handle, nullptr);
+  handle = VK_NULL_HANDLE;
+}
+
+void destroyHandle(const Device& device, VkPipeline& handle) { destroyWith(device, handle, vkDestroyPipeline); }
+void destroyHandle(const Device& device, VkPipelineLayout& handle) { destroyWith(device, handle, vkDestroyPipelineLayout); }
+void destroyHandle(const Device& device, VkDescriptorSetLayout& handle) {
+  destroyWith(device, handle, vkDestroyDescriptorSetLayout);
+}
+void destroyHandle(const Device& device, VkDescriptorPool& handle) { destroyWith(device, handle, vkDestroyDescriptorPool); }
+void destroyHandle(const Device& device, VkBufferView& handle) { destroyWith(device, handle, vkDestroyBufferView); }
+void destroyHandle(const Device& device, VkSampler& handle) { destroyWith(device, handle, vkDestroySampler); }
+void destroyHandle(const Device& device, VkCommandPool& handle) { destroyWith(device, handle, vkDestroyCommandPool); }
+void destroyHandle(const Device& device, VkFence& handle) { destroyWith(device, handle, vkDestroyFence); }
+void destroyHandle(const Device& device, VkSemaphore& handle) { destroyWith(device, handle, vkDestroySemaphore); }
+void destroyHandle(const Device& device, VkQueryPool& handle) { destroyWith(device, handle, vkDestroyQueryPool); }
+void destroyHandle(const Device& device, VkShaderModule& handle) { destroyWith(device, handle, vkDestroyShaderModule); }
+void destroyHandle(const Device& device, Buffer& buffer) { destroyBuffer(buffer, device); }
+void destroyHandle(const Device& device, Image& image) { destroyImage(image, device); }
+
+void submitAndWait(const Device& device, VkCommandPool pool, const std::function<void(VkCommandBuffer)>& record) {
+  VkCommandBuffer cmd = allocateCommandBuffer(device, pool);
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
   record(cmd);
   VK_CHECK(vkEndCommandBuffer(cmd));
 
-  VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VkFence fence = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateFence(device.device, &fence_info, nullptr, &fence));
+  VkFence fence = createFence(device);
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd;
   VK_CHECK(vkQueueSubmit(device.queue, 1, &submit, fence));
   VK_CHECK(vkWaitForFences(device.device, 1, &fence, VK_TRUE, UINT64_MAX));
-  vkDestroyFence(device.device, fence, nullptr);
+  destroyHandle(device, fence);
   vkFreeCommandBuffers(device.device, pool, 1, &cmd);
 }
 
@@ -168,30 +233,17 @@ void uploadBuffer(const Device& device, VkCommandPool pool, const Buffer& dst, c
   destroyBuffer(staging, device);
 }
 
+// Both barriers leave queue ownership alone and cover the whole resource.
 VkImageMemoryBarrier imageBarrier(VkImage image, VkAccessFlags src_access, VkAccessFlags dst_access,
                                   VkImageLayout old_layout, VkImageLayout new_layout, VkImageAspectFlags aspect) {
-  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-  b.srcAccessMask = src_access;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = old_layout;
-  b.newLayout = new_layout;
-  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-  return b;
+  return {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER, nullptr, src_access, dst_access, old_layout, new_layout,
+          VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, image,
+          VkImageSubresourceRange{aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS}};
 }
 
 VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src_access, VkAccessFlags dst_access) {
-  VkBufferMemoryBarrier b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
-  b.srcAccessMask = src_access;
-  b.dstAccessMask = dst_access;
-  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.buffer = buffer;
-  b.offset = 0;
-  b.size = VK_WHOLE_SIZE;
-  return b;
+  return {VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER, nullptr, src_access, dst_access, VK_QUEUE_FAMILY_IGNORED,
+          VK_QUEUE_FAMILY_IGNORED, buffer, 0, VK_WHOLE_SIZE};
 }
 
 }  // namespace meihua::render

@@ -52,7 +52,37 @@ VkShaderModule createShaderModule(const Device& device, std::span<const uint32_t
 void createSingleDescriptorSet(const Device& device, VkDescriptorSetLayout layout,
                                std::span<const VkDescriptorPoolSize> sizes, VkDescriptorPool& pool, VkDescriptorSet& set);
 
+// A descriptor set layout of `bindings`, and a pipeline layout of that one set and one
+// push-constant range.
+void createLayouts(const Device& device, std::span<const VkDescriptorSetLayoutBinding> bindings, VkPushConstantRange push,
+                   VkDescriptorSetLayout& set_layout, VkPipelineLayout& pipeline_layout);
+
 VkCommandPool createCommandPool(const Device& device, VkCommandPoolCreateFlags flags = 0);
+VkCommandBuffer allocateCommandBuffer(const Device& device, VkCommandPool pool);
+VkFence createFence(const Device& device, VkFenceCreateFlags flags = 0);
+VkSemaphore createSemaphore(const Device& device);
+// A pool of `count` timestamp queries, or null when the queue cannot write timestamps.
+VkQueryPool createTimestampPool(const Device& device, uint32_t count);
+
+// Destroys a handle (or a Buffer or Image) if it is not null, and nulls it. Owners list
+// what they hold in one call, `destroyHandles(device, a, b, c)`, in the order given.
+void destroyHandle(const Device& device, VkPipeline& handle);
+void destroyHandle(const Device& device, VkPipelineLayout& handle);
+void destroyHandle(const Device& device, VkDescriptorSetLayout& handle);
+void destroyHandle(const Device& device, VkDescriptorPool& handle);
+void destroyHandle(const Device& device, VkBufferView& handle);
+void destroyHandle(const Device& device, VkSampler& handle);
+void destroyHandle(const Device& device, VkCommandPool& handle);
+void destroyHandle(const Device& device, VkFence& handle);
+void destroyHandle(const Device& device, VkSemaphore& handle);
+void destroyHandle(const Device& device, VkQueryPool& handle);
+void destroyHandle(const Device& device, VkShaderModule& handle);
+void destroyHandle(const Device& device, Buffer& buffer);
+void destroyHandle(const Device& device, Image& image);
+template <class... Handles>
+void destroyHandles(const Device& device, Handles&... handles) {
+  (destroyHandle(device, handles), ...);
+}
 
 // Records `record` into a fresh command buffer from `pool`, submits it and waits.
 void submitAndWait(const Device& device, VkCommandPool pool, const std::function<void(VkCommandBuffer)>& record);

@@ -130,8 +130,7 @@ VkPipeline createPipeline(const Device& device, VkPipelineLayout layout, const P
   info.layout = layout;
   VkPipeline pipeline = VK_NULL_HANDLE;
   VK_CHECK(vkCreateGraphicsPipelines(device.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
-  vkDestroyShaderModule(device.device, vert, nullptr);
-  if (frag) vkDestroyShaderModule(device.device, frag, nullptr);
+  destroyHandles(device, vert, frag);
   return pipeline;
 }
 
@@ -163,9 +162,7 @@ struct Geometry {
 };
 
 void destroyDrawMesh(DrawMesh& mesh, const Device& device) {
-  destroyBuffer(mesh.indices, device);
-  destroyBuffer(mesh.colors, device);
-  destroyBuffer(mesh.vertices, device);
+  destroyHandles(device, mesh.indices, mesh.colors, mesh.vertices);
   mesh = {};
 }
 
@@ -211,10 +208,7 @@ void createTargets(SceneRenderer& r, const Device& device, uint32_t width, uint3
 }
 
 void destroyTargets(SceneRenderer& r, const Device& device) {
-  destroyBuffer(r.readback, device);
-  destroyImage(r.depth, device);
-  destroyImage(r.color_msaa, device);
-  destroyImage(r.color, device);
+  destroyHandles(device, r.readback, r.depth, r.color_msaa, r.color);
 }
 
 // A low-poly sphere of radius 1 (the highlight marker).
@@ -377,17 +371,8 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
   VkDescriptorSetLayoutBinding bindings[2] = {
       {gpu::kSceneUniformsBinding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {gpu::kShadowMapBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = 2;
-  set_info.pBindings = bindings;
-  VK_CHECK(vkCreateDescriptorSetLayout(device.device, &set_info, nullptr, &r.set_layout));
-  VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::DrawPush)};
-  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &r.set_layout;
-  layout_info.pushConstantRangeCount = 1;
-  layout_info.pPushConstantRanges = &push;
-  VK_CHECK(vkCreatePipelineLayout(device.device, &layout_info, nullptr, &r.pipeline_layout));
+  createLayouts(device, bindings, {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::DrawPush)},
+                r.set_layout, r.pipeline_layout);
   const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
   createSingleDescriptorSet(device, r.set_layout, sizes, r.descriptor_pool, r.set);
   VkDescriptorBufferInfo ubo{r.uniforms.buffer, 0, sizeof(gpu::SceneUniforms)};
@@ -436,25 +421,16 @@ Status createSceneRenderer(SceneRenderer& r, const Device& device, const Rendere
 void destroySceneRenderer(SceneRenderer& r, const Device& device) {
   if (!device.device) return;
   vkDeviceWaitIdle(device.device);
-  for (VkPipeline p : {r.shadow_pipeline, r.overlay_pipeline, r.mesh_pipeline, r.floor_pipeline,
-                       r.floor_unshadowed_pipeline, r.sky_pipeline}) {
-    if (p) vkDestroyPipeline(device.device, p, nullptr);
-  }
-  if (r.descriptor_pool) vkDestroyDescriptorPool(device.device, r.descriptor_pool, nullptr);
-  if (r.pipeline_layout) vkDestroyPipelineLayout(device.device, r.pipeline_layout, nullptr);
-  if (r.set_layout) vkDestroyDescriptorSetLayout(device.device, r.set_layout, nullptr);
+  destroyHandles(device, r.shadow_pipeline, r.overlay_pipeline, r.mesh_pipeline, r.floor_pipeline,
+                 r.floor_unshadowed_pipeline, r.sky_pipeline, r.descriptor_pool, r.pipeline_layout, r.set_layout);
   destroyDrawMesh(r.overlay, device);
   destroyDrawMesh(r.stage, device);
   destroyDrawMesh(r.lion, device);
-  destroyBuffer(r.performer_indices, device);
-  destroyBuffer(r.performer_colors, device);
+  destroyHandles(device, r.performer_indices, r.performer_colors);
   destroySkinningPass(r.skin, device);
-  destroyBuffer(r.uniforms, device);
+  destroyHandle(device, r.uniforms);
   destroyTargets(r, device);
-  if (r.shadow_sampler) vkDestroySampler(device.device, r.shadow_sampler, nullptr);
-  destroyImage(r.shadow_static, device);
-  destroyImage(r.shadow, device);
-  if (r.upload_pool) vkDestroyCommandPool(device.device, r.upload_pool, nullptr);
+  destroyHandles(device, r.shadow_sampler, r.shadow_static, r.shadow, r.upload_pool);
   r = {};
 }
 
@@ -575,25 +551,40 @@ void updateSceneFrame(SceneRenderer& r, const Device& device, const SceneFrame& 
   r.overlay.index_count = static_cast<uint32_t>(g.indices.size());
 }
 
+// A depth attachment in DEPTH_ATTACHMENT_OPTIMAL that clears to the far plane (1).
+static VkRenderingAttachmentInfo depthAttachment(VkImageView view, VkAttachmentLoadOp load, VkAttachmentStoreOp store) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+  a.loadOp = load;
+  a.storeOp = store;
+  a.clearValue.depthStencil = {1.0f, 0};
+  return a;
+}
+
+// One layer over the whole of a `width` x `height` target; `color` may be null.
+static VkRenderingInfo renderingInfo(uint32_t width, uint32_t height, const VkRenderingAttachmentInfo* color,
+                                     const VkRenderingAttachmentInfo* depth) {
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, {width, height}};
+  info.layerCount = 1;
+  info.colorAttachmentCount = color ? 1 : 0;
+  info.pColorAttachments = color;
+  info.pDepthAttachment = depth;
+  return info;
+}
+
 void recordSceneFrame(SceneRenderer& r, VkCommandBuffer cmd) {
   const DeviceCommands* vk = &r.commands;
   recordSkinning(r.skin, cmd, r.skinning);
 
   // Shadow pass: the cached pole depth (redrawn when pending), copied into the shadow map,
   // then the performer and the lion head drawn over it.
-  VkRenderingAttachmentInfo shadow_depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  shadow_depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  shadow_depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  shadow_depth.clearValue.depthStencil = {1.0f, 0};
-  VkRenderingInfo shadow_info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  shadow_info.renderArea = {{0, 0}, {r.shadow_size, r.shadow_size}};
-  shadow_info.layerCount = 1;
-  shadow_info.pDepthAttachment = &shadow_depth;
   const VkPipelineStageFlags depth_stages = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
   // One depth-only pass from the sun into `target`, cleared first or loaded.
   auto sun_pass = [&](const Image& target, VkAttachmentLoadOp load, void (*draw)(const SceneRenderer&, VkCommandBuffer)) {
-    shadow_depth.imageView = target.view;
-    shadow_depth.loadOp = load;
+    const VkRenderingAttachmentInfo shadow_depth = depthAttachment(target.view, load, VK_ATTACHMENT_STORE_OP_STORE);
+    const VkRenderingInfo shadow_info = renderingInfo(r.shadow_size, r.shadow_size, nullptr, &shadow_depth);
     vk->begin_rendering(cmd, &shadow_info);
     setViewport(cmd, r.shadow_size, r.shadow_size);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.shadow_pipeline);
@@ -666,18 +657,8 @@ void recordSceneFrame(SceneRenderer& r, VkCommandBuffer cmd) {
   } else {
     color.imageView = r.color.view;
   }
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = r.depth.view;
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.clearValue.depthStencil = {1.0f, 0};
-  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  info.renderArea = {{0, 0}, {r.width, r.height}};
-  info.layerCount = 1;
-  info.colorAttachmentCount = 1;
-  info.pColorAttachments = &color;
-  info.pDepthAttachment = &depth;
+  const VkRenderingAttachmentInfo depth = depthAttachment(r.depth.view, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_DONT_CARE);
+  const VkRenderingInfo info = renderingInfo(r.width, r.height, &color, &depth);
   vk->begin_rendering(cmd, &info);
   setViewport(cmd, r.width, r.height);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline_layout, 0, 1, &r.set, 0, nullptr);

@@ -95,8 +95,18 @@ TEST_F(PosersTest, ParametersHaveDefaultsAndRanges) {
       EXPECT_LE(d.min, d.value) << d.name;
       EXPECT_LE(d.value, d.max) << d.name;
       EXPECT_EQ(poser_param(poser, {}, d.name), d.value);
+      EXPECT_FALSE(d.doc.empty()) << d.name;
+      int same_name = 0;
+      for (const PoserParam& other : poser_params(poser)) same_name += other.name == d.name;
+      EXPECT_EQ(same_name, 1) << poser_name(poser) << "." << d.name;
     }
   }
+  // The table (data/poser_params.json) as read: a few rows to the digit.
+  EXPECT_EQ(poser_param(Poser::PF1, {}, "clearance"), 0.28f);
+  EXPECT_EQ(poser_param(Poser::PT1, {}, "extension"), 0.88f);
+  EXPECT_EQ(poser_params(Poser::PT3).size(), 4u);
+  EXPECT_EQ(poser_params(Poser::PH3).back().name, "direction");
+  EXPECT_EQ(poser_params(Poser::PH3).back().min, -1.0f);
   EXPECT_EQ(poser_param(Poser::PF2, {{"lift", 0.4f}}, "lift"), 0.4f);
   EXPECT_TRUE(poser_params(Poser::manual).empty());
   // A routine item's params serve all its posers: other posers' names pass there only.

@@ -36,12 +36,7 @@ Performance two_poles() {
 
 PoseSample sample(const Performance& p, double t, const Skeleton& skeleton) {
   PoseSample s;
-  SamplePoseJob job;
-  job.performance = &p;
-  job.skeleton = &skeleton;
-  job.time = t;
-  job.output = &s;
-  EXPECT_TRUE(job.run());
+  EXPECT_TRUE(sample_pose(p, skeleton, t, s));
   return s;
 }
 

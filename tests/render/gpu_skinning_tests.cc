@@ -156,12 +156,7 @@ std::vector<DemoPose> demo_poses(const Skeleton& skeleton) {
   poses.push_back({"late", 0.9 * duration, {}});
   for (DemoPose& p : poses) {
     PoseSample sample;
-    SamplePoseJob job;
-    job.performance = &performance;
-    job.skeleton = &skeleton;
-    job.time = p.time;
-    job.output = &sample;
-    EXPECT_TRUE(job.run()) << p.label;
+    EXPECT_TRUE(sample_pose(performance, skeleton, p.time, sample)) << p.label;
     p.palette = palette_of(skeleton, std::vector<glm::mat4>(sample.model.begin(), sample.model.end()));
     p.label += " (t = " + std::to_string(p.time) + " s)";
   }
