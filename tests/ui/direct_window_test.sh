@@ -20,18 +20,9 @@ WORK=$3
 CHECK="$SRC/tests/ui/direct_window_check.cmake"
 CMAKE=${CMAKE_COMMAND:-cmake}
 
-if [ "${MEIHUA_XVFB_INNER:-}" != 1 ]; then
-  for tool in xvfb-run xdotool; do
-    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
-  done
-  rm -rf "$WORK" && mkdir -p "$WORK"
-  export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$WORK/xdg-runtime}
-  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
-  # GLIBC_TUNABLES: Xvfb's malloc keeps its frame-sized buffers (MEIHUA_XVFB_TUNABLES, set
-  # by tests/cli/edit.cmake and ./run).
-  exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
-    xvfb-run -a -s "-screen 0 1280x720x24" bash "$0" "$@"
-fi
+# shellcheck source=tests/ui/window_test_common.sh
+. "$(dirname "$0")/window_test_common.sh"
+run_under_xvfb "$WORK" "$0" "$@"
 
 LOG="$WORK/editor.log"
 PID=
@@ -43,8 +34,6 @@ fail() {
   exit 1
 }
 settle() { sleep "${1:-0.4}"; }
-# The last line of the editor's output that starts with "geometry $1".
-last() { grep "^geometry $1" "$LOG" | tail -n 1 || true; }
 # Waits until the last state line satisfies the awk condition $1 (fields by name: the
 # state line is "name value" pairs), up to $2 seconds (default 60).
 state_ok() {
@@ -75,35 +64,6 @@ wait_state() {
   fail "timed out waiting for: $1"
 }
 state_field() { last "direct state" | awk -v k="$1" '{ for (i = 4; i < NF; i += 2) if ($i == k) print $(i + 1) }'; }
-# The centre of a rect printed as "geometry direct rect NAME ..." or "geometry rect NAME ...",
-# waiting for it to show.
-rect_centre() {
-  local line=""
-  for _ in $(seq 1 150); do
-    line=$(grep -E "^geometry (direct )?rect $1 " "$LOG" | tail -n 1 || true)
-    [ -n "$line" ] && break
-    sleep 0.2
-  done
-  [ -n "$line" ] || fail "no widget '$1' on screen"
-  echo "$line" | awk '{ n = NF; printf "%d %d\n", int(($(n-3) + $(n-1)) / 2 + 0.5), int(($(n-2) + $n) / 2 + 0.5) }'
-}
-click_at() {
-  xdotool mousemove "$1" "$2"; settle 0.3
-  xdotool mousedown 1; settle 0.25
-  xdotool mouseup 1; settle
-}
-click() {
-  local x y
-  read -r x y < <(rect_centre "$1")
-  click_at "$x" "$y"
-}
-press() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  settle 0.5
-  for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
-  settle
-}
 # The pixel of floor point (x, 0, z) (or (x, y, z) with a third argument) from the
 # viewport's view-projection.
 floor_px() {

@@ -31,7 +31,6 @@ fail() {
   [ -n "$PID" ] && kill "$PID" 2>/dev/null
   exit 1
 }
-last() { grep "^geometry $1" "$LOG" | tail -n 1 || true; }
 # Field NAME of the last line starting "geometry PREFIX" (lines are "name value" pairs).
 field_of() { last "$1" | awk -v k="$2" '{ for (i = 2; i < NF; i++) if ($i == k) { print $(i + 1); exit } }'; }
 # Waits up to $3 seconds (default 60) until awk condition $2 holds for the value of field
@@ -45,23 +44,6 @@ wait_for() {
     sleep 0.2
   done
   fail "timed out waiting for $1: '$(field_of "$prefix" "$key")' is not ($cond)"
-}
-rect_centre() {
-  local line=""
-  for _ in $(seq 1 150); do
-    line=$(grep -E "^geometry (direct )?rect $1 " "$LOG" | tail -n 1 || true)
-    [ -n "$line" ] && break
-    sleep 0.2
-  done
-  [ -n "$line" ] || fail "no widget '$1' on screen"
-  echo "$line" | awk '{ n = NF; printf "%d %d\n", int(($(n-3) + $(n-1)) / 2 + 0.5), int(($(n-2) + $n) / 2 + 0.5) }'
-}
-click() {
-  local x y
-  read -r x y < <(rect_centre "$1")
-  xdotool mousemove "$x" "$y"; settle 0.3
-  xdotool mousedown 1; settle 0.25
-  xdotool mouseup 1; settle
 }
 status_has() {
   for _ in $(seq 1 150); do

@@ -1,5 +1,7 @@
-# Sourced by the editor's window test scripts (tests/ui/edit_window_*.sh): the Xvfb
-# start-up and the input pacing they share.
+# Sourced by the editor's window test scripts (tests/ui/*_window_*.sh): the Xvfb start-up,
+# the input pacing and the widget lookup they share. The helpers below that read the
+# editor's --print-geometry output expect the caller to set LOG (that output) and to
+# define fail().
 #
 #   run_under_xvfb WORK_DIR "$0" "$@"
 # Outside Xvfb: skips the test (exit 77) when xvfb-run or xdotool is missing, makes a
@@ -34,4 +36,32 @@ press() {
   settle "${PRESS_HOLD:-0.5}"
   for ((k = $#; k > 0; k--)); do xdotool keyup "${!k}"; done
   settle
+}
+
+# The last line of the editor's output that starts with "geometry $1".
+last() { grep "^geometry $1" "$LOG" | tail -n 1 || true; }
+
+# The centre of a rect printed as "geometry direct rect NAME ..." or "geometry rect NAME ...",
+# waiting for it to show.
+rect_centre() {
+  local line=""
+  for _ in $(seq 1 150); do
+    line=$(grep -E "^geometry (direct )?rect $1 " "$LOG" | tail -n 1 || true)
+    [ -n "$line" ] && break
+    sleep 0.2
+  done
+  [ -n "$line" ] || fail "no widget '$1' on screen"
+  echo "$line" | awk '{ n = NF; printf "%d %d\n", int(($(n-3) + $(n-1)) / 2 + 0.5), int(($(n-2) + $n) / 2 + 0.5) }'
+}
+
+# A left click at pixel ($1, $2), and on the centre of the widget named $1.
+click_at() {
+  xdotool mousemove "$1" "$2"; settle 0.3
+  xdotool mousedown 1; settle 0.25
+  xdotool mouseup 1; settle
+}
+click() {
+  local x y
+  read -r x y < <(rect_centre "$1")
+  click_at "$x" "$y"
 }
