@@ -506,7 +506,7 @@ Result open_file(EditorModel& model, const std::string& path) {
 Result save(EditorModel& model, const std::string& path) {
   const std::string target = path.empty() ? model.path : path;
   if (target.empty()) return fail(model, "save: the document has no file yet; give a file name");
-  if (auto error = save_performance(model.doc, target)) return fail(model, "save: " + *error);
+  if (auto error = save_performance(model.doc, target)) return fail(model, "save: " + error->message);
   const bool same_file = target == model.path;
   if (!same_file) discard_autosave(model);
   model.path = target;
@@ -527,7 +527,7 @@ bool autosave_tick(EditorModel& model, double now) {
   if (now - model.autosave_pending_since < model.autosave_interval) return false;
   model.autosave_pending_since = -1.0;
   if (auto error = save_performance(model.doc, model.autosave_path())) {
-    model.status = "autosave: " + *error;
+    model.status = "autosave: " + error->message;
     model.autosave_pending_since = now;  // try again after another interval
     return false;
   }

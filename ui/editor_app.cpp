@@ -536,7 +536,9 @@ bool write_screenshot(Window& w, const std::string& path, std::string* error) {
     rgba[i + 2] = src[i + (bgra ? 0 : 2)];
     rgba[i + 3] = 255;
   }
-  return render::write_png(path, extent.width, extent.height, rgba, error);
+  const render::Status s = render::write_png(path, extent.width, extent.height, rgba);
+  if (!s && error) *error = s.message;
+  return static_cast<bool>(s);
 }
 
 // Benching: one timed frame's wall time, phases, GPU passes and ImGui geometry.

@@ -22,7 +22,7 @@ bool export_document(EditorModel& m, ExportKind kind) {
     m.status = "not exported: " + jumps.front().to_string();
     return false;
   }
-  std::optional<std::string> err;
+  std::optional<Error> err;
   char done[160] = "";
   if (kind == ExportKind::gltf) {
     GltfExportOptions o;
@@ -38,7 +38,7 @@ bool export_document(EditorModel& m, ExportKind kind) {
     err = export_bvh(m.doc, path, o, &r);
     std::snprintf(done, sizeof done, "exported %s (%d frames, largest error %.3f mm)", path.c_str(), r.frames, r.max_error * 1e3);
   }
-  m.status = err ? "export failed: " + *err : std::string(done);
+  m.status = err ? "export failed: " + err->message : std::string(done);
   return !err;
 }
 

@@ -141,7 +141,7 @@ Result rhythm_edit(EditorModel& model, std::string_view label, uint64_t merge,
   return {};
 }
 
-std::string error_text(std::string_view what, const ChoreographyError& e) {
+std::string error_text(std::string_view what, const Error& e) {
   return std::string(what) + ": " + e.message;
 }
 
@@ -176,7 +176,7 @@ std::string clamp_text(const Performance& doc) {
 Result set_tempo(EditorModel& model, const std::optional<TempoSettings>& tempo, uint64_t merge) {
   if (tempo) {
     if (const auto problem = check_tempo(*tempo)) {
-      return command_failed(model, "tempo: " + (problem->field.empty() ? "" : problem->field + ": ") + problem->message);
+      return command_failed(model, "tempo: " + problem->to_string());
     }
   }
   const std::optional<TempoMap> next = tempo ? std::optional<TempoMap>(TempoMap(*tempo)) : std::nullopt;

@@ -30,11 +30,11 @@ bool feasible_prefix(const Performance& doc, Performance* prefix, GeneratedRouti
     *g = {};
     const auto e = generate_routine(*prefix, g);
     if (!e) return true;
-    if (e->routine_index < 0 || static_cast<size_t>(e->routine_index) >= prefix->routine.size()) {
+    if (e->routine_index() < 0 || static_cast<size_t>(e->routine_index()) >= prefix->routine.size()) {
       *g = {};
       return false;
     }
-    prefix->routine.resize(static_cast<size_t>(e->routine_index));
+    prefix->routine.resize(static_cast<size_t>(e->routine_index()));
   }
 }
 
@@ -80,15 +80,15 @@ void remember(const EditorModel& model, size_t prefix, GeneratedRoutine g) {
 // prefix of `routine`, then gives it the whole of `routine`: the items from the first
 // one that does not generate on are kept, without keys (the routine panel shows them in
 // red). Error only when even the items before the change cannot be kept.
-std::optional<ChoreographyError> change_to_prefix(Performance& cur, GeneratedRoutine& g, const std::vector<RoutineItem>& routine,
+std::optional<Error> change_to_prefix(Performance& cur, GeneratedRoutine& g, const std::vector<RoutineItem>& routine,
                                                   RoutineChange* report, bool* truncated) {
   std::vector<RoutineItem> target = routine;
   *truncated = false;
   while (true) {
     auto e = change_routine(cur, g, target, report);
     if (!e) break;
-    if (e->routine_index < 0 || static_cast<size_t>(e->routine_index) >= target.size()) return e;
-    target.resize(static_cast<size_t>(e->routine_index));
+    if (e->routine_index() < 0 || static_cast<size_t>(e->routine_index()) >= target.size()) return e;
+    target.resize(static_cast<size_t>(e->routine_index()));
     *truncated = true;
   }
   cur.routine = routine;
@@ -323,7 +323,7 @@ ItemProblem first_problem(const Performance& doc, const std::vector<RoutineItem>
   copy.routine = routine;
   const auto err = generate_timeline(copy);
   if (!err) return p;
-  p.index = err->routine_index;
+  p.index = err->routine_index();
   p.reason = err->message;
   const std::string& m = err->message;
   if (const size_t at = m.find("least v0 "); at != std::string::npos) {

@@ -33,12 +33,12 @@ void bench_export(nlohmann::json& report, const BenchOptions& options) {
   GltfExportReport gr;
   std::string error;
   const double gltf_s = bench::median_seconds(runs, [&] {
-    if (auto err = export_gltf(demo, glb, g, &gr)) error = *err;
+    if (auto err = export_gltf(demo, glb, g, &gr)) error = err->message;
   });
   BvhExportOptions b;
   b.fps = demo.fps;
   const double bvh_s = bench::median_seconds(runs, [&] {
-    if (auto err = export_bvh(demo, bvh, b)) error = *err;
+    if (auto err = export_bvh(demo, bvh, b)) error = err->message;
   });
   std::filesystem::remove(glb);
   std::filesystem::remove(bvh);

@@ -104,7 +104,7 @@ void bench_load(nlohmann::json& report, const BenchOptions& options) {
   double best_save = 1e30;
   for (int i = 0; i < (options.quick ? 1 : 3); ++i) {
     const auto t0 = clock::now();
-    if (auto e = save_performance(p, path)) throw CommandError(kExitFailure, "bench load: " + *e);
+    if (auto e = save_performance(p, path)) throw CommandError(kExitFailure, "bench load: " + e->message);
     best_save = std::min(best_save, std::chrono::duration<double>(clock::now() - t0).count());
   }
   const double mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;

@@ -75,7 +75,7 @@ void bench_beats(nlohmann::json& report, const BenchOptions& options) {
   }
   ::close(fd);
   if (const auto error = audio::write_audio_file(path, track.samples, track.sample_rate, audio::AudioFileFormat::wav_pcm16)) {
-    std::fprintf(stderr, "bench: beats: %s\n", error->c_str());
+    std::fprintf(stderr, "bench: beats: %s\n", error->message.c_str());
     ::unlink(path);
     return;
   }

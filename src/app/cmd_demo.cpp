@@ -77,7 +77,7 @@ struct DemoArgs {
 // timeline has at least `min_keys` keys (at most kMaxMinKeys: the option's range).
 constexpr int kMaxMinKeys = 200000;
 void lengthen(Performance& demo, size_t min_keys) {
-  if (auto error = lengthen_demo(demo, min_keys)) throw CommandError(kExitFailure, "demo: " + *error);
+  if (auto error = lengthen_demo(demo, min_keys)) throw CommandError(kExitFailure, "demo: " + error->message);
 }
 
 int run_demo(const DemoArgs& args) {
@@ -88,7 +88,7 @@ int run_demo(const DemoArgs& args) {
   if (!args.write.empty()) {
     Performance demo = make_demo_performance();
     if (args.min_keys > 0) lengthen(demo, static_cast<size_t>(args.min_keys));
-    if (auto error = save_performance(demo, args.write)) throw CommandError(kExitFailure, *error);
+    if (auto error = save_performance(demo, args.write)) throw CommandError(kExitFailure, error->message);
     std::printf("wrote the demo performance (%zu poles, %zu routine items, %zu keys, %.1f s) to %s\n",
                 demo.poles.size(), demo.routine.size(), demo.timeline.key_count(), demo.timeline.duration(),
                 args.write.c_str());

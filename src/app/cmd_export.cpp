@@ -213,7 +213,7 @@ int run_export(const ExportOptions& o) {
     Progress progress("export " + o.gltf);
     g.bake.progress = [&](double f) { progress(f); };
     GltfExportReport report;
-    if (auto err = export_gltf(perf, o.gltf, g, &report)) throw CommandError(kExitFailure, "export: " + *err);
+    if (auto err = export_gltf(perf, o.gltf, g, &report)) throw CommandError(kExitFailure, "export: " + err->message);
     std::printf("wrote %s: %zu bytes; %s, %.2f s from %.3f s (%d frames at %g fps); performer %zu vertices, %zu triangles; "
                 "%zu materials; %zu curves, %zu keys\n",
                 o.gltf.c_str(), report.bytes, source.c_str(), report.bake.duration, start, report.bake.frames, fps,
@@ -230,7 +230,7 @@ int run_export(const ExportOptions& o) {
     Progress progress("export " + o.bvh);
     b.progress = [&](double f) { progress(f); };
     BvhExportReport report;
-    if (auto err = export_bvh(perf, o.bvh, b, &report)) throw CommandError(kExitFailure, "export: " + *err);
+    if (auto err = export_bvh(perf, o.bvh, b, &report)) throw CommandError(kExitFailure, "export: " + err->message);
     std::printf("wrote %s: %zu bytes; %s, %d frames at %g fps from %.3f s; %d joints, rotations ZXY in degrees, "
                 "positions in %s\n",
                 o.bvh.c_str(), report.bytes, source.c_str(), report.frames, fps, start, kJointCount, o.units.c_str());

@@ -21,7 +21,7 @@ struct NewOptions {
 
 int run_new(const NewOptions& o) {
   StageLayoutSpec spec;
-  if (auto err = parse_stage_layout(o.layout, &spec)) throw CommandError(kExitUsage, "new: " + *err);
+  if (auto err = parse_stage_layout(o.layout, &spec)) throw CommandError(kExitUsage, "new: " + err->message);
   if (o.seed_given && spec.kind != StageLayoutSpec::Kind::random) {
     throw CommandError(kExitUsage, "new: --seed only applies to --layout random:N");
   }
@@ -33,7 +33,7 @@ int run_new(const NewOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw CommandError(kExitFailure, std::string("new: ") + e.what());
   }
-  if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "new: " + *err);
+  if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "new: " + err->message);
   std::printf("wrote %s: %zu poles (%s), start on poles %d and %d\n", o.write.c_str(), perf.poles.size(),
               format_stage_layout(spec).c_str(), perf.start_left_pole, perf.start_right_pole);
   return kExitOk;

@@ -37,14 +37,14 @@ int run_plan(const PlanOptions& o) {
   if (!o.jump.empty()) {
     if (!o.actions.empty()) throw CommandError(kExitUsage, "plan: give either FROM TO or --jump KIND, not both");
     if (o.hand) throw CommandError(kExitUsage, "plan: --jump plans a stance action; drop --hand");
-    if (auto err = plan_jump(graph, o.jump, &nodes)) throw CommandError(kExitUsage, "plan: " + *err);
+    if (auto err = plan_jump(graph, o.jump, &nodes)) throw CommandError(kExitUsage, "plan: " + err->message);
   } else {
     if (o.actions.size() != 2) {
       throw CommandError(kExitUsage, "plan: give two actions FROM TO (e.g. `meihua plan AS4 AS4`) or --jump standing");
     }
-    std::string err;
+    Error err;
     PlanJob job{&graph, o.actions[0], o.actions[1], &nodes, &err};
-    if (!job.run()) throw CommandError(kExitUsage, "plan: " + err);
+    if (!job.run()) throw CommandError(kExitUsage, "plan: " + err.message);
   }
   if (o.json) {
     print_json(plan_json(graph, nodes));

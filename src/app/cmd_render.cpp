@@ -76,7 +76,9 @@ class PngWriter {
       std::string error;
       bool written = false;
       try {
-        written = render::write_png(job.path, job.w, job.h, job.rgba, &error);
+        const render::Status s = render::write_png(job.path, job.w, job.h, job.rgba);
+        written = static_cast<bool>(s);
+        error = s.message;
       } catch (const std::bad_alloc&) {
         error = "out of memory encoding " + job.path;
       }

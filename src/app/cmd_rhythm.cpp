@@ -103,7 +103,7 @@ int run_rhythm(const RhythmOptions& o) {
     s.first_beat = *o.offset;
     tempo_changed = true;
   }
-  if (auto bad = check_tempo(s)) throw CommandError(kExitUsage, "rhythm: tempo " + bad->field + ": " + bad->message);
+  if (auto bad = check_tempo(s)) throw CommandError(kExitUsage, "rhythm: " + bad->to_string());
 
   if (o.exaggerate) perf.exaggerate = *o.exaggerate;
   if (tempo_changed) {
@@ -140,7 +140,7 @@ int run_rhythm(const RhythmOptions& o) {
     }
   }
 
-  if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "rhythm: " + *err);
+  if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "rhythm: " + err->message);
   const TempoMap tempo = performance_tempo(perf);
   const TempoSettings& t = tempo.settings();
   const std::string changes = t.changes.empty() ? "" : ", " + std::to_string(t.changes.size()) + " tempo changes";

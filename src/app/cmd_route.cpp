@@ -108,8 +108,8 @@ int run_route(const RouteOptions& o) {
   }
   if (!o.write.empty()) {
     Performance out;
-    if (auto err = route_performance(rq, r, &out)) throw CommandError(kExitFailure, "route: " + *err);
-    if (auto err = save_performance(out, o.write)) throw CommandError(kExitFailure, "route: " + *err);
+    if (auto err = route_performance(rq, r, &out)) throw CommandError(kExitFailure, "route: " + err->message);
+    if (auto err = save_performance(out, o.write)) throw CommandError(kExitFailure, "route: " + err->message);
   }
   if (o.json) {
     Json items = Json::array();

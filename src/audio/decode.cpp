@@ -194,7 +194,7 @@ AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view 
   return read_open_file(file, info, name);
 }
 
-std::optional<std::string> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
+std::optional<Error> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
                                             AudioFileFormat format) {
   SF_INFO info{};
   info.samplerate = sample_rate;

@@ -10,6 +10,8 @@
 // length grows its buffer), plus a read buffer of 4096 frames.
 #pragma once
 
+#include "core/error.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -50,7 +52,7 @@ AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view 
 
 enum class AudioFileFormat { wav_pcm16, wav_float, flac_pcm16, ogg_vorbis };
 // Writes mono `samples` at `sample_rate`; returns an error message, or nullopt.
-std::optional<std::string> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
+std::optional<Error> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
                                             AudioFileFormat format);
 
 // min/max of the samples in one slice of time.

@@ -44,7 +44,7 @@ std::string edge_label(const ActionGraph& g, size_t e) {
          g.nodes[static_cast<size_t>(edge.to)].id + ")";
 }
 
-std::optional<std::string> check_traversals(const ActionGraph& g) {
+std::optional<Error> check_traversals(const ActionGraph& g) {
   const std::string& f = g.file;
   // Every configuration of two declared actions must plan without ties and come back.
   for (const GraphAction& a : g.actions) {
@@ -156,7 +156,7 @@ int ActionGraph::next_edge(int node, std::string_view a_from, std::string_view a
 }
 
 namespace {
-std::optional<std::string> load_action_graph_unguarded(std::string_view json_text, std::string_view file_name,
+std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std::string_view file_name,
                                                        ActionGraph* out) {
   const std::string f(file_name);
   if (out == nullptr) return f + ": no output graph given";
@@ -230,12 +230,12 @@ std::optional<std::string> load_action_graph_unguarded(std::string_view json_tex
         }
         node.params[key] = value.get<float>();
         // Each parameter must be one of the node's posers', within its range.
-        std::optional<std::string> why;
+        std::optional<Error> why;
         for (const GraphPoser& gp : node.posers) {
           why = check_poser_params(gp.poser, {{key, node.params[key]}});
           if (!why) break;
         }
-        if (why) return where + ": params: " + *why;
+        if (why) return where + ": params: " + why->message;
       }
     }
     if (n.contains("doc") && n["doc"].is_string()) node.doc = n["doc"].get<std::string>();
@@ -299,7 +299,7 @@ std::optional<std::string> load_action_graph_unguarded(std::string_view json_tex
 }
 }  // namespace
 
-std::optional<std::string> load_action_graph(std::string_view json_text, std::string_view file_name,
+std::optional<Error> load_action_graph(std::string_view json_text, std::string_view file_name,
                                              ActionGraph* out) {
   // Every access above checks the type first; this guard keeps a case it missed an error
   // (with the file's name) rather than an uncaught exception.
@@ -316,7 +316,7 @@ ActionGraph load_shipped(std::string_view file) {
   const std::string_view text = embedded_file(file);
   if (text.empty()) throw std::runtime_error(std::string(file) + ": not embedded in the binary (rebuild?)");
   ActionGraph g;
-  if (auto err = load_action_graph(text, file, &g)) throw std::runtime_error(*err);
+  if (auto err = load_action_graph(text, file, &g)) throw std::runtime_error(err->to_string());
   return g;
 }
 
@@ -366,14 +366,14 @@ bool PlanJob::run() const {
   return false;
 }
 
-std::optional<std::string> plan_jump(const ActionGraph& graph, std::string_view kind, std::vector<int>* nodes) {
+std::optional<Error> plan_jump(const ActionGraph& graph, std::string_view kind, std::vector<int>* nodes) {
   const auto it = graph.jumps.find(std::string(kind));
   if (it == graph.jumps.end()) {
     std::string known;
     for (const auto& [k, a] : graph.jumps) known += (known.empty() ? "" : ", ") + k;
     return "unknown jump kind " + in_quotes(kind) + " in " + graph.file + " (known: " + known + ")";
   }
-  std::string err;
+  Error err;
   PlanJob job{&graph, it->second, it->second, nodes, &err};
   if (!job.run()) return err;
   if (nodes->size() >= 2) {

@@ -10,6 +10,7 @@
 // at the start node. The file format is documented in docs/choreography.md.
 #pragma once
 
+#include "core/error.h"
 #include "core/rig.h"
 #include "core/timeline.h"
 
@@ -78,7 +79,7 @@ struct ActionGraph {
 // range), and, for every configuration of two declared actions,
 // a node with two serving out-edges of equal top priority (an unbreakable tie) or a
 // traversal that cannot get back to the start node (dead end or endless loop).
-std::optional<std::string> load_action_graph(std::string_view json_text, std::string_view file_name,
+std::optional<Error> load_action_graph(std::string_view json_text, std::string_view file_name,
                                              ActionGraph* out);
 
 // The shipped graphs (data/stance_graph.json, data/hand_graph.json), loaded and
@@ -93,7 +94,7 @@ struct PlanJob {
   std::string from;                    // A_from: an action id of the graph
   std::string to;                      // A_to: an action id of the graph
   std::vector<int>* nodes = nullptr;   // output, caller-owned; cleared first
-  std::string* error = nullptr;        // optional: why validate()/run() failed
+  Error* error = nullptr;              // optional: why validate()/run() failed
 
   bool validate() const;
   bool run() const;
@@ -102,7 +103,7 @@ struct PlanJob {
 // The jump proper of a jump kind (graph "jumps", e.g. "standing"): the plan of (A, A)
 // for its action A without the start node at either end, i.e. docs/design.md §6.3's
 // PT2 {PF1(L) PF1(R) PT3} x3 PT3. Returns the error (unknown kind) or nullopt.
-std::optional<std::string> plan_jump(const ActionGraph& graph, std::string_view kind, std::vector<int>* nodes);
+std::optional<Error> plan_jump(const ActionGraph& graph, std::string_view kind, std::vector<int>* nodes);
 
 // "PT1 PT2 {PF1(L) PF1(R) PT3} PT3": a node of one poser as its token, a group in braces.
 std::string format_plan(const ActionGraph& graph, const std::vector<int>& nodes);

@@ -79,7 +79,7 @@ class Builder {
 
   // The whole routine from the start stance; `states` (optional) gets the generator's
   // state before every item and at the end.
-  std::optional<ChoreographyError> run(Timeline* out, std::vector<ChoreographyState>* states) {
+  std::optional<Error> run(Timeline* out, std::vector<ChoreographyState>* states) {
     if (auto e = check_stage()) return e;
     start();
     if (error_) return error_;
@@ -88,7 +88,7 @@ class Builder {
 
   // Items [begin, end) from the state `from` onto `timeline` (which holds the keys
   // before it); the reach check covers the whole result.
-  std::optional<ChoreographyError> resume(size_t begin, const ChoreographyState& from, Timeline timeline, Timeline* out,
+  std::optional<Error> resume(size_t begin, const ChoreographyState& from, Timeline timeline, Timeline* out,
                                           std::vector<ChoreographyState>* states) {
     if (auto e = check_stage()) return e;
     load(from);
@@ -97,7 +97,7 @@ class Builder {
   }
 
   // One item, no reach check (the caller checks the interval it cares about).
-  std::optional<ChoreographyError> one(ChoreographyState& state, Timeline& timeline) {
+  std::optional<Error> one(ChoreographyState& state, Timeline& timeline) {
     load(state);
     tl_ = std::move(timeline);
     const bool ok = item(0);
@@ -118,13 +118,13 @@ class Builder {
   int groups_ = 0;
   double body_t_ = 0.0, hand_t_ = 0.0;
   std::string prev_action_ = "AS1", prev_gesture_ = "HA1";
-  std::optional<ChoreographyError> error_;
+  std::optional<Error> error_;
   TempoMap tempo_;             // the performance's, or the default tempo
   float x_ = 1.0f;             // the exaggeration the current item is generated with
   std::string clamp_note_;     // what the current item's exaggeration had to clamp
   ItemReport cur_;             // the current item's report
 
-  std::optional<ChoreographyError> run_from(size_t begin, Timeline* out, std::vector<ChoreographyState>* states) {
+  std::optional<Error> run_from(size_t begin, Timeline* out, std::vector<ChoreographyState>* states) {
     if (states) {
       states->resize(routine_.size() + 1);
       save((*states)[begin]);
@@ -138,7 +138,7 @@ class Builder {
     check.g = perf_.g;
     check.timeline = std::move(tl_);
     if (auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0))) {
-      return ChoreographyError{-1, "generated keys fail the reach check: " + *bad};
+      return Error("generated keys fail the reach check: " + bad->message);
     }
     *out = std::move(check.timeline);
     return std::nullopt;
@@ -203,7 +203,7 @@ class Builder {
     check.timeline = std::move(tl_);
     auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0), cur_.start, cur_.end);
     tl_ = std::move(check.timeline);
-    return bad ? *bad : std::string();
+    return bad ? bad->message : std::string();
   }
 
   // Back to the generator state `s` saved by save() during this run (keys after it dropped).
@@ -230,27 +230,27 @@ class Builder {
       const RoutineItem& item = routine_[static_cast<size_t>(index_ - first_index_)];
       label += " (" + std::string(routine_kind_name(item.kind)) + " " + item.name + ")";
     }
-    error_ = ChoreographyError{index_, label + ": " + what};
+    error_ = routine_error(index_, label + ": " + what);
     return false;
   }
 
-  std::optional<ChoreographyError> check_stage() {
-    if (!(perf_.fps > 0.0) || !std::isfinite(perf_.fps)) return ChoreographyError{-1, "fps must be > 0"};
-    if (!(perf_.g > 0.0) || !std::isfinite(perf_.g)) return ChoreographyError{-1, "g must be > 0"};
+  std::optional<Error> check_stage() {
+    if (!(perf_.fps > 0.0) || !std::isfinite(perf_.fps)) return Error("fps must be > 0");
+    if (!(perf_.g > 0.0) || !std::isfinite(perf_.g)) return Error("g must be > 0");
     std::set<int> ids;
     for (size_t i = 0; i < perf_.poles.size(); ++i) {
       const Pole& p = perf_.poles[i];
       const std::string where = "poles[" + std::to_string(i) + "] (id " + std::to_string(p.id) + "): ";
-      if (p.id < 0 || !ids.insert(p.id).second) return ChoreographyError{-1, where + "ids must be unique and >= 0"};
+      if (p.id < 0 || !ids.insert(p.id).second) return Error(where + "ids must be unique and >= 0");
       if (!std::isfinite(p.ground.x) || !std::isfinite(p.ground.y) || !(p.height > 0.0f) || !(p.radius > 0.0f) ||
           !std::isfinite(p.height) || !std::isfinite(p.radius)) {
-        return ChoreographyError{-1, where + "needs a finite ground position and height, radius > 0"};
+        return Error(where + "needs a finite ground position and height, radius > 0");
       }
     }
     for (int id : {perf_.start_left_pole, perf_.start_right_pole}) {
-      if (!perf_.find_pole(id)) return ChoreographyError{-1, "start pole " + std::to_string(id) + " is not on the stage"};
+      if (!perf_.find_pole(id)) return Error("start pole " + std::to_string(id) + " is not on the stage");
     }
-    if (!std::isfinite(perf_.start_yaw)) return ChoreographyError{-1, "start_yaw must be finite"};
+    if (!std::isfinite(perf_.start_yaw)) return Error("start_yaw must be finite");
     return std::nullopt;
   }
 
@@ -291,14 +291,14 @@ class Builder {
             Interp interp = Interp::bezier, int group = -1) {
     Key key;
     TrackId track{};
-    std::string err;
+    Error err;
     job.skeleton = &sk_;
     job.poles = perf_.poles;
     job.state = &st_;
     job.key = &key;
     job.track = &track;
     job.error = &err;
-    if (!job.run()) return fail(err);
+    if (!job.run()) return fail(err.message);
     key.interp = interp;
     key.group = group;
     if (key_out) *key_out = key;
@@ -334,7 +334,7 @@ class Builder {
         PoserParams one{{name, value}};
         if (!check_poser_params(static_cast<Poser>(q), one)) known = true;
         for (const PoserParam& pp : poser_params(static_cast<Poser>(q))) {
-          if (pp.name == name && !known) return fail(*check_poser_params(static_cast<Poser>(q), one));
+          if (pp.name == name && !known) return fail(check_poser_params(static_cast<Poser>(q), one)->message);
         }
       }
       if (!known) return fail("unknown parameter \"" + name + "\" (see docs/choreography.md)");
@@ -559,8 +559,8 @@ class Builder {
     heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
 
     std::vector<int> nodes;
-    std::string err;
-    if (!PlanJob{&g, prev_action_, item.name, &nodes, &err}.run()) return fail(err);
+    Error err;
+    if (!PlanJob{&g, prev_action_, item.name, &nodes, &err}.run()) return fail(err.message);
     // Phases: before the free foot moves (anticipation), up to its contact (action), after.
     std::vector<int> phase(nodes.size(), 1);
     {
@@ -748,8 +748,8 @@ class Builder {
   // Step 3: the graph plan (three concurrent groups) and the phases' times.
   bool jump_plan(const RoutineItem& item, JumpPlan& jp) {
     const ActionGraph& g = *jp.graph;
-    std::string err;
-    if (!PlanJob{&g, prev_action_, jp.action, &jp.nodes, &err}.run()) return fail(err);
+    Error err;
+    if (!PlanJob{&g, prev_action_, jp.action, &jp.nodes, &err}.run()) return fail(err.message);
     int group_nodes = 0;
     for (int n : jp.nodes) group_nodes += g.nodes[static_cast<size_t>(n)].posers.size() > 1 ? 1 : 0;
     if (group_nodes != 3) {
@@ -898,8 +898,8 @@ class Builder {
       return fail("unknown gesture (known: " + known + ")");
     }
     std::vector<int> nodes;
-    std::string err;
-    if (!PlanJob{&g, prev_gesture_, item.name, &nodes, &err}.run()) return fail(err);
+    Error err;
+    if (!PlanJob{&g, prev_gesture_, item.name, &nodes, &err}.run()) return fail(err.message);
     // Phases by key: the first anticipates, the last reacts, those between act (the
     // accent: the last of the action); one key is all action, two: anticipation, action.
     std::vector<std::pair<int, const GraphPoser*>> keys;  // node, poser
@@ -969,7 +969,7 @@ double default_jump_duration(double flight) {
          choreo_param(none, "recover") + flight;
 }
 
-std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton,
+std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton,
                                                    std::vector<ChoreographyState>* states) {
   try {
     Builder b(performance, performance.routine, skeleton);
@@ -981,15 +981,15 @@ std::optional<ChoreographyError> generate_timeline(Performance& performance, con
     return std::nullopt;
   } catch (const std::exception& e) {
     // A broken shipped graph file: stance_graph() / hand_graph() throw with its message.
-    return ChoreographyError{-1, e.what()};
+    return Error(e.what());
   }
 }
 
-std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton) {
+std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton) {
   return generate_timeline(performance, skeleton, nullptr);
 }
 
-std::optional<ChoreographyError> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
+std::optional<Error> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
                                                  std::vector<ChoreographyState>* states) {
   if (!states || states->size() != performance.routine.size() + 1 || first > performance.routine.size()) {
     // Nothing to resume from: the whole routine.
@@ -1019,17 +1019,17 @@ std::optional<ChoreographyError> regenerate_from(Performance& performance, const
     *states = std::move(fresh);
     return std::nullopt;
   } catch (const std::exception& e) {
-    return ChoreographyError{-1, e.what()};
+    return Error(e.what());
   }
 }
 
-std::optional<ChoreographyError> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
+std::optional<Error> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
                                                const Skeleton& skeleton, ChoreographyState& state, Timeline& timeline) {
   try {
     Builder b(stage, std::span<const RoutineItem>(&item, 1), skeleton, routine_index);
     return b.one(state, timeline);
   } catch (const std::exception& e) {
-    return ChoreographyError{-1, e.what()};
+    return Error(e.what());
   }
 }
 
@@ -1045,16 +1045,16 @@ std::optional<ChoreographyState> start_state(const Performance& stage, const Ske
   }
 }
 
-std::optional<ChoreographyError> generate_timeline(Performance& performance) {
+std::optional<Error> generate_timeline(Performance& performance) {
   static const Skeleton skeleton;
   return generate_timeline(performance, skeleton);
 }
 
-std::optional<std::string> check_reach(const Performance& perf, const Skeleton& sk, double step) {
+std::optional<Error> check_reach(const Performance& perf, const Skeleton& sk, double step) {
   return check_reach(perf, sk, step, 0.0, perf.timeline.duration());
 }
 
-std::optional<std::string> check_reach(const Performance& perf, const Skeleton& sk, double step, double t0, double t1) {
+std::optional<Error> check_reach(const Performance& perf, const Skeleton& sk, double step, double t0, double t1) {
   const Timeline& tl = perf.timeline;
   if (!(step > 0.0)) return "check_reach: step must be > 0";
   std::vector<double> times;

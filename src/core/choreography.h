@@ -17,6 +17,7 @@
 // landing soles at `landing_extension` (below the standing height: the Reaction).
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 #include "core/posers.h"
 #include "core/rig.h"
@@ -31,10 +32,9 @@
 
 namespace meihua {
 
-struct ChoreographyError {
-  int routine_index = -1;  // the routine item at fault, -1 for the stage or the start
-  std::string message;     // one line: "routine[4] (action AS4): PF3: pole 9 is out of reach ..."
-};
+// Errors of the choreographer point at the routine item at fault ("/routine/4"; none for
+// the stage or the start) and say it again in the message: "routine[4] (action AS4):
+// PF3: pole 9 is out of reach ...".
 
 // Routine-item parameters that belong to the choreographer rather than one poser.
 struct ChoreographyParam {
@@ -55,8 +55,8 @@ double default_jump_duration(double flight);
 // was. Errors: bad poles or start poles, an unknown pole, action or gesture, a step
 // that moves no foot or both feet, an unreachable jump (naming both poles and the least
 // v0), a pose the legs cannot reach, or generated keys that fail check_reach().
-std::optional<ChoreographyError> generate_timeline(Performance& performance);
-std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton);
+std::optional<Error> generate_timeline(Performance& performance);
+std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton);
 
 // The generator between two routine items: the pose the next item starts from, the
 // body and hand clocks, the previous stance action and gesture, and how many keys each
@@ -72,19 +72,19 @@ struct ChoreographyState {
 
 // generate_timeline that also fills *states with routine.size() + 1 entries: states[i]
 // is the generator before item i, states.back() after the last item.
-std::optional<ChoreographyError> generate_timeline(Performance& performance, const Skeleton& skeleton,
+std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton,
                                                    std::vector<ChoreographyState>* states);
 // Regenerates items [first, end): keeps the keys and jump spans the timeline has before
 // (*states)[first] and generates the rest from that state (states from a generation of
 // this stage whose items before `first` are unchanged). Updates *states. When states
 // do not fit the routine, regenerates everything. Same errors as generate_timeline.
-std::optional<ChoreographyError> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
+std::optional<Error> regenerate_from(Performance& performance, const Skeleton& skeleton, size_t first,
                                                  std::vector<ChoreographyState>* states);
 // Generates one item (for planners that try moves): from `state`, appending keys to
 // `timeline` (only the last key of each track is read), then advances `state`.
 // `routine_index` labels messages and jump spans. No reach check (check_reach over the
 // item's interval does it). On error state and timeline are unspecified.
-std::optional<ChoreographyError> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
+std::optional<Error> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
                                                const Skeleton& skeleton, ChoreographyState& state, Timeline& timeline);
 // The state before the first item of a routine on `stage` (its poles, start, fps, g),
 // with the start keys in *keys; nullopt when the start cannot be stood on.
@@ -95,9 +95,9 @@ std::optional<ChoreographyState> start_state(const Performance& stage, const Ske
 // offset to the foot key's sole - rotated sole offset) within [|L1-L2| + 1 cm,
 // 0.97 (L1+L2)], arms (shoulder to palm, plus or minus the grip length) likewise.
 // Returns the first violation ("left leg at t = 3.200 s: 0.981 of its length") or nullopt.
-std::optional<std::string> check_reach(const Performance& performance, const Skeleton& skeleton, double step);
+std::optional<Error> check_reach(const Performance& performance, const Skeleton& skeleton, double step);
 // The same over [t0, t1] only: the frame times i * step inside it and the keys inside it.
-std::optional<std::string> check_reach(const Performance& performance, const Skeleton& skeleton, double step,
+std::optional<Error> check_reach(const Performance& performance, const Skeleton& skeleton, double step,
                                        double t0, double t1);
 
 }  // namespace meihua

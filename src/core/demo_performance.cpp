@@ -123,7 +123,7 @@ Performance make_demo_performance() {
   return p;
 }
 
-std::optional<std::string> lengthen_demo(Performance& demo, size_t min_keys) {
+std::optional<Error> lengthen_demo(Performance& demo, size_t min_keys) {
   const auto item = [](RoutineItem::Kind kind, const char* name, std::map<std::string, float> params = {}) {
     RoutineItem r;
     r.kind = kind;

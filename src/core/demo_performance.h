@@ -6,6 +6,7 @@
 // from the hand graph. The timeline is generated (generate_timeline) and included.
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 
 #include <optional>
@@ -24,6 +25,6 @@ Performance make_demo_routine();
 // Appends in-place items (stands and gestures, no pole changes) to `demo`'s routine and
 // regenerates until its timeline has at least `min_keys` keys (`meihua demo --min-keys`).
 // Returns the error when the lengthened routine does not generate or adds no keys.
-std::optional<std::string> lengthen_demo(Performance& demo, size_t min_keys);
+std::optional<Error> lengthen_demo(Performance& demo, size_t min_keys);
 
 }  // namespace meihua

@@ -83,14 +83,14 @@ void remove_stale_temporaries(const std::string& folder, const std::string& base
 
 }  // namespace
 
-std::optional<std::string> check_regular_file(const std::string& path) {
+std::optional<Error> check_regular_file(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return "cannot open: " + errno_text(errno);
   if (std::string why = not_regular_reason(st.st_mode); !why.empty()) return why;
   return std::nullopt;
 }
 
-std::optional<std::string> read_regular_file(const std::string& path, size_t max_bytes, std::string& out) {
+std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes, std::string& out) {
   out.clear();
   if (path.empty()) return std::string("cannot open: the file name is empty");
   // Look before opening: opening a FIFO for reading blocks until a writer comes, and
@@ -161,7 +161,7 @@ bool is_save_temporary_name(std::string_view name, std::string_view base) {
   return name.substr(name.size() - suffix.size()) == suffix;
 }
 
-std::optional<std::string> write_file_atomically(const std::string& path, std::string_view text) {
+std::optional<Error> write_file_atomically(const std::string& path, std::string_view text) {
   if (path.empty()) return std::string("cannot save: the file name is empty");
   const std::string target = resolve_save_target(path);
   const std::string folder = folder_of(target);

@@ -13,6 +13,8 @@
 // removes the ones of the same target left by a save that was killed (their lock is gone).
 #pragma once
 
+#include "core/error.h"
+
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -23,15 +25,15 @@ namespace meihua {
 // Reads all of `path` into `out`. On failure returns a one-line reason without the path
 // (e.g. "cannot open: No such file or directory", "is a FIFO (named pipe), not a regular
 // file", "the file is 67108865 bytes, more than the 67108864 bytes (64 MiB) it may hold").
-std::optional<std::string> read_regular_file(const std::string& path, size_t max_bytes, std::string& out);
+std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes, std::string& out);
 
 // nullopt when `path` names a regular file (following links); else why it is not one, as
 // read_regular_file words it. Does not open the file.
-std::optional<std::string> check_regular_file(const std::string& path);
+std::optional<Error> check_regular_file(const std::string& path);
 
 // Replaces the contents of `path` with `text` as described above. nullopt on success, else
 // what failed and where (e.g. "cannot create a temporary file in /x for perf.json: Not a directory").
-std::optional<std::string> write_file_atomically(const std::string& path, std::string_view text);
+std::optional<Error> write_file_atomically(const std::string& path, std::string_view text);
 
 // The file a save of `path` writes: `path` itself, or where its chain of symlinks ends.
 std::string resolve_save_target(const std::string& path);

@@ -628,9 +628,9 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
     return std::optional<JsonSyntaxError>(std::move(e));
   };
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
-    return failed({{1, 1}, "", "the file starts with a byte-order mark; save it as UTF-8 without BOM"});
+    return failed({{"", "the file starts with a byte-order mark; save it as UTF-8 without BOM"}, {1, 1}});
   }
-  if (text.size() >= UINT32_MAX) return failed({{}, "", "the text is 4 GiB or more"});
+  if (text.size() >= UINT32_MAX) return failed({{"", "the text is 4 GiB or more"}, {}});
   Tracker t;
   t.base = text.data();
   Builder b(text, s, t);
@@ -642,10 +642,10 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
-    return failed({{1, 1}, "", std::string("malformed JSON: ") + e.what()});
+    return failed({{"", std::string("malformed JSON: ") + e.what()}, {1, 1}});
   }
   if (b.error) return failed(std::move(*b.error));
-  if (!ok) return failed({{1, 1}, "", "malformed JSON"});
+  if (!ok) return failed({{"", "malformed JSON"}, {1, 1}});
   for (const char* p = text.data(), *end = text.data() + text.size();
        (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)))) != nullptr; ++p) {
     s.line_starts.push_back(static_cast<uint32_t>(p - text.data()) + 1);

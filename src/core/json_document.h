@@ -12,6 +12,8 @@
 // kMaxJsonDepth, strings longer than kMaxJsonStringBytes and duplicate object keys.
 #pragma once
 
+#include "core/error.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -36,10 +38,10 @@ constexpr size_t kMaxJsonStringBytes = 4096;  // any one string (names, keys)
 void append_pointer_token(std::string& pointer, std::string_view token);
 
 // Syntax error from parsing.
-struct JsonSyntaxError {
+// Where the text stops being JSON: the pointer of the value being read ("" = the root),
+// the message ("expected ',' or ']' after an array element") and the line and column.
+struct JsonSyntaxError : Error {
   TextPosition position;
-  std::string pointer;  // the value being read when it failed ("" = the root)
-  std::string message;  // e.g. "expected ',' or ']' after an array element"
 };
 
 class JsonDocument;

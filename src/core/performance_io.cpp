@@ -88,7 +88,7 @@ std::vector<PerformanceError> check_performance(const Performance& performance) 
 }
 
 
-std::optional<std::string> save_performance(const Performance& performance, const std::string& path) {
+std::optional<Error> save_performance(const Performance& performance, const std::string& path) {
   const std::vector<PerformanceError> problems = check_performance(performance);
   if (!problems.empty()) {
     return "not saving " + path + ": the performance is invalid: " + problems.front().to_string();

@@ -11,6 +11,7 @@
 // line and col 1-based (col counts bytes) at the offending value. Loading never throws.
 #pragma once
 
+#include "core/error.h"
 #include "core/json_document.h"
 #include "core/performance.h"
 
@@ -45,11 +46,10 @@ constexpr double kMaxPerformanceSeconds = 86400.0;  // 24 h
 // duplicate object key.
 std::optional<JsonSyntaxError> build_json_position_index(std::string_view text, JsonPositionIndex& index);
 
-struct PerformanceError {
+// The core's Error (pointer, message) located in a file.
+struct PerformanceError : Error {
   std::string file;        // as given to the loader
   TextPosition position;   // 0:0 for whole-file errors (cannot open, too large)
-  std::string pointer;     // JSON pointer of the offending value ("" = root)
-  std::string message;     // what is wrong, one line
 
   // "file:line:col: /pointer: message" (or "file: message" without a position).
   std::string to_string() const;
@@ -82,7 +82,7 @@ std::vector<PerformanceError> check_performance(const Performance& performance);
 // temporary is removed and the returned message says what failed and where (e.g.
 // "cannot create a temporary file in /x for perf.json: Not a directory"). A performance that
 // check_performance() rejects is not written. nullopt on success.
-std::optional<std::string> save_performance(const Performance& performance, const std::string& path);
+std::optional<Error> save_performance(const Performance& performance, const std::string& path);
 
 // Shortest decimal text that reads back (as the same type) to exactly `value`:
 // std::to_chars shortest round-trip. "0" for both zeros; non-finite values give "0".

@@ -690,7 +690,7 @@ std::optional<JsonSyntaxError> build_json_position_index(std::string_view text, 
 PerformanceLoadResult parse_performance(std::string_view text, std::string_view file_name) {
   PerformanceLoadResult result;
   auto whole_file_error = [&](std::string message) {
-    result.errors.push_back({std::string(file_name), {}, "", std::move(message)});
+    result.errors.push_back({{"", std::move(message)}, std::string(file_name), {}});
     return result;
   };
   if (text.size() > kMaxPerformanceFileBytes) {
@@ -700,7 +700,7 @@ PerformanceLoadResult parse_performance(std::string_view text, std::string_view 
   }
   JsonPositionIndex index;
   if (auto syntax = build_json_position_index(text, index)) {
-    result.errors.push_back({std::string(file_name), syntax->position, syntax->pointer, syntax->message});
+    result.errors.push_back({{syntax->pointer, syntax->message}, std::string(file_name), syntax->position});
     return result;
   }
   Reader reader(file_name, index);
@@ -720,7 +720,7 @@ PerformanceLoadResult parse_performance(std::string_view text, std::string_view 
   }
   reader.keep_first(kMaxReportedErrors);
   if (reader.dropped > 0) {
-    reader.errors.push_back({std::string(file_name), {}, "", "... and " + std::to_string(reader.dropped) + " more errors"});
+    reader.errors.push_back({{"", "... and " + std::to_string(reader.dropped) + " more errors"}, std::string(file_name), {}});
   }
   result.errors = std::move(reader.errors);
   if (result.errors.empty()) result.performance = std::move(perf);
@@ -730,11 +730,11 @@ PerformanceLoadResult parse_performance(std::string_view text, std::string_view 
 PerformanceLoadResult load_performance(const std::string& path) {
   PerformanceLoadResult result;
   auto fail = [&](std::string message) {
-    result.errors.push_back({path, {}, "", std::move(message)});
+    result.errors.push_back({{"", std::move(message)}, path, {}});
     return result;
   };
   std::string text;
-  if (auto why = read_regular_file(path, kMaxPerformanceFileBytes, text)) return fail(*why);
+  if (auto why = read_regular_file(path, kMaxPerformanceFileBytes, text)) return fail(why->message);
   return parse_performance(text, path);
 }
 

@@ -101,7 +101,7 @@ float poser_param(Poser poser, const PoserParams& params, std::string_view name)
   return std::nanf("");  // a programming error: checked names only
 }
 
-std::optional<std::string> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign) {
+std::optional<Error> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign) {
   const auto list = poser_params(poser);
   for (const auto& [name, value] : params) {
     const PoserParam* found = nullptr;
@@ -207,7 +207,7 @@ bool PoserJob::validate() const {
   if (hand && !side) return fail("a hand poser needs the hand (side)");
   if (params) {
     if (auto bad = check_poser_params(poser, *params, true)) {
-      if (error) *error = *bad;
+      if (error) *error = bad->message;
       return false;
     }
   }

@@ -11,6 +11,7 @@
 // poser_params() and documented in docs/choreography.md.
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 #include "core/rig.h"
 #include "core/timeline.h"
@@ -59,7 +60,7 @@ float poser_param(Poser poser, const PoserParams& params, std::string_view name)
 // Error ("PF2: unknown parameter \"lfit\" (known: lift, tuck, ...)" or "... out of
 // range") for the first bad entry of `params`, or nullopt. Names other posers use are
 // ignored when `allow_foreign` is set (a routine item's params serve all its posers).
-std::optional<std::string> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign = false);
+std::optional<Error> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign = false);
 
 // ---- geometry shared by the posers, the choreographer and tests ----------------------
 glm::vec3 rotate_yaw(float yaw, const glm::vec3& v);
@@ -122,7 +123,7 @@ struct PoserJob {
 
   Key* key = nullptr;                  // output, caller-owned
   TrackId* track = nullptr;            // output, caller-owned: the track the key belongs to
-  std::string* error = nullptr;        // optional: why it failed, one line
+  Error* error = nullptr;              // optional: why it failed, one line
 
   // Required pointers, a real poser, a side for hand posers, known parameters in range,
   // an existing target pole where one is needed, finite inputs.

@@ -56,7 +56,7 @@ OldGeneration generate_old(const Performance& old, const Skeleton& skeleton) {
 }
 
 // regenerate_rhythm with old's generation already known (one generation fewer).
-std::optional<ChoreographyError> regenerate_from_old(const Performance& old, const OldGeneration& before, Performance& next,
+std::optional<Error> regenerate_from_old(const Performance& old, const OldGeneration& before, Performance& next,
                                                      const Skeleton& skeleton) {
   std::vector<KeyEdit> edits;
   if (before.ok) edits = diff_key_edits(old, before.g);
@@ -103,7 +103,7 @@ void pin_beats_from(std::vector<RoutineItem>& routine, const std::vector<ItemRep
 
 }  // namespace
 
-std::optional<ChoreographyError> regenerate_rhythm(const Performance& old, Performance& next,
+std::optional<Error> regenerate_rhythm(const Performance& old, Performance& next,
                                                           const Skeleton& skeleton) {
   return regenerate_from_old(old, generate_old(old, skeleton), next, skeleton);
 }
@@ -159,7 +159,7 @@ void exaggerate_params(Poser poser, PoserParams& params, float x, std::string* c
 
 // ---- lengths in beats ------------------------------------------------------------------
 
-std::optional<ChoreographyError> pin_item_beats(Performance& performance, const Skeleton& skeleton) {
+std::optional<Error> pin_item_beats(Performance& performance, const Skeleton& skeleton) {
   Performance next = performance;
   if (auto e = generate_timeline(next, skeleton)) return e;
   pin_beats_from(next.routine, next.reports, performance_tempo(next));
@@ -168,7 +168,7 @@ std::optional<ChoreographyError> pin_item_beats(Performance& performance, const 
   return std::nullopt;
 }
 
-std::optional<ChoreographyError> set_tempo(Performance& performance, const Skeleton& skeleton,
+std::optional<Error> set_tempo(Performance& performance, const Skeleton& skeleton,
                                            std::optional<TempoMap> tempo) {
   // One generation of the routine as it stands serves the pinning (each item's length in
   // beats at the old tempo) and the hand edits (their keys and offsets), as the items'

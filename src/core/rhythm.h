@@ -51,18 +51,18 @@ void exaggerate_params(Poser poser, PoserParams& params, float x, std::string* c
 // Gives every item of the routine a length in beats: those with beats == 0 get what
 // their generated length is at the current tempo (so a later tempo change retimes them
 // too). Regenerates first; on error nothing changes. `skeleton` as generate_timeline's.
-std::optional<ChoreographyError> pin_item_beats(Performance& performance, const Skeleton& skeleton);
+std::optional<Error> pin_item_beats(Performance& performance, const Skeleton& skeleton);
 // Sets the tempo map (nullopt: none, the default tempo), keeping every item's length in
 // beats (pinned first), and regenerates. Hand edits' time offsets scale with their
 // item's new length. On error the performance is left as it was.
-std::optional<ChoreographyError> set_tempo(Performance& performance, const Skeleton& skeleton,
+std::optional<Error> set_tempo(Performance& performance, const Skeleton& skeleton,
                                            std::optional<TempoMap> tempo);
 
 // Regenerates `next`, a copy of `old` with other rhythm controls (tempo, exaggeration,
 // lengths, timing), re-applying old's hand edits to their regenerated keys with each
 // time offset scaled by its item's new length over its old one (edits that no longer
 // fit between their neighbours are dropped). next.edits becomes what the new timeline carries.
-std::optional<ChoreographyError> regenerate_rhythm(const Performance& old, Performance& next, const Skeleton& skeleton);
+std::optional<Error> regenerate_rhythm(const Performance& old, Performance& next, const Skeleton& skeleton);
 
 // ---- land on the beat -----------------------------------------------------------------
 

@@ -908,7 +908,7 @@ class Planner {
     tl.jumps.clear();
   }
 
-  std::optional<std::string> check_request(RouteResult& r) {
+  std::optional<Error> check_request(RouteResult& r) {
     auto bad = [&](const std::string& what) {
       r.bad_request = true;
       r.error = what;
@@ -1237,7 +1237,7 @@ std::vector<RouteCandidate> Planner::candidates(const std::vector<RoutineItem>& 
 }
 
 // route_performance that also gives the generator's states (one per item and the end).
-std::optional<std::string> route_performance_states(const RouteRequest& request, const RouteResult& result,
+std::optional<Error> route_performance_states(const RouteRequest& request, const RouteResult& result,
                                                     Performance* out, std::vector<ChoreographyState>* states);
 
 // The first planned move (index among the moves after `prefix` items) during which a
@@ -1299,7 +1299,7 @@ RouteResult plan_route(const RouteRequest& request) {
     std::vector<ChoreographyState> states;
     if (auto err = route_performance_states(request, r, &perf, &states)) {
       r.feasible = false;
-      r.error = "internal: the planned route does not generate: " + *err;
+      r.error = "internal: the planned route does not generate: " + err->message;
       return r;
     }
     const auto short_move = first_short_move(perf, states, request.prefix.size());
@@ -1314,13 +1314,13 @@ RouteResult plan_route(const RouteRequest& request) {
   return r;
 }
 
-std::optional<std::string> route_performance(const RouteRequest& request, const RouteResult& result,
+std::optional<Error> route_performance(const RouteRequest& request, const RouteResult& result,
                                              Performance* out) {
   return route_performance_states(request, result, out, nullptr);
 }
 
 namespace {
-std::optional<std::string> route_performance_states(const RouteRequest& request, const RouteResult& result,
+std::optional<Error> route_performance_states(const RouteRequest& request, const RouteResult& result,
                                                     Performance* out, std::vector<ChoreographyState>* states) {
   Performance p;
   p.name = request.stage->name;

@@ -49,6 +49,7 @@
 // passes both, and it is optimal among the moves that do.
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 #include "core/rig.h"
 
@@ -113,7 +114,7 @@ RouteStance far_corner_stance(const Performance& stage);
 
 // The stage of the request with the planned routine, the start stance `from` and the
 // generated keys. Error (one line) when the routine does not generate.
-std::optional<std::string> route_performance(const RouteRequest& request, const RouteResult& result,
+std::optional<Error> route_performance(const RouteRequest& request, const RouteResult& result,
                                              Performance* out);
 
 // For editors (no rendering here): the stance (left and right pole ids) `performance`'s

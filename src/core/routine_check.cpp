@@ -11,14 +11,14 @@ std::vector<PerformanceError> check_routine_jumps(const Performance& performance
   std::vector<PerformanceError> errors;
   if (performance.routine.empty()) return errors;
   Performance copy = performance;
-  const std::optional<ChoreographyError> err = generate_timeline(copy);
-  if (!err || err->routine_index < 0 || static_cast<size_t>(err->routine_index) >= performance.routine.size()) {
+  const std::optional<Error> err = generate_timeline(copy);
+  if (!err || err->routine_index() < 0 || static_cast<size_t>(err->routine_index()) >= performance.routine.size()) {
     return errors;
   }
-  if (performance.routine[static_cast<size_t>(err->routine_index)].kind != RoutineItem::Kind::jump) return errors;
+  if (performance.routine[static_cast<size_t>(err->routine_index())].kind != RoutineItem::Kind::jump) return errors;
   PerformanceError e;
   e.file = std::string(file_name);
-  e.pointer = "/routine/" + std::to_string(err->routine_index) + "/v0";
+  e.pointer = "/routine/" + std::to_string(err->routine_index()) + "/v0";
   e.message = err->message;
   if (!text.empty()) {
     JsonPositionIndex index;

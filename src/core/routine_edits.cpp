@@ -39,7 +39,7 @@ Key apply_key_edit(const Key& generated, const KeyEdit& e, double time_scale) {
   return k;
 }
 
-std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out) {
+std::optional<Error> generate_routine(const Performance& doc, GeneratedRoutine* out) {
   Performance copy = stage_of(doc);
   copy.routine = doc.routine;
   static const Skeleton skeleton;
@@ -131,7 +131,7 @@ RoutineChange plan_routine_change(const Performance& doc, const GeneratedRoutine
   return c;
 }
 
-std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRoutine& g, std::vector<RoutineItem> routine,
+std::optional<Error> change_routine(Performance& doc, GeneratedRoutine& g, std::vector<RoutineItem> routine,
                                                 RoutineChange* report) {
   RoutineChange c = plan_routine_change(doc, g, routine);
   // The unedited generation, regenerated from the first changed item on.
@@ -203,7 +203,7 @@ std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRouti
   return std::nullopt;
 }
 
-std::optional<ChoreographyError> change_stage(Performance& doc, GeneratedRoutine& g, std::vector<Pole> poles,
+std::optional<Error> change_stage(Performance& doc, GeneratedRoutine& g, std::vector<Pole> poles,
                                               int start_left, int start_right, std::vector<std::string>* dropped) {
   std::vector<std::string> unmapped;
   const std::vector<KeyEdit> edits = diff_key_edits(doc, g, &unmapped);

@@ -29,7 +29,7 @@ struct GeneratedRoutine {
   std::vector<ChoreographyState> states;  // routine.size() + 1 entries
 };
 // Generates doc's routine without touching doc. Error as generate_timeline.
-std::optional<ChoreographyError> generate_routine(const Performance& doc, GeneratedRoutine* out);
+std::optional<Error> generate_routine(const Performance& doc, GeneratedRoutine* out);
 
 // A generated key with a hand edit applied: its time moved by e.dt * time_scale (the
 // scale of its item's length, when the rhythm changed it), its position, yaw, ease and
@@ -60,13 +60,13 @@ RoutineChange plan_routine_change(const Performance& doc, const GeneratedRoutine
 // generates the rest from there and re-applies the kept edits; `generated` (doc's
 // current generation, e.g. from generate_routine) is replaced by the new one. doc.edits
 // becomes every edit the new timeline carries. On error nothing changes.
-std::optional<ChoreographyError> change_routine(Performance& doc, GeneratedRoutine& generated,
+std::optional<Error> change_routine(Performance& doc, GeneratedRoutine& generated,
                                                 std::vector<RoutineItem> routine, RoutineChange* report = nullptr);
 
 // Changes doc's poles (and start stance) to `stage`'s and regenerates the whole
 // routine, re-applying every hand edit relative to its item's new keys (the edits that
 // no longer fit are dropped and listed in *dropped). On error nothing changes.
-std::optional<ChoreographyError> change_stage(Performance& doc, GeneratedRoutine& generated, std::vector<Pole> poles,
+std::optional<Error> change_stage(Performance& doc, GeneratedRoutine& generated, std::vector<Pole> poles,
                                               int start_left, int start_right,
                                               std::vector<std::string>* dropped = nullptr);
 

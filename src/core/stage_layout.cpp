@@ -99,7 +99,7 @@ std::vector<Pole> random_stage(int n, uint32_t seed) {
 
 }  // namespace
 
-std::optional<std::string> parse_stage_layout(std::string_view text, StageLayoutSpec* out) {
+std::optional<Error> parse_stage_layout(std::string_view text, StageLayoutSpec* out) {
   const std::string what = "layout " + std::string(text) + ": ";
   StageLayoutSpec spec;
   const size_t colon = text.find(':');
@@ -159,7 +159,7 @@ std::vector<Pole> make_stage_layout(const StageLayoutSpec& spec) {
   return {};
 }
 
-std::optional<std::string> check_stage_rules(std::span<const Pole> poles) {
+std::optional<Error> check_stage_rules(std::span<const Pole> poles) {
   char buf[256];
   for (const Pole& p : poles) {
     if (!(p.height >= kStageMinHeight - 1e-4f && p.height <= kStageMaxHeight + 1e-4f)) {

@@ -9,6 +9,7 @@
 // new performance starts with a foot on each.
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 
 #include <cstdint>
@@ -34,7 +35,7 @@ struct StageLayoutSpec {
 
 // Parses "competition", "line:N", "grid:RxC" or "random:N". Errors are one line saying
 // what is wrong ("layout line:1: a line needs 2 to 10000 poles").
-std::optional<std::string> parse_stage_layout(std::string_view text, StageLayoutSpec* out);
+std::optional<Error> parse_stage_layout(std::string_view text, StageLayoutSpec* out);
 std::string format_stage_layout(const StageLayoutSpec& spec);
 
 // The poles of a layout, ids 0, 1, ... in order.
@@ -42,7 +43,7 @@ std::vector<Pole> make_stage_layout(const StageLayoutSpec& spec);
 
 // The first rule a stage breaks, one line naming the poles ("poles 3 and 7: top discs
 // overlap (0.25 m apart, radii 0.15 m + 0.15 m)"), or nullopt.
-std::optional<std::string> check_stage_rules(std::span<const Pole> poles);
+std::optional<Error> check_stage_rules(std::span<const Pole> poles);
 
 // A new performance on `poles`: a foot on each of poles[0] and poles[1] (the left foot on
 // the one further along +X; one pole: both feet on it), facing square to them, an empty

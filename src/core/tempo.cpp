@@ -17,10 +17,10 @@ std::string num(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::optional<std::string> bpm_problem(double bpm) {
-  if (!std::isfinite(bpm)) return "BPM is not a finite number";
+std::optional<Error> bpm_problem(double bpm, std::string pointer) {
+  if (!std::isfinite(bpm)) return Error{std::move(pointer), "BPM is not a finite number"};
   if (bpm < kMinBpm || bpm > kMaxBpm) {
-    return "BPM must lie in [" + num(kMinBpm) + ", " + num(kMaxBpm) + "], got " + num(bpm);
+    return Error{std::move(pointer), "BPM must lie in [" + num(kMinBpm) + ", " + num(kMaxBpm) + "], got " + num(bpm)};
   }
   return std::nullopt;
 }
@@ -36,35 +36,35 @@ void check_division(int division) {
 
 }  // namespace
 
-std::optional<TempoProblem> check_tempo(const TempoSettings& s) {
-  if (auto p = bpm_problem(s.bpm)) return TempoProblem{"bpm", *p};
-  if (!std::isfinite(s.first_beat)) return TempoProblem{"first_beat", "first beat time is not a finite number"};
+std::optional<Error> check_tempo(const TempoSettings& s) {
+  if (auto p = bpm_problem(s.bpm, "/tempo/bpm")) return p;
+  if (!std::isfinite(s.first_beat)) return Error{"/tempo/first_beat", "first beat time is not a finite number"};
   if (std::fabs(s.first_beat) > kMaxFirstBeatSeconds) {
-    return TempoProblem{"first_beat", "first beat time must lie within +-" + num(kMaxFirstBeatSeconds) +
+    return Error{"/tempo/first_beat", "first beat time must lie within +-" + num(kMaxFirstBeatSeconds) +
                                           " s, got " + num(s.first_beat)};
   }
   if (s.beats_per_bar < 1 || s.beats_per_bar > kMaxBeatsPerBar) {
-    return TempoProblem{"beats_per_bar", "beats per bar must lie in [1, " + std::to_string(kMaxBeatsPerBar) +
+    return Error{"/tempo/beats_per_bar", "beats per bar must lie in [1, " + std::to_string(kMaxBeatsPerBar) +
                                              "], got " + std::to_string(s.beats_per_bar)};
   }
   if (s.changes.size() > kMaxTempoChanges) {
-    return TempoProblem{"changes", "at most " + std::to_string(kMaxTempoChanges) + " tempo changes, got " +
+    return Error{"/tempo/changes", "at most " + std::to_string(kMaxTempoChanges) + " tempo changes, got " +
                                        std::to_string(s.changes.size())};
   }
   double previous = 0.0;
   for (size_t i = 0; i < s.changes.size(); ++i) {
     const TempoChange& c = s.changes[i];
-    const std::string at = "changes/" + std::to_string(i) + "/";
-    if (!std::isfinite(c.beat)) return TempoProblem{at + "beat", "tempo change beat is not a finite number"};
+    const std::string at = "/tempo/changes/" + std::to_string(i) + "/";
+    if (!std::isfinite(c.beat)) return Error{at + "beat", "tempo change beat is not a finite number"};
     if (c.beat <= 0.0 || c.beat > kMaxTempoChangeBeat) {
-      return TempoProblem{at + "beat", "a tempo change must be at a beat in (0, " + num(kMaxTempoChangeBeat) +
+      return Error{at + "beat", "a tempo change must be at a beat in (0, " + num(kMaxTempoChangeBeat) +
                                            "], got " + num(c.beat)};
     }
     if (i > 0 && c.beat <= previous) {
-      return TempoProblem{at + "beat", "tempo changes must be at increasing beats (" + num(c.beat) + " after " +
+      return Error{at + "beat", "tempo changes must be at increasing beats (" + num(c.beat) + " after " +
                                            num(previous) + ")"};
     }
-    if (auto p = bpm_problem(c.bpm)) return TempoProblem{at + "bpm", *p};
+    if (auto p = bpm_problem(c.bpm, at + "bpm")) return p;
     previous = c.beat;
   }
   return std::nullopt;
@@ -73,7 +73,7 @@ std::optional<TempoProblem> check_tempo(const TempoSettings& s) {
 TempoMap::TempoMap() : TempoMap(TempoSettings{}) {}
 
 TempoMap::TempoMap(TempoSettings settings) : settings_(std::move(settings)) {
-  if (auto p = check_tempo(settings_)) throw std::invalid_argument("tempo " + p->field + ": " + p->message);
+  if (auto p = check_tempo(settings_)) throw std::invalid_argument(p->to_string());
   segments_.reserve(settings_.changes.size() + 1);
   segments_.push_back({0.0, settings_.first_beat, settings_.bpm});
   for (const TempoChange& c : settings_.changes) {

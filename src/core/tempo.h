@@ -9,6 +9,8 @@
 // O(log changes).
 #pragma once
 
+#include "core/error.h"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -41,12 +43,10 @@ struct TempoSettings {
 
 // What is wrong with a tempo setting: `field` is where, relative to the tempo object, as a
 // JSON pointer tail ("bpm", "changes/2/beat"); `message` is one line.
-struct TempoProblem {
-  std::string field;
-  std::string message;
-};
-// The first problem of `settings`, or nullopt when a TempoMap can be made from it.
-std::optional<TempoProblem> check_tempo(const TempoSettings& settings);
+// The first problem of `settings` (its pointer where the value sits in a performance
+// file: "/tempo/bpm", "/tempo/changes/2/beat"), or nullopt when a TempoMap can be made
+// from it.
+std::optional<Error> check_tempo(const TempoSettings& settings);
 
 // A position in bars: bar from 1 (0, -1, ... before the first beat), beat in the bar from
 // 1, and the fraction of that beat in [0, 1).

@@ -17,7 +17,7 @@ class TempoReader {
       : index_(index), file_(file), errors_(errors) {}
 
   void error(const std::string& pointer, std::string message) {
-    errors_.push_back({std::string(file_), index_.find(pointer), pointer, std::move(message)});
+    errors_.push_back({{pointer, std::move(message)}, std::string(file_), index_.find(pointer)});
   }
 
   auto reporter() {
@@ -91,7 +91,7 @@ class TempoReader {
     if (errors_.size() != before) return;
     // The value checks, shared with the editor: one located error for the first problem.
     if (auto problem = check_tempo(s)) {
-      error(p + "/" + problem->field, problem->message);
+      error(problem->pointer, problem->message);
       return;
     }
     perf.tempo = TempoMap(std::move(s));

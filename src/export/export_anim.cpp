@@ -147,7 +147,7 @@ std::string frame_range_seconds(const Performance& performance, double fps, int 
   return "";
 }
 
-std::optional<std::string> bake_animation(const Performance& performance, const Skeleton& skeleton,
+std::optional<Error> bake_animation(const Performance& performance, const Skeleton& skeleton,
                                           const BakeOptions& o, AnimationBake& out) {
   if (!(o.fps > 0.0 && o.fps <= 1000.0)) return "the frame rate must be in (0, 1000] frames per second";
   const double duration = performance.timeline.duration();

@@ -24,6 +24,7 @@
 // with those floats.
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 #include "core/rig.h"
 
@@ -98,7 +99,7 @@ constexpr int kMaxBakeFrames = 200000;
 
 // Samples the performance and keys the curves. nullopt on success, else why not (a bad
 // range or rate; nothing is written to `out` then).
-std::optional<std::string> bake_animation(const Performance& performance, const Skeleton& skeleton,
+std::optional<Error> bake_animation(const Performance& performance, const Skeleton& skeleton,
                                           const BakeOptions& options, AnimationBake& out);
 
 // The frame range [first, last] at `fps` as performance seconds, checked against the

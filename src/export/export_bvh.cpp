@@ -75,7 +75,7 @@ void end_site(std::string& out, const std::string& indent, const glm::dvec3& off
 
 }  // namespace
 
-std::optional<std::string> build_bvh(const Performance& performance, const BvhExportOptions& o, std::string& text,
+std::optional<Error> build_bvh(const Performance& performance, const BvhExportOptions& o, std::string& text,
                                      BvhExportReport* report_out) {
   if (!(o.fps > 0.0 && o.fps <= 1000.0)) return "the frame rate must be in (0, 1000] frames per second";
   const double end = o.end < 0.0 ? performance.timeline.duration() : o.end;
@@ -188,7 +188,7 @@ std::optional<std::string> build_bvh(const Performance& performance, const BvhEx
   return std::nullopt;
 }
 
-std::optional<std::string> export_bvh(const Performance& performance, const std::string& path,
+std::optional<Error> export_bvh(const Performance& performance, const std::string& path,
                                       const BvhExportOptions& options, BvhExportReport* report) {
   std::string text;
   if (auto err = build_bvh(performance, options, text, report)) return err;

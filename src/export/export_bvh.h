@@ -18,6 +18,7 @@
 // not in the BVH (the glTF export carries it).
 #pragma once
 
+#include "core/error.h"
 #include "core/performance.h"
 
 #include <functional>
@@ -42,10 +43,10 @@ struct BvhExportReport {
   int max_error_joint = -1;
 };
 
-std::optional<std::string> build_bvh(const Performance& performance, const BvhExportOptions& options, std::string& text,
+std::optional<Error> build_bvh(const Performance& performance, const BvhExportOptions& options, std::string& text,
                                      BvhExportReport* report = nullptr);
 // Builds and writes atomically (no partial file is ever left).
-std::optional<std::string> export_bvh(const Performance& performance, const std::string& path,
+std::optional<Error> export_bvh(const Performance& performance, const std::string& path,
                                       const BvhExportOptions& options, BvhExportReport* report = nullptr);
 
 }  // namespace meihua

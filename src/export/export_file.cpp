@@ -4,7 +4,7 @@
 
 namespace meihua {
 
-std::optional<std::string> write_export_file(const std::string& path, std::string_view bytes) {
+std::optional<Error> write_export_file(const std::string& path, std::string_view bytes) {
   return write_file_atomically(path, bytes);
 }
 

@@ -198,7 +198,7 @@ std::vector<double> quat_d(const glm::vec4& q) {
 
 }  // namespace
 
-std::optional<std::string> build_gltf(const Performance& performance, const GltfExportOptions& options,
+std::optional<Error> build_gltf(const Performance& performance, const GltfExportOptions& options,
                                       std::string& bytes, GltfExportReport* report_out) {
   if (options.lod < 6 || options.lod > 512) return "--lod must be in [6, 512] (segments around each ring)";
   const Skeleton skeleton;
@@ -386,7 +386,7 @@ std::optional<std::string> build_gltf(const Performance& performance, const Gltf
   return std::nullopt;
 }
 
-std::optional<std::string> export_gltf(const Performance& performance, const std::string& path,
+std::optional<Error> export_gltf(const Performance& performance, const std::string& path,
                                        const GltfExportOptions& options, GltfExportReport* report) {
   std::string bytes;
   if (auto err = build_gltf(performance, options, bytes, report)) return err;

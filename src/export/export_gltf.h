@@ -14,6 +14,7 @@
 // the scene root is the stage's world space. Times: seconds from the first exported frame.
 #pragma once
 
+#include "core/error.h"
 #include "export/export_anim.h"
 
 #include <string>
@@ -35,12 +36,12 @@ struct GltfExportReport {
 };
 
 // Builds the asset in memory. nullopt on success (`bytes` holds the file), else why not.
-std::optional<std::string> build_gltf(const Performance& performance, const GltfExportOptions& options,
+std::optional<Error> build_gltf(const Performance& performance, const GltfExportOptions& options,
                                       std::string& bytes, GltfExportReport* report = nullptr);
 
 // Builds and writes it to `path` atomically (a temporary file renamed over `path`: an
 // export that fails leaves no partial file and any old file untouched).
-std::optional<std::string> export_gltf(const Performance& performance, const std::string& path,
+std::optional<Error> export_gltf(const Performance& performance, const std::string& path,
                                        const GltfExportOptions& options, GltfExportReport* report = nullptr);
 
 }  // namespace meihua

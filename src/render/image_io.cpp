@@ -9,37 +9,33 @@
 
 namespace meihua::render {
 
-bool write_png(const std::string& path, uint32_t width, uint32_t height, std::span<const uint8_t> rgba,
-               std::string* error) {
+Status write_png(const std::string& path, uint32_t width, uint32_t height, std::span<const uint8_t> rgba) {
   if (width == 0 || height == 0 || rgba.size() < size_t(width) * height * 4 ||
       width > static_cast<uint32_t>(std::numeric_limits<int>::max() / 4)) {
-    if (error) *error = path + ": image size " + std::to_string(width) + "x" + std::to_string(height) + " does not match its pixels";
-    return false;
+    return Status::error(Status::failed, path + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                             " does not match its pixels");
   }
   // stb's own deflate: level 1 is several times faster than its default 8 on frames.
   stbi_write_png_compression_level = 1;
   errno = 0;
   if (!stbi_write_png(path.c_str(), static_cast<int>(width), static_cast<int>(height), 4, rgba.data(),
                       static_cast<int>(width * 4))) {
-    if (error) *error = path + ": cannot write PNG (" + (errno ? std::strerror(errno) : "write failed") + ")";
-    return false;
+    return Status::error(Status::failed, path + ": cannot write PNG (" + (errno ? std::strerror(errno) : "write failed") + ")");
   }
-  return true;
+  return Status::success();
 }
 
-bool read_png(const std::string& path, uint32_t& width, uint32_t& height, std::vector<uint8_t>& rgba,
-              std::string* error) {
+Status read_png(const std::string& path, uint32_t& width, uint32_t& height, std::vector<uint8_t>& rgba) {
   int w = 0, h = 0, channels = 0;
   stbi_uc* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
   if (!data) {
-    if (error) *error = path + ": cannot read image (" + stbi_failure_reason() + ")";
-    return false;
+    return Status::error(Status::failed, path + ": cannot read image (" + stbi_failure_reason() + ")");
   }
   width = static_cast<uint32_t>(w);
   height = static_cast<uint32_t>(h);
   rgba.assign(data, data + size_t(w) * size_t(h) * 4);
   stbi_image_free(data);
-  return true;
+  return Status::success();
 }
 
 }  // namespace meihua::render

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
                                  : ext == "ogg" ? AudioFileFormat::ogg_vorbis
                                                 : AudioFileFormat::wav_pcm16;
   if (const auto error = write_audio_file(out, t.samples, t.sample_rate, format)) {
-    std::fprintf(stderr, "%s\n", error->c_str());
+    std::fprintf(stderr, "%s\n", error->message.c_str());
     return 1;
   }
   return 0;

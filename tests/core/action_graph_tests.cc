@@ -10,9 +10,9 @@ namespace {
 
 std::string plan(const ActionGraph& g, const std::string& from, const std::string& to) {
   std::vector<int> nodes;
-  std::string err;
+  Error err;
   PlanJob job{&g, from, to, &nodes, &err};
-  if (!job.run()) return "error: " + err;
+  if (!job.run()) return "error: " + err.message;
   return format_plan(g, nodes);
 }
 
@@ -32,7 +32,7 @@ std::string small_graph(const std::string& nodes_extra = "", const std::string& 
 std::string load_error(const std::string& text) {
   ActionGraph g;
   auto err = load_action_graph(text, "test_graph.json", &g);
-  return err ? *err : std::string();
+  return err ? err->message : std::string();
 }
 
 TEST(ActionGraph, SmallGraphLoadsAndPlansByPriority) {
@@ -140,7 +140,7 @@ TEST(StanceGraph, ShippedGraphReproducesTheSeed) {
   std::vector<int> nodes;
   ASSERT_EQ(plan_jump(g, "standing", &nodes), std::nullopt);
   EXPECT_EQ(format_plan(g, nodes), "PT2 {PF1(L) PF1(R) PT3} {PF1(L) PF1(R) PT3} {PF1(L) PF1(R) PT3} PT3");
-  EXPECT_NE(plan_jump(g, "somersault", &nodes)->find("unknown jump kind \"somersault\""), std::string::npos);
+  EXPECT_NE(plan_jump(g, "somersault", &nodes)->message.find("unknown jump kind \"somersault\""), std::string::npos);
 }
 
 TEST(StanceGraph, EveryActionStartsAndEndsAtPT1) {
@@ -163,11 +163,11 @@ TEST(StanceGraph, EveryActionStartsAndEndsAtPT1) {
 TEST(StanceGraph, PlanValidation) {
   const ActionGraph& g = stance_graph();
   std::vector<int> nodes;
-  std::string err;
+  Error err;
   EXPECT_FALSE((PlanJob{nullptr, "AS1", "AS1", &nodes, &err}.run()));
   EXPECT_FALSE((PlanJob{&g, "AS1", "AS1", nullptr, &err}.run()));
   EXPECT_FALSE((PlanJob{&g, "AS1", "AS99", &nodes, &err}.run()));
-  EXPECT_NE(err.find("unknown action \"AS99\""), std::string::npos) << err;
+  EXPECT_NE(err.message.find("unknown action \"AS99\""), std::string::npos) << err.message;
 }
 
 TEST(HandGraph, ShippedGraphPlansGestures) {

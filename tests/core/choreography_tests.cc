@@ -241,7 +241,7 @@ TEST(Choreography, ErrorsNameTheItem) {
     if (err) {
       EXPECT_EQ(p.timeline.key_count(), before.key_count());  // left as it was
     }
-    return err ? std::to_string(err->routine_index) + ": " + err->message : std::string("none");
+    return err ? std::to_string(err->routine_index()) + ": " + err->message : std::string("none");
   };
   std::string e = error_of({action("AS2", -1, 2), action("AS2", 42, -1)});
   EXPECT_NE(e.find("1: routine[1] (action AS2): unknown pole 42"), std::string::npos) << e;
@@ -312,7 +312,7 @@ TEST(Choreography, CheckReachFindsAnOverStretchedLeg) {
   p.timeline.track(TrackId::pelvis).keys[2].position.y += 0.3f;
   const auto bad = check_reach(p, sk, 1.0 / 60.0);
   ASSERT_TRUE(bad);
-  EXPECT_NE(bad->find("leg at t = "), std::string::npos) << *bad;
+  EXPECT_NE(bad->message.find("leg at t = "), std::string::npos) << bad->message;
   EXPECT_TRUE(check_reach(p, sk, 0.0));
 }
 
@@ -373,11 +373,11 @@ TEST(Choreography, RandomRoutinesGenerateCleanlyOrSayWhy) {
       // Refusals are about the routine, never the planner's own keys.
       EXPECT_EQ(err->message.find("reach check"), std::string::npos) << err->message;
       EXPECT_EQ(err->message.find("internal"), std::string::npos) << err->message;
-      EXPECT_GE(err->routine_index, -1);
-      EXPECT_LT(err->routine_index, n);
+      EXPECT_GE(err->routine_index(), -1);
+      EXPECT_LT(err->routine_index(), n);
       EXPECT_EQ(err->message.find('\n'), std::string::npos);
-      if (err->routine_index >= 0) {
-        EXPECT_EQ(err->message.rfind("routine[" + std::to_string(err->routine_index) + "]", 0), 0u) << err->message;
+      if (err->routine_index() >= 0) {
+        EXPECT_EQ(err->message.rfind("routine[" + std::to_string(err->routine_index()) + "]", 0), 0u) << err->message;
       }
       EXPECT_EQ(p.timeline.key_count(), 0u);
       continue;

@@ -219,7 +219,7 @@ TEST(ExportBvh, RefusesBadOptions) {
   o.end = 86400.0;  // a day at 30 fps: 2.6 million frames
   const auto err = build_bvh(demo(), o, text);
   ASSERT_TRUE(err.has_value());
-  EXPECT_NE(err->find("at most 1000000"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("at most 1000000"), std::string::npos) << err->message;
 }
 
 }  // namespace

@@ -175,7 +175,7 @@ Exported export_demo(KeyInterpolation mode, double start = 0.0, double end = -1.
   o.bake.end = end;
   o.lod = lod;
   const auto err = build_gltf(demo(), o, e.bytes, &e.report);
-  EXPECT_FALSE(err.has_value()) << *err;
+  EXPECT_FALSE(err.has_value()) << err->message;
   e.model = load_glb(e.bytes);
   return e;
 }
@@ -444,7 +444,7 @@ TEST(ExportGltf, RefusesBadOptions) {
   o.bake.end = -1.0;
   const auto err = build_gltf(long_one, o, bytes);
   ASSERT_TRUE(err.has_value());
-  EXPECT_NE(err->find("at most 200000"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("at most 200000"), std::string::npos) << err->message;
 }
 
 TEST(ExportGltf, UnwritablePathLeavesNothing) {
@@ -454,7 +454,7 @@ TEST(ExportGltf, UnwritablePathLeavesNothing) {
   const std::string dir = std::string(MEIHUA_BINARY_DIR) + "/test-scratch/no_such_folder";
   const auto err = export_gltf(demo(), dir + "/x.glb", o);
   ASSERT_TRUE(err.has_value());
-  EXPECT_NE(err->find("no_such_folder"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("no_such_folder"), std::string::npos) << err->message;
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ TEST(ReadRegularFile, RefusesAFifoWithoutBlocking) {
     return read_regular_file(fifo, 1 << 20, text);
   });
   ASSERT_TRUE(why.has_value());
-  EXPECT_EQ(*why, "is a FIFO (named pipe), not a regular file");
+  EXPECT_EQ(why->message, "is a FIFO (named pipe), not a regular file");
   const PerformanceLoadResult r = within_seconds([&] { return load_performance(fifo); });
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].to_string(), fifo + ": is a FIFO (named pipe), not a regular file");
@@ -81,10 +81,10 @@ TEST(ReadRegularFile, RefusesAFifoWithoutBlocking) {
 
 TEST(ReadRegularFile, RefusesDevicesAndDirectories) {
   std::string text;
-  EXPECT_EQ(read_regular_file("/dev/null", 100, text).value_or(""), "is a character device, not a regular file");
-  EXPECT_EQ(read_regular_file("/", 100, text).value_or(""), "is a directory, not a regular file");
-  EXPECT_EQ(read_regular_file("", 100, text).value_or(""), "cannot open: the file name is empty");
-  EXPECT_EQ(read_regular_file("/nonexistent/x", 100, text).value_or(""), "cannot open: No such file or directory");
+  EXPECT_EQ(read_regular_file("/dev/null", 100, text).value_or(Error()).message, "is a character device, not a regular file");
+  EXPECT_EQ(read_regular_file("/", 100, text).value_or(Error()).message, "is a directory, not a regular file");
+  EXPECT_EQ(read_regular_file("", 100, text).value_or(Error()).message, "cannot open: the file name is empty");
+  EXPECT_EQ(read_regular_file("/nonexistent/x", 100, text).value_or(Error()).message, "cannot open: No such file or directory");
 }
 
 TEST(ReadRegularFile, SizeLimitIsExactAndSaidInBytes) {
@@ -94,7 +94,7 @@ TEST(ReadRegularFile, SizeLimitIsExactAndSaidInBytes) {
   EXPECT_EQ(read_regular_file(dir + "/a", 1024, text), std::nullopt);
   EXPECT_EQ(text.size(), 1024u);
   write_text(dir + "/b", std::string((1u << 20) + 1, 'x'));
-  EXPECT_EQ(read_regular_file(dir + "/b", 1u << 20, text).value_or(""),
+  EXPECT_EQ(read_regular_file(dir + "/b", 1u << 20, text).value_or(Error()).message,
             "the file is 1048577 bytes, more than the 1048576 bytes (1 MiB) it may hold");
 }
 
@@ -221,7 +221,7 @@ TEST(SaveFile, RefusesToReplaceAFifoOrDevice) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
   const auto e = within_seconds([&] { return write_file_atomically(fifo, "x\n"); });
   ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(*e, "cannot save over " + fifo + ": is a FIFO (named pipe), not a regular file");
+  EXPECT_EQ(e->message, "cannot save over " + fifo + ": is a FIFO (named pipe), not a regular file");
   struct stat st {};
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));

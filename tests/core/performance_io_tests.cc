@@ -562,15 +562,15 @@ TEST(PerformanceSave, FailureLeavesOldFileIntact) {
   write_text(dir + "/plain", old_text);
   const auto e1 = save_performance(p, dir + "/plain/perf.json");
   ASSERT_TRUE(e1.has_value());
-  EXPECT_NE(e1->find("cannot create a temporary file in " + dir + "/plain"), std::string::npos) << *e1;
-  EXPECT_NE(e1->find("Not a directory"), std::string::npos) << *e1;
+  EXPECT_NE(e1->message.find("cannot create a temporary file in " + dir + "/plain"), std::string::npos) << e1->message;
+  EXPECT_NE(e1->message.find("Not a directory"), std::string::npos) << e1->message;
   EXPECT_EQ(read_text(dir + "/plain"), old_text);
 
   // The target is a directory: the rename fails, the directory and the temp are handled.
   fs::create_directories(dir + "/folder.json/inside");
   const auto e2 = save_performance(p, dir + "/folder.json");
   ASSERT_TRUE(e2.has_value());
-  EXPECT_NE(e2->find("cannot rename"), std::string::npos) << *e2;
+  EXPECT_NE(e2->message.find("cannot rename"), std::string::npos) << e2->message;
   EXPECT_TRUE(fs::is_directory(dir + "/folder.json/inside"));
   for (const auto& entry : fs::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().string().find("meihua-tmp"), std::string::npos) << entry.path();
@@ -591,7 +591,7 @@ TEST(PerformanceSave, ReadOnlyDirectory) {
   const auto e = save_performance(random_performance(13), dir + "/perf.json");
   ::chmod(dir.c_str(), 0755);
   ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->find("Permission denied"), std::string::npos) << *e;
+  EXPECT_NE(e->message.find("Permission denied"), std::string::npos) << e->message;
   EXPECT_EQ(read_text(dir + "/perf.json"), "old\n");
 }
 
@@ -602,7 +602,7 @@ TEST(PerformanceSave, RefusesInvalidPerformance) {
   p.timeline.track(TrackId::left_foot).keys[2].position.y = std::nanf("");
   const auto e = save_performance(p, dir + "/perf.json");
   ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->find("/tracks/left_foot/2"), std::string::npos) << *e;
+  EXPECT_NE(e->message.find("/tracks/left_foot/2"), std::string::npos) << e->message;
   EXPECT_EQ(read_text(dir + "/perf.json"), "old\n");
 
   Performance q = random_performance(15);

@@ -26,7 +26,7 @@ class PosersTest : public ::testing::Test {
     state.support = Side::right;
   }
 
-  bool run(PoserJob job, Key* key, TrackId* track, std::string* err = nullptr) {
+  bool run(PoserJob job, Key* key, TrackId* track, Error* err = nullptr) {
     job.skeleton = &sk;
     job.poles = poles;
     job.state = &state;
@@ -40,7 +40,7 @@ class PosersTest : public ::testing::Test {
 TEST_F(PosersTest, Validation) {
   Key key;
   TrackId track;
-  std::string err;
+  Error err;
   PoserJob job;
   job.poser = Poser::PT1;
   EXPECT_FALSE(job.validate());  // nothing given
@@ -57,25 +57,25 @@ TEST_F(PosersTest, Validation) {
   EXPECT_FALSE(job.validate());
   job.poser = Poser::PH1;
   EXPECT_FALSE(job.validate());
-  EXPECT_NE(err.find("needs the hand"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("needs the hand"), std::string::npos) << err.message;
   job.poser = Poser::PF3;
   EXPECT_FALSE(job.validate());
-  EXPECT_NE(err.find("PF3: needs a target pole"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("PF3: needs a target pole"), std::string::npos) << err.message;
   job.poles = poles;
   job.target_pole = 42;
   EXPECT_FALSE(job.validate());
-  EXPECT_NE(err.find("unknown pole 42"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("unknown pole 42"), std::string::npos) << err.message;
   job.target_pole = 2;
   EXPECT_TRUE(job.validate());
   PoserParams bad{{"lfit", 0.3f}};
   job.poser = Poser::PF2;
   job.params = &bad;
   EXPECT_FALSE(job.validate());
-  EXPECT_NE(err.find("PF2: unknown parameter \"lfit\" (known: lift, tuck, min_extension)"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("PF2: unknown parameter \"lfit\" (known: lift, tuck, min_extension)"), std::string::npos) << err.message;
   PoserParams far{{"lift", 3.0f}};
   job.params = &far;
   EXPECT_FALSE(job.validate());
-  EXPECT_NE(err.find("lift = 3 is out of range"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("lift = 3 is out of range"), std::string::npos) << err.message;
   PoserParams nan{{"lift", std::nanf("")}};
   job.params = &nan;
   EXPECT_FALSE(job.validate());
@@ -142,7 +142,7 @@ TEST_F(PosersTest, Geometry) {
 TEST_F(PosersTest, PlaceFootLandsOnThePoleTop) {
   Key key;
   TrackId track;
-  std::string err;
+  Error err;
   state.support = Side::right;  // left is free
   state.pelvis = {0.1f, 2.0f, 0.3f};
   PoserJob job;
@@ -150,7 +150,7 @@ TEST_F(PosersTest, PlaceFootLandsOnThePoleTop) {
   job.target_pole = 2;
   job.target_yaw = 0.2f;
   job.time = 1.5;
-  ASSERT_TRUE(run(job, &key, &track, &err)) << err;
+  ASSERT_TRUE(run(job, &key, &track, &err)) << err.message;
   EXPECT_EQ(track, TrackId::left_foot);
   EXPECT_EQ(key.pole, 2);
   EXPECT_EQ(key.position, poles[2].top());
@@ -161,7 +161,7 @@ TEST_F(PosersTest, PlaceFootLandsOnThePoleTop) {
   // Out of reach: named pole, leg and distance.
   job.target_pole = 3;
   EXPECT_FALSE(run(job, &key, &track, &err));
-  EXPECT_NE(err.find("PF3: pole 3 is out of reach of the left leg"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("PF3: pole 3 is out of reach of the left leg"), std::string::npos) << err.message;
 }
 
 TEST_F(PosersTest, LiftFootRaisesTheFreeFoot) {
@@ -270,14 +270,14 @@ TEST_F(PosersTest, HandPosersMoveTheLionHead) {
   EXPECT_GT(palm(Poser::PH4, Side::left).z, hold.z + 0.05f);                     // thrust
   Key key;
   TrackId track;
-  std::string err;
+  Error err;
   PoserJob job;
   job.poser = Poser::PH4;
   job.side = Side::left;
   const PoserParams far{{"reach", 0.7f}, {"height", 1.1f}};
   job.params = &far;
   EXPECT_FALSE(run(job, &key, &track, &err));
-  EXPECT_NE(err.find("PH4: the left palm is"), std::string::npos) << err;
+  EXPECT_NE(err.message.find("PH4: the left palm is"), std::string::npos) << err.message;
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ void expect_feasible(const RouteRequest& rq, const RouteResult& r) {
   ASSERT_TRUE(r.feasible) << r.error;
   Performance p;
   const auto err = route_performance(rq, r, &p);
-  ASSERT_FALSE(err) << *err;
+  ASSERT_FALSE(err) << err->message;
   std::vector<ChoreographyState> states;
   Performance again = p;
   ASSERT_FALSE(generate_timeline(again, Skeleton(), &states));

@@ -14,7 +14,7 @@ namespace {
 StageLayoutSpec parse(std::string_view text) {
   StageLayoutSpec s;
   auto err = parse_stage_layout(text, &s);
-  EXPECT_FALSE(err) << *err;
+  EXPECT_FALSE(err) << err->message;
   return s;
 }
 
@@ -33,7 +33,7 @@ TEST(StageLayout, RefusesAbsurdSpecs) {
                           "grid:0x5", "grid:3", "grid:5x1", "grid:200x200", "grid:2x", "hexagon", "competition:3", ""}) {
     const auto err = parse_stage_layout(bad, &s);
     ASSERT_TRUE(err) << bad;
-    EXPECT_NE(err->find("layout "), std::string::npos) << *err;
+    EXPECT_NE(err->message.find("layout "), std::string::npos) << err->message;
   }
 }
 
@@ -59,7 +59,7 @@ TEST(StageLayout, EveryLayoutKeepsTheRules) {
       s.seed = seed;
       const auto poles = make_stage_layout(s);
       const auto broken = check_stage_rules(poles);
-      EXPECT_FALSE(broken) << spec << " seed " << seed << ": " << *broken;
+      EXPECT_FALSE(broken) << spec << " seed " << seed << ": " << broken->message;
       for (size_t i = 0; i < poles.size(); ++i) EXPECT_EQ(poles[i].id, static_cast<int>(i)) << spec;
     }
   }
@@ -91,17 +91,17 @@ TEST(StageLayout, RulesNameTheBrokenPoles) {
   poles[2].ground = poles[1].ground + glm::vec2(0.2f, 0.0f);
   auto err = check_stage_rules(poles);
   ASSERT_TRUE(err);
-  EXPECT_NE(err->find("poles 1 and 2: top discs overlap"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("poles 1 and 2: top discs overlap"), std::string::npos) << err->message;
   poles = make_stage_layout(parse("line:3"));
   poles[1].height = 3.0f;
   err = check_stage_rules(poles);
   ASSERT_TRUE(err);
-  EXPECT_NE(err->find("pole 1: top at 3.00 m"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("pole 1: top at 3.00 m"), std::string::npos) << err->message;
   poles = make_stage_layout(parse("line:3"));
   poles[2].ground.x -= 3.0f;
   err = check_stage_rules(poles);
   ASSERT_TRUE(err);
-  EXPECT_NE(err->find("pole 2: no neighbour"), std::string::npos) << *err;
+  EXPECT_NE(err->message.find("pole 2: no neighbour"), std::string::npos) << err->message;
 }
 
 TEST(StageLayout, NewPerformanceStandsOnTheFirstTwoPolesAndRoundTrips) {

@@ -156,33 +156,33 @@ TEST(Tempo, BadValuesAreRefused) {
   TempoSettings s;
   EXPECT_FALSE(problem(s));
   s.bpm = 0.0;
-  EXPECT_EQ(problem(s)->field, "bpm");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/bpm");
   s.bpm = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(problem(s)->field, "bpm");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/bpm");
   s.bpm = kMaxBpm + 1;
-  EXPECT_EQ(problem(s)->field, "bpm");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/bpm");
   EXPECT_THROW(TempoMap{s}, std::invalid_argument);
   s = {};
   s.first_beat = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(problem(s)->field, "first_beat");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/first_beat");
   s = {};
   s.beats_per_bar = 0;
-  EXPECT_EQ(problem(s)->field, "beats_per_bar");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/beats_per_bar");
   s.beats_per_bar = kMaxBeatsPerBar + 1;
-  EXPECT_EQ(problem(s)->field, "beats_per_bar");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/beats_per_bar");
   s = {};
   s.changes = {{0.0, 100.0}};
-  EXPECT_EQ(problem(s)->field, "changes/0/beat");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/changes/0/beat");
   s.changes = {{4.0, 100.0}, {4.0, 90.0}};
-  EXPECT_EQ(problem(s)->field, "changes/1/beat");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/changes/1/beat");
   EXPECT_NE(problem(s)->message.find("increasing"), std::string::npos);
   s.changes = {{4.0, 100.0}, {2.0, 90.0}};
-  EXPECT_EQ(problem(s)->field, "changes/1/beat");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/changes/1/beat");
   s.changes = {{4.0, 100.0}, {8.0, 5.0}};
-  EXPECT_EQ(problem(s)->field, "changes/1/bpm");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/changes/1/bpm");
   EXPECT_THROW(TempoMap{s}, std::invalid_argument);
   s.changes.assign(kMaxTempoChanges + 1, TempoChange{});
-  EXPECT_EQ(problem(s)->field, "changes");
+  EXPECT_EQ(problem(s)->pointer, "/tempo/changes");
 }
 
 TEST(Tempo, ManyChangesStayConsistent) {

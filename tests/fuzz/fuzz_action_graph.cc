@@ -19,11 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t a = 0; a < n; ++a) {
     for (size_t b = 0; b < n; ++b) {
       std::vector<int> nodes;
-      std::string error;
+      meihua::Error error;
       meihua::PlanJob job{&graph, graph.actions[a].id, graph.actions[b].id, &nodes, &error};
       if (!job.run()) {
         std::fprintf(stderr, "an accepted graph does not plan %s -> %s: %s\n", graph.actions[a].id.c_str(),
-                     graph.actions[b].id.c_str(), error.c_str());
+                     graph.actions[b].id.c_str(), error.message.c_str());
         std::abort();
       }
     }

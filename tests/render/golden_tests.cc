@@ -86,16 +86,15 @@ struct Golden : VulkanFixture {
     const std::filesystem::path ref = golden_dir() / (name + ".png");
     const char* update = std::getenv("MEIHUA_UPDATE_GOLDEN");
     if (update && *update && std::string(update) != "0") {
-      std::string error;
-      ASSERT_TRUE(write_png(ref.string(), kWidth, kHeight, rgba, &error)) << error;
+      const Status written = write_png(ref.string(), kWidth, kHeight, rgba);
+      ASSERT_TRUE(written) << written.message;
       std::printf("updated %s\n", ref.string().c_str());
       return;
     }
     uint32_t w = 0, h = 0;
     std::vector<uint8_t> expected;
-    std::string error;
-    ASSERT_TRUE(read_png(ref.string(), w, h, expected, &error))
-        << error << " (create it with MEIHUA_UPDATE_GOLDEN=1, see the top of this file)";
+    const Status read = read_png(ref.string(), w, h, expected);
+    ASSERT_TRUE(read) << read.message << " (create it with MEIHUA_UPDATE_GOLDEN=1, see the top of this file)";
     ASSERT_EQ(w, kWidth);
     ASSERT_EQ(h, kHeight);
     const double e = rmse(rgba, expected);
