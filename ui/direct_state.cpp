@@ -130,7 +130,7 @@ void plan_to_goal(EditorModel& model, DirectState& s) {
   s.has_plan = true;
   s.plan_path.clear();
   if (!s.plan.feasible) {
-    model.status = "route: " + s.plan.error;
+    model.status = "route: " + message_of(s.plan.error);
     return;
   }
   s.plan_path = route_path(model.doc.poles, route_start_at(model, s.plan_first), s.plan.moves);

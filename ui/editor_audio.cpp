@@ -24,7 +24,7 @@ bool EditorAudio::sync(EditorModel& model, bool open_device) {
   resolved = resolve_audio_path(model.path, named);
   audio::AudioResult r = audio::decode_audio_file(resolved);
   if (!r.ok()) {
-    error = r.error;
+    error = message_of(r.error);
     model.status = "audio: " + error + " (the rest of the performance is unaffected)";
     return true;
   }
@@ -32,7 +32,7 @@ bool EditorAudio::sync(EditorModel& model, bool open_device) {
   waveform = audio::Waveform(decoded);
   audio::BeatTracking tracked = audio::track_beats(*decoded);
   if (tracked.result) beats = std::move(tracked.result);
-  else beats_error = tracked.error;
+  else beats_error = message_of(tracked.error);
   if (open_device) {
     playback = std::make_unique<audio::Playback>(decoded);
     const std::string notice = playback->take_notice();

@@ -427,7 +427,7 @@ void draw_routine_panel(EditorUi& ui) {
     }
   } else if (s.has_plan) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
-    ImGui::TextWrapped("no route: %s", s.plan.error.c_str());
+    ImGui::TextWrapped("no route: %s", message_of(s.plan.error).c_str());
     ImGui::PopStyleColor();
   }
   ImGui::End();

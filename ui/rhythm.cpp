@@ -246,7 +246,7 @@ Result fit_to_drum(EditorModel& model, const std::vector<double>& beats) {
   const Result r = rhythm_edit(model, "fit to the drum", 0, [&](Performance& doc) -> std::string {
     Performance fitted = doc;
     report = fit_to_beats(fitted, skeleton(), beats);
-    if (!report.error.empty()) return "fit to the drum: " + report.error;
+    if (report.error) return "fit to the drum: " + report.error->message;
     return keep_hand_edits(doc, fitted, "fit to the drum");
   });
   if (r) {

@@ -520,7 +520,7 @@ Result append_route(EditorModel& model, const RouteResult& plan) {
 }
 
 Result replace_with_route(EditorModel& model, size_t first, size_t end, const RouteResult& plan) {
-  if (!plan.feasible) return fail(model, "route: " + (plan.error.empty() ? std::string("no plan") : plan.error));
+  if (!plan.feasible) return fail(model, "route: " + (plan.error ? plan.error->message : std::string("no plan")));
   if (plan.moves.empty()) return fail(model, "route: already there");
   if (first > end || end > model.doc.routine.size()) return fail(model, "route: no such routine items to replace");
   std::vector<RoutineItem> r = model.doc.routine;

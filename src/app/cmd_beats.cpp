@@ -31,9 +31,9 @@ std::string number(double v, int decimals) {
 
 int run_beats(const std::string& path, bool json) {
   const audio::AudioResult decoded = audio::decode_audio_file(path);
-  if (!decoded.ok()) throw CommandError(kExitUsage, decoded.error);
+  if (!decoded.ok()) throw CommandError(kExitUsage, message_of(decoded.error));
   const audio::BeatTracking tracked = audio::track_beats(*decoded.audio);
-  if (!tracked.result) throw CommandError(kExitUsage, path + ": " + tracked.error);
+  if (!tracked.result) throw CommandError(kExitUsage, path + ": " + message_of(tracked.error));
   const audio::BeatResult& r = *tracked.result;
   if (json) {
     // The exact shape: {"bpm": ..., "confidence": ..., "offset": ..., "beats": [...]}.

@@ -60,7 +60,7 @@ std::string audio_path_for(const std::string& audio, const std::string& out) {
 
 audio::BeatResult track(const audio::DecodedAudio& decoded, const std::string& path) {
   const audio::BeatTracking tracked = audio::track_beats(decoded);
-  if (!tracked.result) throw CommandError(kExitUsage, "rhythm: " + path + ": " + tracked.error);
+  if (!tracked.result) throw CommandError(kExitUsage, "rhythm: " + path + ": " + message_of(tracked.error));
   return *tracked.result;
 }
 
@@ -76,12 +76,12 @@ int run_rhythm(const RhythmOptions& o) {
   std::optional<audio::BeatResult> drum;
   if (!o.audio.empty()) {
     const audio::AudioResult decoded = audio::decode_audio_file(o.audio);
-    if (!decoded.ok()) throw CommandError(kExitUsage, "rhythm: --audio: " + decoded.error);
+    if (!decoded.ok()) throw CommandError(kExitUsage, "rhythm: --audio: " + message_of(decoded.error));
     drum = track(*decoded.audio, o.audio);
     perf.audio = audio_path_for(o.audio, o.write);
   } else if (o.fit && !perf.audio.empty()) {
     const audio::PerformanceAudio a = audio::load_performance_audio(perf, o.file);
-    if (!a.ok()) throw CommandError(kExitUsage, "rhythm: --fit-to-drum: " + a.error);
+    if (!a.ok()) throw CommandError(kExitUsage, "rhythm: --fit-to-drum: " + a.error->to_string());
     drum = track(*a.audio, a.path);
   }
 
@@ -129,7 +129,7 @@ int run_rhythm(const RhythmOptions& o) {
       }
     }
     const FitReport fit = fit_to_beats(perf, skeleton, beats);
-    if (!fit.error.empty()) throw CommandError(kExitUsage, "rhythm: --fit-to-drum: " + fit.error);
+    if (fit.error) throw CommandError(kExitUsage, "rhythm: --fit-to-drum: " + fit.error->message);
     char buf[160];
     std::snprintf(buf, sizeof buf, "; fitted %zu items to %zu %s beats, worst contact %.4f s from a beat", fit.items,
                   beats.size(), drum ? "drum" : "tempo", fit.worst);

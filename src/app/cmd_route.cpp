@@ -104,7 +104,7 @@ int run_route(const RouteOptions& o) {
                 {"expanded", r.expanded}};
       std::printf("%s\n", j.dump(2).c_str());
     }
-    throw CommandError(r.bad_request ? kExitUsage : (r.gap ? kExitUsage : kExitFailure), "route: " + r.error);
+    throw CommandError(r.bad_request ? kExitUsage : (r.gap ? kExitUsage : kExitFailure), "route: " + message_of(r.error));
   }
   if (!o.write.empty()) {
     Performance out;

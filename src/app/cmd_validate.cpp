@@ -21,7 +21,7 @@ int run_validate(const std::string& path) {
   if (r.ok()) {
     // The drum the file names must decode too; the rest of the file is fine either way.
     if (const auto a = audio::load_performance_audio(*r.performance, path); a.named() && !a.ok()) {
-      std::fprintf(stderr, "%s\n", a.error.c_str());
+      std::fprintf(stderr, "%s\n", a.error->to_string().c_str());
       return kExitUsage;
     }
     std::printf("ok\n");

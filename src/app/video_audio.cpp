@@ -11,7 +11,7 @@ VideoAudio video_audio(const Performance& performance, const std::string& perfor
   if (performance.audio.empty()) return out;
   const audio::PerformanceAudio a = audio::load_performance_audio(performance, performance_path);
   if (!a.ok()) {
-    out.warning = "render: warning: " + a.error + " (the video has no sound)";
+    out.warning = "render: warning: " + a.error->to_string() + " (the video has no sound)";
     return out;
   }
   out.path = a.path;

@@ -59,7 +59,7 @@ struct BeatResult {
 constexpr size_t kMinOnsets = 8;
 struct BeatTracking {
   std::optional<BeatResult> result;
-  std::string error;
+  std::optional<Error> error;
 };
 BeatTracking track_beats(const DecodedAudio& audio, const BeatOptions& options = {});
 // The same from onsets already found (exposed for tests).

@@ -41,7 +41,7 @@ struct DecodedAudio {
 // Either the audio, or a one-line error that starts with the file's name.
 struct AudioResult {
   std::optional<DecodedAudio> audio;
-  std::string error;
+  std::optional<Error> error;
   bool ok() const { return audio.has_value(); }
 };
 

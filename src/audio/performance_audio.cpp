@@ -32,8 +32,8 @@ PerformanceAudio load_performance_audio(const Performance& performance, const st
   e.file = performance_path;
   e.position = audio_position(performance_path);
   e.pointer = "/audio";
-  e.message = r.error;
-  out.error = e.to_string();
+  e.message = r.error ? r.error->message : "cannot decode";
+  out.error = std::move(e);
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include "audio/decode.h"
 #include "core/performance.h"
+#include "core/performance_io.h"
 
 #include <memory>
 #include <string>
@@ -15,9 +16,9 @@ namespace meihua::audio {
 struct PerformanceAudio {
   std::string path;                           // the resolved path ("" when the performance names none)
   std::shared_ptr<const DecodedAudio> audio;  // set when it decoded
-  // When it did not: "perf.json:4:12: /audio: drum.wav: cannot open: No such file or
-  // directory" (the position of "audio" in the file when the file can be read again).
-  std::string error;
+  // When it did not, at "/audio" (to_string(): "perf.json:4:12: /audio: drum.wav: cannot
+  // open: No such file or directory"; the position when the file can be read again).
+  std::optional<PerformanceError> error;
   bool named() const { return !path.empty(); }
   bool ok() const { return audio != nullptr; }
 };

@@ -19,6 +19,8 @@ int Error::routine_index() const {
 
 std::string Error::to_string() const { return pointer.empty() ? message : pointer + ": " + message; }
 
+std::string message_of(const std::optional<Error>& e) { return e ? e->message : std::string(); }
+
 Error routine_error(int index, std::string message) {
   return index < 0 ? Error(std::move(message)) : Error("/routine/" + std::to_string(index), std::move(message));
 }

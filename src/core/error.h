@@ -4,6 +4,7 @@
 // document the fault lies, so the CLI can print it and the editor can select it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -24,6 +25,9 @@ struct Error {
   // "/routine/4: message", or the message alone without a pointer.
   std::string to_string() const;
 };
+
+// The message of `e`, or "" when there is none (for results that may hold an error).
+std::string message_of(const std::optional<Error>& e);
 
 // An error about routine item `index` (pointer "/routine/<index>"; none when index < 0).
 Error routine_error(int index, std::string message);

@@ -90,7 +90,7 @@ struct FitReport {
   size_t items = 0;       // items with a contact that were fitted
   double worst = 0.0;     // largest |contact - nearest beat| after the fit, seconds
   double outlasts = 0.0;  // seconds the fitted routine lasts past the last beat given (0: none)
-  std::string error;      // "" on success; else one line, the performance unchanged
+  std::optional<Error> error;  // set on failure (the performance unchanged)
 };
 // Retimes the routine so that every foot contact and landing falls on a beat of `beats`
 // (seconds, increasing; at least two): the tempo map becomes one whose every beat lies

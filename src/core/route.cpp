@@ -1290,7 +1290,7 @@ RouteResult plan_route(const RouteRequest& request) {
     if (p.retry()) continue;
     if (!r.feasible) {
       if (p.banned() > 0) {
-        r.error += "; " + std::to_string(p.banned()) +
+        r.error = message_of(r.error) + "; " + std::to_string(p.banned()) +
                    " planned moves were left out: a leg or arm falls short in them (at a key or a sampled frame)";
       }
       return r;

@@ -103,7 +103,7 @@ struct RouteResult {
   size_t generated = 0;    // moves generated in full
   std::optional<RouteGap> gap;
   bool bad_request = false;  // the request itself is wrong (unknown pole, bad V0)
-  std::string error;         // one line when !feasible
+  std::optional<Error> error;  // set when !feasible
 };
 
 RouteResult plan_route(const RouteRequest& request);

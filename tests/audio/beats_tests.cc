@@ -55,7 +55,7 @@ class BeatsAtTempo : public ::testing::TestWithParam<double> {};
 
 void check(const SynthTrack& track, double bpm, const char* what) {
   const BeatTracking bt = track_beats(as_audio(track));
-  ASSERT_TRUE(bt.result) << bt.error;
+  ASSERT_TRUE(bt.result) << message_of(bt.error);
   const Accuracy a = measure(*bt.result, track, bpm);
   std::printf("%s %.0f BPM: found %.3f BPM (error %.4f), worst beat %.2f ms, confidence %.3f, %zu/%zu beats\n",
               what, bpm, bt.result->bpm, a.bpm_error, a.worst_beat_ms, bt.result->confidence,
@@ -85,7 +85,7 @@ TEST(Beats, FractionalTempoAt48kHzWithALatePickup) {
   // Not a round tempo, another sample rate, a first beat well into the track.
   const SynthTrack track = drum_pattern(97.3, 1.23, 20.0, 48000, 3);
   const BeatTracking bt = track_beats(as_audio(track));
-  ASSERT_TRUE(bt.result) << bt.error;
+  ASSERT_TRUE(bt.result) << message_of(bt.error);
   const Accuracy a = measure(*bt.result, track, 97.3);
   EXPECT_LT(a.bpm_error, 0.5);
   EXPECT_LT(a.worst_beat_ms, 10.0);
@@ -102,7 +102,7 @@ TEST(Beats, EveryFormatDecodesAndTracks) {
     ASSERT_FALSE(write_audio_file(path, track.samples, track.sample_rate, format));
     const AudioResult r = decode_audio_file(path);
     ::unlink(path.c_str());
-    ASSERT_TRUE(r.ok()) << r.error;
+    ASSERT_TRUE(r.ok()) << message_of(r.error);
     EXPECT_EQ(r.audio->sample_rate, 44100);
     EXPECT_EQ(r.audio->channels, 1);
     EXPECT_EQ(r.audio->format, std::string(ext) == "wav" ? "WAV" : std::string(ext) == "flac" ? "FLAC" : "OGG");
@@ -118,7 +118,7 @@ TEST(Beats, EveryFormatDecodesAndTracks) {
       EXPECT_LT(worst, format == AudioFileFormat::wav_float ? 1e-7 : 1.0 / 32768 + 1e-6) << ext;
     }
     const BeatTracking bt = track_beats(*r.audio);
-    ASSERT_TRUE(bt.result) << ext << ": " << bt.error;
+    ASSERT_TRUE(bt.result) << ext << ": " << message_of(bt.error);
     const Accuracy a = measure(*bt.result, track, 120.0);
     std::printf("%s (%s): %.3f BPM, worst beat %.2f ms\n", ext, r.audio->format.c_str(), bt.result->bpm,
                 a.worst_beat_ms);
@@ -133,7 +133,7 @@ TEST(Beats, SilenceAndTooFewHitsAreAnErrorNotABeat) {
   silence.samples.assign(44100 * 5, 0.0f);
   const BeatTracking bt = track_beats(silence);
   EXPECT_FALSE(bt.result);
-  EXPECT_NE(bt.error.find("too few"), std::string::npos) << bt.error;
+  EXPECT_NE(message_of(bt.error).find("too few"), std::string::npos) << message_of(bt.error);
   // Three clicks only.
   const SynthTrack three = click_track(120.0, 0.5, 1.9);
   EXPECT_FALSE(track_beats(as_audio(three)).result);
@@ -168,7 +168,7 @@ TEST(Beats, FollowsADriftingDrummer) {
     t += 60.0 / bpm;
   }
   const BeatTracking bt = track_beats_from_onsets(onsets, 41.0);
-  ASSERT_TRUE(bt.result) << bt.error;
+  ASSERT_TRUE(bt.result) << message_of(bt.error);
   ASSERT_EQ(bt.result->beats.size(), truth.size());
   double worst = 0.0;
   for (size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, std::fabs(bt.result->beats[i] - truth[i]));

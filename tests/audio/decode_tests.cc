@@ -37,9 +37,9 @@ std::vector<uint8_t> file_bytes(const std::string& path) {
 
 void expect_one_line_error(const AudioResult& r, const std::string& name, const std::string& what) {
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error.rfind(name + ": ", 0), 0u) << r.error;
-  EXPECT_NE(r.error.find(what), std::string::npos) << r.error;
-  EXPECT_EQ(r.error.find('\n'), std::string::npos) << r.error;
+  EXPECT_EQ(message_of(r.error).rfind(name + ": ", 0), 0u) << message_of(r.error);
+  EXPECT_NE(message_of(r.error).find(what), std::string::npos) << message_of(r.error);
+  EXPECT_EQ(message_of(r.error).find('\n'), std::string::npos) << message_of(r.error);
 }
 
 TEST(Decode, StereoIsAveragedToMono) {
@@ -59,7 +59,7 @@ TEST(Decode, StereoIsAveragedToMono) {
   sf_close(f);
   const AudioResult r = decode_audio_file(path);
   ::unlink(path.c_str());
-  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_TRUE(r.ok()) << message_of(r.error);
   EXPECT_EQ(r.audio->channels, 2);
   EXPECT_EQ(r.audio->sample_rate, 48000);
   ASSERT_EQ(r.audio->samples.size(), 4800u);
@@ -77,8 +77,8 @@ TEST(Decode, FromMemoryMatchesFromFile) {
     const std::vector<uint8_t> bytes = file_bytes(path);
     ::unlink(path.c_str());
     const AudioResult from_memory = decode_audio_memory(bytes, "mem");
-    ASSERT_TRUE(from_file.ok()) << from_file.error;
-    ASSERT_TRUE(from_memory.ok()) << from_memory.error;
+    ASSERT_TRUE(from_file.ok()) << message_of(from_file.error);
+    ASSERT_TRUE(from_memory.ok()) << message_of(from_memory.error);
     EXPECT_EQ(from_file.audio->samples, from_memory.audio->samples) << ext;
     EXPECT_EQ(from_file.audio->format, from_memory.audio->format);
   }
@@ -126,7 +126,7 @@ TEST(Decode, MalformedFilesAreRefused) {
   for (size_t i = bytes.size() / 3; i < bytes.size() / 3 + 200; ++i) bytes[i] = static_cast<uint8_t>(i * 37);
   const AudioResult garbled = decode_audio_memory(bytes, "garbled.flac");
   if (!garbled.ok()) {
-    EXPECT_EQ(garbled.error.rfind("garbled.flac: ", 0), 0u);
+    EXPECT_EQ(message_of(garbled.error).rfind("garbled.flac: ", 0), 0u);
   } else {
     for (float v : garbled.audio->samples) ASSERT_TRUE(std::isfinite(v));
   }

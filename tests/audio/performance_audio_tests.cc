@@ -45,10 +45,10 @@ TEST_F(PerformanceAudioTest, DecodesTheAudioBesideThePerformance) {
   ASSERT_TRUE(r.ok()) << r.errors.front().to_string();
   const PerformanceAudio a = load_performance_audio(*r.performance, perf_path);
   EXPECT_TRUE(a.named());
-  ASSERT_TRUE(a.ok()) << a.error;
+  ASSERT_TRUE(a.ok()) << (a.error ? a.error->to_string() : "");
   EXPECT_EQ(a.path, dir_ + "/music/drum.flac");
   EXPECT_EQ(a.audio->samples.size(), t.samples.size());
-  EXPECT_TRUE(a.error.empty());
+  EXPECT_FALSE(a.error.has_value());
 }
 
 TEST_F(PerformanceAudioTest, MissingAudioIsALocatedErrorAndThePerformanceStillLoads) {
@@ -59,7 +59,8 @@ TEST_F(PerformanceAudioTest, MissingAudioIsALocatedErrorAndThePerformanceStillLo
   const PerformanceAudio a = load_performance_audio(*r.performance, perf_path);
   EXPECT_TRUE(a.named());
   EXPECT_FALSE(a.ok());
-  EXPECT_EQ(a.error, perf_path + ":5:12: /audio: " + dir_ + "/music/absent.ogg: cannot open: No such file or directory");
+  ASSERT_TRUE(a.error.has_value());
+  EXPECT_EQ(a.error->to_string(), perf_path + ":5:12: /audio: " + dir_ + "/music/absent.ogg: cannot open: No such file or directory");
 }
 
 TEST_F(PerformanceAudioTest, UndecodableAudioIsALocatedError) {
@@ -69,8 +70,9 @@ TEST_F(PerformanceAudioTest, UndecodableAudioIsALocatedError) {
   ASSERT_TRUE(r.ok());
   const PerformanceAudio a = load_performance_audio(*r.performance, perf_path);
   EXPECT_FALSE(a.ok());
-  EXPECT_EQ(a.error.rfind(perf_path + ":5:12: /audio: " + dir_ + "/music/broken.wav: not a WAV, FLAC or OGG file", 0), 0u)
-      << a.error;
+  ASSERT_TRUE(a.error.has_value());
+  EXPECT_EQ(a.error->to_string().rfind(perf_path + ":5:12: /audio: " + dir_ + "/music/broken.wav: not a WAV, FLAC or OGG file", 0), 0u)
+      << a.error->to_string();
 }
 
 TEST_F(PerformanceAudioTest, NoAudioNamedIsNotAnError) {
@@ -78,7 +80,7 @@ TEST_F(PerformanceAudioTest, NoAudioNamedIsNotAnError) {
   const PerformanceAudio a = load_performance_audio(p, dir_ + "/perf.json");
   EXPECT_FALSE(a.named());
   EXPECT_FALSE(a.ok());
-  EXPECT_TRUE(a.error.empty());
+  EXPECT_FALSE(a.error.has_value());
 }
 
 }  // namespace

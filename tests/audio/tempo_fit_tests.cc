@@ -67,7 +67,7 @@ TEST(TempoFit, FromATrackedDrum) {
   a.samples = track.samples;
   a.sample_rate = track.sample_rate;
   const BeatTracking bt = track_beats(a);
-  ASSERT_TRUE(bt.result) << bt.error;
+  ASSERT_TRUE(bt.result) << message_of(bt.error);
   const TempoSettings s = tempo_from_beats(bt.result->beats);
   EXPECT_TRUE(s.changes.empty());
   EXPECT_NEAR(s.bpm, 118.0, 0.05);

@@ -323,7 +323,7 @@ TEST(Rhythm, AfterFitToTheDrumEveryContactIsWithinHalfAFrameOfABeat) {
   }
   Performance p = make_demo_routine();
   const FitReport fit = fit_to_beats(p, skeleton(), beats);
-  ASSERT_TRUE(fit.error.empty()) << fit.error;
+  ASSERT_FALSE(fit.error) << fit.error->message;
   EXPECT_GT(fit.items, 10u);
   size_t contacts = 0;
   for (const ItemReport& r : p.reports) {
@@ -339,9 +339,9 @@ TEST(Rhythm, AfterFitToTheDrumEveryContactIsWithinHalfAFrameOfABeat) {
   // Bad beat lists: one line, the performance unchanged.
   Performance q = make_demo_routine();
   const std::vector<double> backwards = {1.0, 2.0, 1.5};
-  EXPECT_NE(fit_to_beats(q, skeleton(), backwards).error.find("does not come after"), std::string::npos);
+  EXPECT_NE(message_of(fit_to_beats(q, skeleton(), backwards).error).find("does not come after"), std::string::npos);
   const std::vector<double> one = {1.0};
-  EXPECT_FALSE(fit_to_beats(q, skeleton(), one).error.empty());
+  EXPECT_TRUE(fit_to_beats(q, skeleton(), one).error.has_value());
   EXPECT_TRUE(q.timeline.tracks[0].keys.empty());
 }
 
@@ -352,7 +352,7 @@ TEST(Rhythm, FitToASteadyShortDrumIsOneTempoThatGoesOnAfterIt) {
   for (int k = 0; k < 24; ++k) beats.push_back(0.41 + 0.6 * k + 0.0003 * std::sin(1.7 * k));  // 100 BPM, 14 s
   Performance p = make_demo_routine();
   const FitReport fit = fit_to_beats(p, skeleton(), beats);
-  ASSERT_TRUE(fit.error.empty()) << fit.error;
+  ASSERT_FALSE(fit.error) << fit.error->message;
   ASSERT_TRUE(p.tempo);
   EXPECT_TRUE(p.tempo->settings().changes.empty()) << p.tempo->settings().changes.size() << " tempo changes";
   EXPECT_NEAR(p.tempo->settings().bpm, 100.0, 0.01);

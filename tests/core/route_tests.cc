@@ -34,7 +34,7 @@ RouteRequest request_on(const Performance& stage, RouteStance from, RouteStance 
 // Regenerates the plan as a performance and samples it: at the end of every move each
 // foot is planted on the pole the plan names; at every frame no leg falls short.
 void expect_feasible(const RouteRequest& rq, const RouteResult& r) {
-  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_TRUE(r.feasible) << message_of(r.error);
   Performance p;
   const auto err = route_performance(rq, r, &p);
   ASSERT_FALSE(err) << err->message;
@@ -68,7 +68,7 @@ TEST(Route, DemoStartToTheLastPoles) {
   const Performance demo = make_demo_routine();
   RouteRequest rq = request_on(demo, {demo.start_left_pole, demo.start_right_pole}, {19, 20});
   const RouteResult r = plan_route(rq);
-  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_TRUE(r.feasible) << message_of(r.error);
   EXPECT_GT(r.moves.size(), 3u);
   EXPECT_GT(r.expanded, 0u);
   EXPECT_NEAR(r.cost, r.duration, 1e-9);
@@ -83,7 +83,7 @@ TEST(Route, ViaPolesAreVisitedInOrder) {
   RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
   rq.via = {6, 10};
   const RouteResult r = plan_route(rq);
-  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_TRUE(r.feasible) << message_of(r.error);
   size_t k = 0;
   for (const RouteMove& m : r.moves) {
     if (k < rq.via.size() && (m.item.left_pole == rq.via[k] || m.item.right_pole == rq.via[k])) ++k;
@@ -103,7 +103,7 @@ TEST(Route, PreferStepsAndJumpsCountThem) {
     RouteRequest rq = request_on(stage, {0, 1}, {10, 11});
     rq.prefer = prefer;
     const RouteResult r = plan_route(rq);
-    ASSERT_TRUE(r.feasible) << r.error;
+    ASSERT_TRUE(r.feasible) << message_of(r.error);
     int steps = 0, jumps = 0;
     for (const RouteMove& m : r.moves) (m.item.kind == RoutineItem::Kind::jump ? jumps : steps)++;
     if (prefer == RoutePrefer::steps) {
@@ -223,7 +223,7 @@ void expect_optimal(const Performance& stage, RouteStance from, RouteStance to, 
   rq.via = via;
   rq.max_v0 = max_v0;
   const RouteResult r = plan_route(rq);
-  ASSERT_TRUE(r.feasible) << stage.name << " prefer " << prefer_name(prefer) << ": " << r.error;
+  ASSERT_TRUE(r.feasible) << stage.name << " prefer " << prefer_name(prefer) << ": " << message_of(r.error);
   Brute brute{rq, Skeleton(), {}, {r.cost + 1e-6, r.duration + 1e-6}};
   Performance start = stage;
   start.start_left_pole = from.left;
@@ -335,17 +335,17 @@ TEST(Route, NoRouteNamesTheGap) {
   EXPECT_GT(r.gap->least_v0, 3.0);
   EXPECT_TRUE(r.gap->from_pole == 0 || r.gap->from_pole == 1);
   EXPECT_TRUE(r.gap->to_pole == 2 || r.gap->to_pole == 3);
-  EXPECT_NE(r.error.find("(distance 3.50 m, rise 0.00 m)"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("a jump needs v0 5.86 m/s (--max-v0 3.00)"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("a step a reach of 3.50 m (the longest step here reached"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("the gap from pole " + std::to_string(r.gap->from_pole) + " to pole " +
+  EXPECT_NE(message_of(r.error).find("(distance 3.50 m, rise 0.00 m)"), std::string::npos) << message_of(r.error);
+  EXPECT_NE(message_of(r.error).find("a jump needs v0 5.86 m/s (--max-v0 3.00)"), std::string::npos) << message_of(r.error);
+  EXPECT_NE(message_of(r.error).find("a step a reach of 3.50 m (the longest step here reached"), std::string::npos) << message_of(r.error);
+  EXPECT_NE(message_of(r.error).find("the gap from pole " + std::to_string(r.gap->from_pole) + " to pole " +
                          std::to_string(r.gap->to_pole)),
             std::string::npos)
-      << r.error;
+      << message_of(r.error);
   // With that V0 it crosses.
   rq.max_v0 = 6.5;
   const RouteResult ok = plan_route(rq);
-  EXPECT_TRUE(ok.feasible) << ok.error;
+  EXPECT_TRUE(ok.feasible) << message_of(ok.error);
 }
 
 TEST(Route, BadRequestsAreRefused) {
@@ -353,7 +353,7 @@ TEST(Route, BadRequestsAreRefused) {
   RouteRequest rq = request_on(demo, {1, 0}, {99, 20});
   RouteResult r = plan_route(rq);
   EXPECT_TRUE(r.bad_request);
-  EXPECT_NE(r.error.find("no pole 99"), std::string::npos) << r.error;
+  EXPECT_NE(message_of(r.error).find("no pole 99"), std::string::npos) << message_of(r.error);
   rq.to = {19, 20};
   rq.max_v0 = -1;
   r = plan_route(rq);
@@ -362,7 +362,7 @@ TEST(Route, BadRequestsAreRefused) {
   rq.from = {1, 20};  // 8 m apart: nobody stands there
   r = plan_route(rq);
   EXPECT_TRUE(r.bad_request);
-  EXPECT_NE(r.error.find("cannot stand"), std::string::npos) << r.error;
+  EXPECT_NE(message_of(r.error).find("cannot stand"), std::string::npos) << message_of(r.error);
 }
 
 TEST(Route, StartIsTheGoal) {
@@ -383,7 +383,7 @@ TEST(Route, PlanAfterTheRoutineAndItsPath) {
   // The goal: the pair farthest from where the routine ends, by the poles' ids.
   const RouteStance goal = end == RouteStance{19, 20} ? RouteStance{1, 0} : RouteStance{19, 20};
   const RouteResult r = plan_route_after_routine(demo, goal);
-  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_TRUE(r.feasible) << message_of(r.error);
   ASSERT_FALSE(r.moves.empty());
   EXPECT_EQ(r.moves.back().item.left_pole, goal.left);
   EXPECT_EQ(r.moves.back().item.right_pole, goal.right);
@@ -422,14 +422,14 @@ TEST(Route, PlanAfterTheRoutineAndItsPath) {
   const RouteResult bad = plan_route_after_routine(broken, goal);
   EXPECT_FALSE(bad.feasible);
   EXPECT_TRUE(bad.bad_request);
-  EXPECT_NE(bad.error.find("the routine before the route does not generate"), std::string::npos) << bad.error;
+  EXPECT_NE(message_of(bad.error).find("the routine before the route does not generate"), std::string::npos) << message_of(bad.error);
 }
 
 TEST(Route, TwoHundredPolesCornerToCorner) {
   const Performance s = stage_of("random:200");
   RouteRequest rq = request_on(s, {s.start_left_pole, s.start_right_pole}, far_corner_stance(s));
   const RouteResult r = plan_route(rq);
-  ASSERT_TRUE(r.feasible) << r.error;
+  ASSERT_TRUE(r.feasible) << message_of(r.error);
   expect_feasible(rq, r);
 }
 

@@ -29,8 +29,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace meihua::audio;
   AudioResult r = decode_audio_memory(std::span<const uint8_t>(data, size), "fuzz.wav");
   if (!r.ok()) {
-    if (r.error.rfind("fuzz.wav: ", 0) != 0 || r.error.find('\n') != std::string::npos) {
-      std::fprintf(stderr, "bad error line: %s\n", r.error.c_str());
+    const std::string line = meihua::message_of(r.error);
+    if (line.rfind("fuzz.wav: ", 0) != 0 || line.find('\n') != std::string::npos) {
+      std::fprintf(stderr, "bad error line: %s\n", line.c_str());
       std::abort();
     }
     return 0;
@@ -58,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (size_t i = 1; i < br.beats.size(); ++i) {
         if (!(br.beats[i] > br.beats[i - 1])) std::abort();
       }
-    } else if (bt.error.empty()) {
+    } else if (!bt.error) {
       std::abort();
     }
   }

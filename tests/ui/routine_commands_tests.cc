@@ -58,7 +58,7 @@ TEST(RoutineCommands, EightPolesARouteAGestureAndAJumpSavedAndReopened) {
   }
   ASSERT_EQ(m.doc.poles.size(), 8u);
   const RouteResult plan = plan_route_from_end(m, {6, 7});
-  ASSERT_TRUE(plan.feasible) << plan.error;
+  ASSERT_TRUE(plan.feasible) << message_of(plan.error);
   ASSERT_TRUE(append_route(m, plan)) << m.status;
   EXPECT_EQ(m.doc.routine.size(), plan.moves.size());
   RoutineItem gesture;

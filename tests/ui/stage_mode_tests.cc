@@ -44,7 +44,7 @@ TEST(StageMode, RouteFromTheFirstPoleToTheLast) {
   const Result r = pick_pole_click(m, s, 7);  // right foot: both on pole 7
   ASSERT_TRUE(r) << m.status;
   EXPECT_EQ(s.pick, PolePick::none);
-  ASSERT_TRUE(s.plan.feasible) << s.plan.error;
+  ASSERT_TRUE(s.plan.feasible) << message_of(s.plan.error);
   ASSERT_FALSE(s.plan.moves.empty());
   EXPECT_GE(s.plan_path.size(), 2u);
   EXPECT_NEAR(s.plan_path.back().x, place(7).x, 1e-4f);
@@ -107,7 +107,7 @@ TEST(StageMode, ReplaceTheSelectedItemsWithAPlan) {
   s.plan_replace = true;
   s.goal = {7, 7};
   plan_to_goal(m, s);
-  ASSERT_TRUE(s.plan.feasible) << s.plan.error;
+  ASSERT_TRUE(s.plan.feasible) << message_of(s.plan.error);
   EXPECT_EQ(s.plan_first, 1u);
   EXPECT_EQ(s.plan_end, n);
   const RoutineItem first = m.doc.routine[0];
