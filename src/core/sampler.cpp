@@ -49,6 +49,23 @@ const std::array<JointLimits, 4>& sampling_limits() {
   return limits;
 }
 
+// Forward kinematics in two passes: the chain from the pelvis to both clavicles (the
+// arms' IK parents) before the limb solves, every other joint after them. Each list
+// keeps parents before children.
+constexpr int kChain[] = {joint::pelvis, joint::spine, joint::chest, joint::left_clavicle, joint::right_clavicle};
+constexpr int kBelowChain[] = {joint::neck,       joint::head,        joint::left_shoulder,  joint::left_elbow,
+                               joint::left_wrist, joint::right_shoulder, joint::right_elbow, joint::right_wrist,
+                               joint::left_hip,   joint::left_knee,   joint::left_ankle,     joint::left_toe,
+                               joint::right_hip,  joint::right_knee,  joint::right_ankle,    joint::right_toe};
+static_assert(std::size(kChain) + std::size(kBelowChain) == kJointCount);
+
+// Joint j's model matrix from its local transform and its parent's model matrix.
+void place(PoseSample& out, std::span<const int16_t> parents, int j) {
+  const int p = parents[static_cast<size_t>(j)];
+  const Transform& local = out.local[static_cast<size_t>(j)];
+  out.model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : child_model(out.model[static_cast<size_t>(p)], local);
+}
+
 }  // namespace
 
 glm::vec3 default_palm_position(const Skeleton& skeleton, Side side) {
@@ -111,11 +128,7 @@ bool SamplePoseJob::run() const {
 
   // The chain from the pelvis to both clavicles (the arms' IK parents).
   const auto parents = skel.parents();
-  for (int j : {joint::pelvis, joint::spine, joint::chest, joint::left_clavicle, joint::right_clavicle}) {
-    const int p = parents[static_cast<size_t>(j)];
-    const Transform& local = out.local[static_cast<size_t>(j)];
-    out.model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : child_model(out.model[static_cast<size_t>(p)], local);
-  }
+  for (int j : kChain) place(out, parents, j);
 
   for (size_t li = 0; li < kLimbs.size(); ++li) {
     const Limb limb = kLimbs[li];
@@ -170,11 +183,9 @@ bool SamplePoseJob::run() const {
     }
   }
 
-  LocalToModelJob fk;
-  fk.parents = parents;
-  fk.local = out.local;
-  fk.model = out.model;
-  fk.run();
+  // FK for the joints below the chain (its five are placed already, from the same
+  // locals: the limb solves change only the limbs' rotations).
+  for (int j : kBelowChain) place(out, parents, j);
 
   out.lion_head = lion_head_frame(skel, out.model[joint::left_wrist], out.model[joint::right_wrist],
                                   out.model[joint::chest]);
