@@ -63,7 +63,19 @@ static_assert(std::size(kChain) + std::size(kBelowChain) == kJointCount);
 void place(PoseSample& out, std::span<const int16_t> parents, int j) {
   const int p = parents[static_cast<size_t>(j)];
   const Transform& local = out.local[static_cast<size_t>(j)];
-  out.model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : child_model(out.model[static_cast<size_t>(p)], local);
+  if (p < 0) {
+    out.model[static_cast<size_t>(j)] = local.matrix();
+  } else if (local.rotation == glm::identity<glm::quat>()) {
+    // Half the joints keep their bind rotation, the identity: the parent's axes carry over
+    // as they are (child_model would multiply them by the identity matrix's ones and zeros).
+    const glm::mat4& parent = out.model[static_cast<size_t>(p)];
+    const glm::vec3& t = local.translation;
+    glm::mat4& m = out.model[static_cast<size_t>(j)];
+    m = parent;
+    m[3] = parent[0] * t.x + parent[1] * t.y + parent[2] * t.z + parent[3];
+  } else {
+    out.model[static_cast<size_t>(j)] = child_model(out.model[static_cast<size_t>(p)], local);
+  }
 }
 
 }  // namespace
@@ -98,6 +110,70 @@ glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& sh
   return glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
 }
 
+namespace {
+
+// The pelvis placement every limb goal is measured from.
+struct Stance {
+  glm::vec3 pelvis_pos;
+  float pelvis_yaw;
+  glm::quat heading;  // yaw_rotation(pelvis_yaw)
+};
+
+// A track's value, and whether the track has keys at all (an empty one gives the
+// documented default instead, see default_palm_position()).
+const TrackValue& value_of(const PoseSample& out, TrackId id) { return out.tracks[static_cast<size_t>(id)]; }
+bool has_keys(const Performance& perf, TrackId id) { return !track_of(perf, id).keys.empty(); }
+
+// A leg's goal: the ankle above the foot track's sole point, the foot flat and turned to
+// its yaw, the knee pointing between the toes and the hips.
+void set_leg_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, const PoseSample& out,
+                  const Stance& stance) {
+  const Side side = limb_side(ik.limb);
+  const LimbJoints lj = limb_joints(ik.limb);
+  const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
+  glm::vec3 sole;
+  float yaw;
+  if (has_keys(perf, foot)) {
+    sole = value_of(out, foot).position;
+    yaw = value_of(out, foot).yaw;
+  } else {
+    const glm::vec3 bind_sole = skel.bind_position(lj.end) + skel.sole_offset();
+    sole = stance.pelvis_pos + stance.heading * (bind_sole - skel.bind_position(joint::pelvis));
+    yaw = stance.pelvis_yaw;
+  }
+  // A flat foot turned to its yaw; the ankle sits above the sole point.
+  ik.goal_rotation = yaw_rotation(yaw);
+  ik.goal_position = sole - ik.goal_rotation * skel.sole_offset();
+  ik.swivel = value_of(out, side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
+  // The knee points between the toes and the hips (the default pole follows the
+  // pelvis alone), so a turned foot shares its yaw between the hip and the ankle.
+  const float knee_yaw = stance.pelvis_yaw + 0.5f * std::remainder(yaw - stance.pelvis_yaw, 2.0f * kPi);
+  const glm::quat knee_heading = yaw_rotation(knee_yaw);
+  const glm::vec3 hip_offset = skel.bind_local()[static_cast<size_t>(lj.root)].translation;
+  const glm::vec3 hip = glm::vec3(ik.parent_model * glm::vec4(hip_offset, 1.0f));
+  glm::vec3 axis = ik.goal_position - hip;
+  const float axis_len = glm::length(axis);
+  axis = axis_len > 1e-5f ? axis / axis_len : glm::vec3(0.0f, -1.0f, 0.0f);
+  ik.pole = glm::cross(axis, knee_heading * glm::vec3(1.0f, 0.0f, 0.0f)) + knee_heading * glm::vec3(0.0f, 0.0f, 0.1f);
+}
+
+// An arm's goal: the wrist behind the hand track's palm centre, gripping the lion head
+// (grip_rotation()); the elbow takes the IK's default pole.
+void set_arm_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, const PoseSample& out,
+                  const Stance& stance) {
+  const Side side = limb_side(ik.limb);
+  const TrackId hand = side == Side::left ? TrackId::left_hand : TrackId::right_hand;
+  const glm::vec3 palm_local = has_keys(perf, hand) ? value_of(out, hand).position : default_palm_position(skel, side);
+  const glm::vec3 palm = stance.pelvis_pos + stance.heading * palm_local;
+  const glm::vec3 shoulder_offset = skel.bind_local()[static_cast<size_t>(limb_joints(ik.limb).root)].translation;
+  const glm::vec3 shoulder = glm::vec3(ik.parent_model * glm::vec4(shoulder_offset, 1.0f));
+  ik.goal_rotation = grip_rotation(side, stance.heading, shoulder, palm);
+  ik.goal_position = palm - ik.goal_rotation * skel.grip_offset(side);
+  ik.swivel = value_of(out, side == Side::left ? TrackId::left_arm_swivel : TrackId::right_arm_swivel).position.x;
+}
+
+}  // namespace
+
 bool SamplePoseJob::validate() const {
   return performance != nullptr && skeleton != nullptr && output != nullptr && std::isfinite(time);
 }
@@ -113,71 +189,42 @@ bool SamplePoseJob::run() const {
     TrackValue& v = out.tracks[static_cast<size_t>(t)];
     v = evaluate_track(perf.timeline.tracks[static_cast<size_t>(t)].keys, time, perf.g, v.segment);
   }
-  auto value = [&](TrackId id) -> const TrackValue& { return out.tracks[static_cast<size_t>(id)]; };
-  auto has_keys = [&](TrackId id) { return !track_of(perf, id).keys.empty(); };
 
   // Pelvis: its local transform is its world placement.
-  const glm::vec3 pelvis_pos = has_keys(TrackId::pelvis) ? value(TrackId::pelvis).position
-                                                         : glm::vec3(0.0f, skel.pelvis_height(), 0.0f);
-  const float pelvis_yaw = has_keys(TrackId::pelvis) ? value(TrackId::pelvis).yaw : perf.start_yaw;
-  const glm::quat heading = yaw_rotation(pelvis_yaw);
+  Stance stance;
+  stance.pelvis_pos = has_keys(perf, TrackId::pelvis) ? value_of(out, TrackId::pelvis).position
+                                                      : glm::vec3(0.0f, skel.pelvis_height(), 0.0f);
+  stance.pelvis_yaw = has_keys(perf, TrackId::pelvis) ? value_of(out, TrackId::pelvis).yaw : perf.start_yaw;
+  stance.heading = yaw_rotation(stance.pelvis_yaw);
 
   const auto bind = skel.bind_local();
   for (size_t j = 0; j < static_cast<size_t>(kJointCount); ++j) out.local[j] = bind[j];
-  out.local[joint::pelvis] = {pelvis_pos, heading};
+  out.local[joint::pelvis] = {stance.pelvis_pos, stance.heading};
 
   // The chain from the pelvis to both clavicles (the arms' IK parents).
   const auto parents = skel.parents();
   for (int j : kChain) place(out, parents, j);
 
+  // Every goal first, then the four solves: the goals of different limbs do not wait
+  // on one another (nor on any solve), so their square roots and divisions overlap.
+  std::array<LimbIkJob, 4> jobs;
   for (size_t li = 0; li < kLimbs.size(); ++li) {
-    const Limb limb = kLimbs[li];
-    const Side side = limb_side(limb);
-    const LimbJoints lj = limb_joints(limb);
-    LimbIkJob ik;
+    LimbIkJob& ik = jobs[li];
     ik.skeleton = &skel;
-    ik.limb = limb;
-    ik.parent_model = out.model[static_cast<size_t>(lj.parent)];
+    ik.limb = kLimbs[li];
+    ik.parent_model = out.model[static_cast<size_t>(limb_joints(ik.limb).parent)];
     ik.apply_limits = apply_limits;
     ik.limits = &sampling_limits()[li];
     ik.pose = out.local;
     ik.result = &out.ik[li];
-    if (is_leg(limb)) {
-      const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
-      glm::vec3 sole;
-      float yaw;
-      if (has_keys(foot)) {
-        sole = value(foot).position;
-        yaw = value(foot).yaw;
-      } else {
-        const glm::vec3 bind_sole = skel.bind_position(lj.end) + skel.sole_offset();
-        sole = pelvis_pos + heading * (bind_sole - skel.bind_position(joint::pelvis));
-        yaw = pelvis_yaw;
-      }
-      // A flat foot turned to its yaw; the ankle sits above the sole point.
-      ik.goal_rotation = yaw_rotation(yaw);
-      ik.goal_position = sole - ik.goal_rotation * skel.sole_offset();
-      ik.swivel = value(side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
-      // The knee points between the toes and the hips (the default pole follows the
-      // pelvis alone), so a turned foot shares its yaw between the hip and the ankle.
-      const float knee_yaw = pelvis_yaw + 0.5f * std::remainder(yaw - pelvis_yaw, 2.0f * kPi);
-      const glm::quat knee_heading = yaw_rotation(knee_yaw);
-      const glm::vec3 hip = glm::vec3(ik.parent_model * glm::vec4(bind[static_cast<size_t>(lj.root)].translation, 1.0f));
-      glm::vec3 axis = ik.goal_position - hip;
-      const float axis_len = glm::length(axis);
-      axis = axis_len > 1e-5f ? axis / axis_len : glm::vec3(0.0f, -1.0f, 0.0f);
-      ik.pole = glm::cross(axis, knee_heading * glm::vec3(1.0f, 0.0f, 0.0f)) + knee_heading * glm::vec3(0.0f, 0.0f, 0.1f);
+    if (is_leg(ik.limb)) {
+      set_leg_goal(ik, perf, skel, out, stance);
     } else {
-      const TrackId hand = side == Side::left ? TrackId::left_hand : TrackId::right_hand;
-      const glm::vec3 palm_local = has_keys(hand) ? value(hand).position : default_palm_position(skel, side);
-      const glm::vec3 palm = pelvis_pos + heading * palm_local;
-      const glm::vec3 shoulder = glm::vec3(out.model[static_cast<size_t>(lj.parent)] *
-                                           glm::vec4(bind[static_cast<size_t>(lj.root)].translation, 1.0f));
-      ik.goal_rotation = grip_rotation(side, heading, shoulder, palm);
-      ik.goal_position = palm - ik.goal_rotation * skel.grip_offset(side);
-      ik.swivel = value(side == Side::left ? TrackId::left_arm_swivel : TrackId::right_arm_swivel).position.x;
+      set_arm_goal(ik, perf, skel, out, stance);
     }
-    if (!ik.run()) {
+  }
+  for (size_t li = 0; li < kLimbs.size(); ++li) {
+    if (!jobs[li].run()) {
       // Only a non-finite goal fails (the loader rejects those); keep the bind limb.
       out.ik[li] = IkResult{};
     }
@@ -197,10 +244,10 @@ bool SamplePoseJob::run() const {
     const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
     const auto& keys = track_of(perf, foot).keys;
     out.planted[s] = -1;
-    const int pole_id = resting_pole(keys, value(foot).segment);
+    const int pole_id = resting_pole(keys, value_of(out, foot).segment);
     if (pole_id >= 0) {
       const Pole* pole = perf.find_pole(pole_id);
-      if (pole && on_pole_top(*pole, value(foot).position)) out.planted[s] = pole_id;
+      if (pole && on_pole_top(*pole, value_of(out, foot).position)) out.planted[s] = pole_id;
     }
   }
   return true;
