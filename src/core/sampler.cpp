@@ -147,7 +147,7 @@ void set_leg_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, 
   ik.swivel = value_of(out, side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
   // The knee points between the toes and the hips (the default pole follows the
   // pelvis alone), so a turned foot shares its yaw between the hip and the ankle.
-  const float knee_yaw = stance.pelvis_yaw + 0.5f * std::remainder(yaw - stance.pelvis_yaw, 2.0f * kPi);
+  const float knee_yaw = stance.pelvis_yaw + 0.5f * remainder_turn(yaw - stance.pelvis_yaw);
   const glm::quat knee_heading = yaw_rotation(knee_yaw);
   const glm::vec3 hip_offset = skel.bind_local()[static_cast<size_t>(lj.root)].translation;
   const glm::vec3 hip = glm::vec3(ik.parent_model * glm::vec4(hip_offset, 1.0f));

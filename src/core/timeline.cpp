@@ -1,5 +1,6 @@
 #include "core/timeline.h"
 #include "core/performance.h"
+#include "core/transform.h"
 
 #include <algorithm>
 #include <cmath>
@@ -88,9 +89,8 @@ TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hin
   const Key& b = keys[static_cast<size_t>(i) + 1];
   const double span = b.time - a.time;
   const double u = span > 0.0 ? std::clamp((t - a.time) / span, 0.0, 1.0) : 1.0;
-  float yaw_delta = b.yaw - a.yaw;
   // Shorter way round.
-  yaw_delta = std::remainder(yaw_delta, 2.0f * 3.14159265358979f);
+  const float yaw_delta = remainder_turn(b.yaw - a.yaw);
   out.segment = i;
   if (a.interp == Interp::ballistic) {
     // p(tau) = p0 + v tau + a tau^2 / 2 with v chosen so p(span) = p1.

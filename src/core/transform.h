@@ -52,4 +52,12 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float deg_to_rad(float d) { return d * (kPi / 180.0f); }
 constexpr float rad_to_deg(float r) { return r * (180.0f / kPi); }
 
+// std::remainder(x, 2 pi): x less the nearest whole number of turns, in [-pi, pi]. An x
+// already in there is its own remainder, exactly, so the library call (some 80
+// instructions) is made only for the others; yaw differences nearly always are in there.
+inline float remainder_turn(float x) {
+  constexpr float turn = 2.0f * kPi;
+  return std::fabs(x) <= 0.5f * turn ? x : std::remainder(x, turn);
+}
+
 }  // namespace meihua
