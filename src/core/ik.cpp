@@ -39,11 +39,22 @@ dvec3 any_perpendicular(const dvec3& n) {
   return glm::normalize(glm::cross(n, other));
 }
 
+bool finite_limits(const JointLimits& l) {
+  const float v[] = {l.swivel_min, l.swivel_max, l.mid_flex_max, l.root_swing_max, l.root_twist_min,
+                     l.root_twist_max, l.end_swing_max, l.end_twist_min, l.end_twist_max};
+  for (float x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return l.swivel_min <= l.swivel_max && l.mid_flex_max >= 0.0f && l.root_swing_max >= 0.0f &&
+         l.end_swing_max >= 0.0f && l.root_twist_min <= l.root_twist_max && l.end_twist_min <= l.end_twist_max;
+}
+
 // Derived constants of one JointLimits: cosines and half-angle tangents, so the
 // per-phi checks need no trigonometry.
 // (No member initialisers: make_terms() sets every field, and a trivially
 // constructible thread_local needs no initialisation guard.)
 struct LimitTerms {
+  bool valid;  // finite_limits(): remembered with the rest, so a job checks it for free
   double swivel_min, swivel_max;
   bool swivel_full;
   double flex_max, cos_flex_max;
@@ -57,6 +68,7 @@ struct LimitTerms {
 
 LimitTerms make_terms(const JointLimits& l) {
   LimitTerms t{};
+  t.valid = finite_limits(l);
   t.swivel_min = l.swivel_min;
   t.swivel_max = l.swivel_max;
   t.swivel_full = static_cast<double>(l.swivel_max) - l.swivel_min >= kTwoPi - 1e-9;
@@ -94,7 +106,7 @@ const LimitTerms& terms_for(const JointLimits& l) {
   thread_local TermsMemo memo;
   // Callers cycle through their limbs in order: the slot after the last hit comes first.
   for (int k = 1; k <= memo.used; ++k) {
-    const int i = (memo.last + k) % memo.used;
+    const int i = memo.last + k < memo.used ? memo.last + k : memo.last + k - memo.used;  // (last + k) % used
     if (std::memcmp(memo.key[i], &l, sizeof(JointLimits)) == 0) {
       memo.last = i;
       return memo.terms[i];
@@ -187,7 +199,9 @@ struct Solver {
 };
 
 bool in_swivel_range(double phi, const LimitTerms& t) {
-  if (t.swivel_full) return true;
+  // Inside [min, max] as it stands (the usual case, e.g. swivel 0): the wrapped test below
+  // would say so too, without the division and floor.
+  if (t.swivel_full || (phi >= t.swivel_min && phi <= t.swivel_max)) return true;
   double x = phi - t.swivel_min;
   x -= kTwoPi * std::floor(x / kTwoPi);
   return t.swivel_min + x <= t.swivel_max + 1e-12 || x >= kTwoPi - 1e-12;
@@ -412,16 +426,6 @@ bool all_finite(const float* values, int count) {
   return bad == 0;
 }
 
-bool finite_limits(const JointLimits& l) {
-  const float v[] = {l.swivel_min, l.swivel_max, l.mid_flex_max, l.root_swing_max, l.root_twist_min,
-                     l.root_twist_max, l.end_swing_max, l.end_twist_min, l.end_twist_max};
-  for (float x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return l.swivel_min <= l.swivel_max && l.mid_flex_max >= 0.0f && l.root_swing_max >= 0.0f &&
-         l.end_swing_max >= 0.0f && l.root_twist_min <= l.root_twist_max && l.end_twist_min <= l.end_twist_max;
-}
-
 }  // namespace
 
 glm::vec3 limb_hinge_axis(Limb limb) {
@@ -482,49 +486,66 @@ const JointLimits& default_limits(Limb limb) {
   return limits[static_cast<size_t>(limb)];
 }
 
-// validate() and run() share this: the limb's bind geometry, or nullptr when the job
-// is not valid.
-const LimbGeometry* checked_geometry(const LimbIkJob& job) {
-  if (job.skeleton == nullptr || job.pose.size() < static_cast<size_t>(kJointCount)) return nullptr;
-  if (static_cast<unsigned>(job.limb) > static_cast<unsigned>(Limb::right_leg)) return nullptr;
-  if (!all_finite(&job.parent_model[0][0], 16)) return nullptr;
+// The terms of limits_for(limb), derived once.
+const LimitTerms& default_terms(Limb limb) {
+  static const std::array<LimitTerms, 4> terms = {
+      make_terms(default_limits(Limb::left_arm)), make_terms(default_limits(Limb::right_arm)),
+      make_terms(default_limits(Limb::left_leg)), make_terms(default_limits(Limb::right_leg))};
+  return terms[static_cast<size_t>(limb)];
+}
+
+// What validate() and run() share: the limb's bind geometry and the limit terms to solve
+// with (both looked up once per solve).
+struct CheckedJob {
+  const LimbGeometry* geometry = nullptr;  // nullptr when the job is not valid
+  const LimitTerms* terms = nullptr;       // nullptr without apply_limits
+};
+
+CheckedJob check(const LimbIkJob& job) {
+  if (job.skeleton == nullptr || job.pose.size() < static_cast<size_t>(kJointCount)) return {};
+  if (static_cast<unsigned>(job.limb) > static_cast<unsigned>(Limb::right_leg)) return {};
+  if (!all_finite(&job.parent_model[0][0], 16)) return {};
   const glm::vec4 row3(job.parent_model[0][3], job.parent_model[1][3], job.parent_model[2][3], job.parent_model[3][3]);
-  if (row3 != glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)) return nullptr;
+  if (row3 != glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)) return {};
   // A rigid parent: orthonormal, right-handed rotation columns.
   const glm::mat3 rot(job.parent_model);
   for (int i = 0; i < 3; ++i) {
     for (int j = i; j < 3; ++j) {
       const float want = i == j ? 1.0f : 0.0f;
-      if (std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f) return nullptr;
+      if (std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f) return {};
     }
   }
-  if (glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f) return nullptr;
+  if (glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f) return {};
   const float inputs[8] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
                            job.goal_rotation.y, job.goal_rotation.z, job.goal_rotation.w, job.swivel};
-  if (!all_finite(inputs, 8)) return nullptr;
-  if (!(glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f)) return nullptr;
-  if (job.pole && (!all_finite(&job.pole->x, 3) || !(glm::dot(*job.pole, *job.pole) > 1e-12f))) return nullptr;
-  if (job.limits && !finite_limits(*job.limits)) return nullptr;
+  if (!all_finite(inputs, 8)) return {};
+  if (!(glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f)) return {};
+  if (job.pole && (!all_finite(&job.pole->x, 3) || !(glm::dot(*job.pole, *job.pole) > 1e-12f))) return {};
+  // Limits the caller gives are checked even without apply_limits (validate() says so).
+  const LimitTerms* terms = job.limits ? &terms_for(*job.limits) : nullptr;
+  if (terms && !terms->valid) return {};
   const LimbJoints lj = limb_joints(job.limb);
   const LimbGeometry& geo = limb_geometry(*job.skeleton, job.limb, lj);
-  if (!geo.straight) return nullptr;
+  if (!geo.straight) return {};
   const glm::vec3& root_t = job.pose[static_cast<size_t>(lj.root)].translation;
-  if (!all_finite(&root_t.x, 3)) return nullptr;
+  if (!all_finite(&root_t.x, 3)) return {};
   // Bones never stretch: the pose keeps the bind offsets.
   const double tol = 1e-5 * (geo.l1 + geo.l2);
   const dvec3 mid_off = dvec3(job.pose[static_cast<size_t>(lj.mid)].translation) - geo.t1;
   const dvec3 end_off = dvec3(job.pose[static_cast<size_t>(lj.end)].translation) - geo.t2;
   // Written so NaN fails too.
-  if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return nullptr;
-  return &geo;
+  if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return {};
+  if (!job.apply_limits) return {&geo, nullptr};
+  return {&geo, terms ? terms : &default_terms(job.limb)};
 }
 
 }  // namespace
 
-bool LimbIkJob::validate() const { return checked_geometry(*this) != nullptr; }
+bool LimbIkJob::validate() const { return check(*this).geometry != nullptr; }
 
 bool LimbIkJob::run() const {
-  const LimbGeometry* geo = checked_geometry(*this);
+  const CheckedJob checked = check(*this);
+  const LimbGeometry* geo = checked.geometry;
   if (geo == nullptr) return false;
   const LimbJoints lj = limb_joints(limb);
   const double l1 = geo->l1, l2 = geo->l2;
@@ -542,8 +563,7 @@ bool LimbIkJob::run() const {
   const dvec3 w = (dvec3(goal_position) - parent_t) * parent_m;
   sv.goal_q = glm::conjugate(parent_q) * glm::normalize(dquat(goal_rotation));
 
-  const LimitTerms* terms = nullptr;
-  if (apply_limits) terms = limits ? &terms_for(*limits) : &terms_for(default_limits(limb));
+  const LimitTerms* terms = checked.terms;
 
   // 1. Reach: clamp the distance into the shell the elbow/knee can make.
   const double dmax = l1 + l2, dmin0 = std::fabs(l1 - l2);
@@ -590,19 +610,20 @@ bool LimbIkJob::run() const {
   if (terms) phi = clamp_to_swivel_range(phi, *terms);
   dquat root_q = phi == 0.0 ? sv.root_rotation(1.0, 0.0) : sv.root_rotation(std::cos(phi), std::sin(phi));
 
+  // 5. The end rotation takes what is left of the goal orientation.
+  dquat end_q = sv.end_rotation(root_q);
+
   // 6. Limits: keep that swivel if every angle fits, else the nearest one that does.
   bool limited = false;
   if (terms) {
-    JointMeasures m[2];
-    sv.measures(root_q, m);
+    const JointMeasures m[2] = {measure(root_q, sv.a1), measure(end_q, sv.a1)};  // as Solver::measures
     if (!feasible(m, *terms)) {
       limited = !limited_swivel(sv, *terms, wrap_angle(static_cast<double>(swivel)), &phi);
       root_q = sv.root_rotation(std::cos(phi), std::sin(phi));
+      end_q = sv.end_rotation(root_q);
     }
   }
 
-  // 5. The end rotation takes what is left of the goal orientation.
-  const dquat end_q = sv.end_rotation(root_q);
   pose[static_cast<size_t>(lj.root)].rotation = glm::quat(root_q);
   pose[static_cast<size_t>(lj.mid)].rotation = glm::quat(sv.mid_q);
   pose[static_cast<size_t>(lj.end)].rotation = glm::quat(end_q);

@@ -26,22 +26,6 @@ std::string_view joint_name(int joint_index) {
   return kJointNames[static_cast<size_t>(joint_index)];
 }
 
-LimbJoints limb_joints(Limb limb) {
-  switch (limb) {
-    case Limb::left_arm: return {joint::left_clavicle, joint::left_shoulder, joint::left_elbow, joint::left_wrist};
-    case Limb::right_arm: return {joint::right_clavicle, joint::right_shoulder, joint::right_elbow, joint::right_wrist};
-    case Limb::left_leg: return {joint::pelvis, joint::left_hip, joint::left_knee, joint::left_ankle};
-    case Limb::right_leg: return {joint::pelvis, joint::right_hip, joint::right_knee, joint::right_ankle};
-  }
-  return {};
-}
-
-bool is_leg(Limb limb) { return limb == Limb::left_leg || limb == Limb::right_leg; }
-
-Side limb_side(Limb limb) {
-  return (limb == Limb::left_arm || limb == Limb::left_leg) ? Side::left : Side::right;
-}
-
 std::string_view limb_name(Limb limb) {
   switch (limb) {
     case Limb::left_arm: return "left-arm";

@@ -45,9 +45,20 @@ constexpr std::array<Limb, 4> kLimbs{Limb::left_arm, Limb::right_arm, Limb::left
 struct LimbJoints {
   int16_t parent, root, mid, end;
 };
-LimbJoints limb_joints(Limb limb);
-bool is_leg(Limb limb);
-Side limb_side(Limb limb);
+// Inline: the sampler and the limb IK ask these several times per limb per frame.
+constexpr LimbJoints limb_joints(Limb limb) {
+  switch (limb) {
+    case Limb::left_arm: return {joint::left_clavicle, joint::left_shoulder, joint::left_elbow, joint::left_wrist};
+    case Limb::right_arm: return {joint::right_clavicle, joint::right_shoulder, joint::right_elbow, joint::right_wrist};
+    case Limb::left_leg: return {joint::pelvis, joint::left_hip, joint::left_knee, joint::left_ankle};
+    case Limb::right_leg: return {joint::pelvis, joint::right_hip, joint::right_knee, joint::right_ankle};
+  }
+  return {};
+}
+constexpr bool is_leg(Limb limb) { return limb == Limb::left_leg || limb == Limb::right_leg; }
+constexpr Side limb_side(Limb limb) {
+  return (limb == Limb::left_arm || limb == Limb::left_leg) ? Side::left : Side::right;
+}
 // "left-arm", "right-arm", "left-leg", "right-leg".
 std::string_view limb_name(Limb limb);
 std::optional<Limb> parse_limb(std::string_view name);
