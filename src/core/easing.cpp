@@ -67,7 +67,10 @@ double solve_bracketed(const Cubic& x, double u) {
     // within ~1e-9 of the curve. Relative to the distance from the nearer end, because
     // where x'(s) vanishes at an end the steps from a start at u grow only geometrically
     // (x = s^3 from u = 6e-11: 6e-11, 1.2e-10, ... up to the root 4e-4).
-    if (std::fabs(next - s) < 1e-10 * std::fmin(next, 1.0 - next)) return next;
+    // (next is inside the bracket, never NaN: a comparison does what std::fmin would,
+    // without its library call.)
+    const double from_end = next < 1.0 - next ? next : 1.0 - next;
+    if (std::fabs(next - s) < 1e-10 * from_end) return next;
     s = next;
   }
   return s;
