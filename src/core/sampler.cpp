@@ -184,11 +184,8 @@ bool SamplePoseJob::run() const {
   const Skeleton& skel = *skeleton;
   PoseSample& out = *output;
   out.time = time;
-  for (int t = 0; t < kTrackCount; ++t) {
-    // The output's previous segment is the hint: the next frame is nearly always in it.
-    TrackValue& v = out.tracks[static_cast<size_t>(t)];
-    v = evaluate_track(perf.timeline.tracks[static_cast<size_t>(t)].keys, time, perf.g, v.segment);
-  }
+  // The output's previous segments are the hints: the next frame is nearly always in them.
+  evaluate_tracks(perf.timeline, time, perf.g, out.tracks);
 
   // Pelvis: its local transform is its world placement.
   Stance stance;

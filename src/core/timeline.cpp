@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace meihua {
 namespace {
@@ -72,9 +73,39 @@ int find_segment(std::span<const Key> keys, double t, int hint) {
   return find_segment(keys, t);
 }
 
-TrackValue evaluate_track(std::span<const Key> keys, double t, double g) { return evaluate_track(keys, t, g, -2); }
+namespace {
 
-TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint) {
+// Eased fractions already found at one time, by time fraction and ease: the tracks of one
+// poser group share key times and eases, so their segments ease alike. The key is
+// compared bit for bit, so a hit returns exactly what ease() would.
+class EaseShare {
+ public:
+  double ease(const Ease& e, double u) {
+    for (int i = 0; i < count_; ++i) {
+      if (std::memcmp(&keys_[i].u, &u, sizeof u) == 0 && std::memcmp(&keys_[i].ease, &e, sizeof e) == 0) return f_[i];
+    }
+    const double f = meihua::ease(e, u);
+    if (count_ < kTrackCount) {
+      keys_[count_] = {u, e};
+      f_[count_++] = f;
+    }
+    return f;
+  }
+
+ private:
+  struct Key {
+    double u;
+    Ease ease;
+  };
+  std::array<Key, kTrackCount> keys_;  // (no initialisers: only the first count_ are read)
+  std::array<double, kTrackCount> f_;
+  int count_ = 0;
+};
+static_assert(sizeof(Ease) == 4 * sizeof(float), "Ease compared as four floats, no padding");
+
+// evaluate_track, easing through `ease_fn(ease, u)`.
+template <class EaseFn>
+TrackValue evaluate(std::span<const Key> keys, double t, double g, int hint, EaseFn&& ease_fn) {
   TrackValue out;
   if (keys.empty()) return out;
   const int i = find_segment(keys, t, hint);
@@ -104,12 +135,28 @@ TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hin
     return out;
   }
   // In double until the result (docs/design.md §4.3).
-  const double f = ease(a.ease, u);
+  const double f = ease_fn(a.ease, u);
   const glm::dvec3 p0(a.position);
   out.fraction = static_cast<float>(f);
   out.position = glm::vec3(p0 + (glm::dvec3(b.position) - p0) * f);
   out.yaw = static_cast<float>(static_cast<double>(a.yaw) + static_cast<double>(yaw_delta) * f);
   return out;
+}
+
+}  // namespace
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g) { return evaluate_track(keys, t, g, -2); }
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint) {
+  return evaluate(keys, t, g, hint, [](const Ease& e, double u) { return ease(e, u); });
+}
+
+void evaluate_tracks(const Timeline& timeline, double t, double g, std::span<TrackValue, kTrackCount> values) {
+  EaseShare share;
+  for (size_t i = 0; i < static_cast<size_t>(kTrackCount); ++i) {
+    values[i] = evaluate(timeline.tracks[i].keys, t, g, values[i].segment,
+                         [&](const Ease& e, double u) { return share.ease(e, u); });
+  }
 }
 
 std::string_view routine_kind_name(RoutineItem::Kind kind) {

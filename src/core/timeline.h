@@ -111,5 +111,9 @@ struct TrackValue {
 TrackValue evaluate_track(std::span<const Key> keys, double t, double g);
 // The same, with a segment hint for find_segment (e.g. the previous frame's segment).
 TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint);
+// Every track of `timeline` at time t: values[i] becomes evaluate_track(track i, t, g,
+// values[i].segment), so each value's previous segment is its hint. The same values; the
+// tracks of one poser group (which share key times and eases) solve their ease once.
+void evaluate_tracks(const Timeline& timeline, double t, double g, std::span<TrackValue, kTrackCount> values);
 
 }  // namespace meihua

@@ -302,6 +302,43 @@ TEST(SamplePoseJob, SteppingPerformanceKeepsPlantedFeetOnTheirPoles) {
   EXPECT_GT(planted_frames, frames);
 }
 
+TEST(EvaluateTracks, SameValuesAsEachTrackAlone) {
+  // The stepping tracks share key times and eases, so most of them reuse another's ease.
+  const Performance p = make_stepping_performance(12);
+  std::array<TrackValue, kTrackCount> values{};
+  for (int f = 0; f < frame_count(p.timeline.duration(), 30.0); f += 7) {
+    const double t = f / 30.0;
+    evaluate_tracks(p.timeline, t, p.g, values);
+    for (size_t i = 0; i < values.size(); ++i) {
+      const TrackValue alone = evaluate_track(p.timeline.tracks[i].keys, t, p.g);
+      EXPECT_EQ(values[i].position, alone.position) << "track " << i << ", t = " << t;
+      EXPECT_EQ(values[i].yaw, alone.yaw);
+      EXPECT_EQ(values[i].segment, alone.segment);
+      EXPECT_EQ(values[i].fraction, alone.fraction);
+    }
+  }
+}
+
+TEST(SamplePoseJob, PlaybackSamplesLikeSeeks) {
+  // Playback keeps state from frame to frame (segment hints); a seek starts afresh. Both
+  // must give the same pose, bit for bit.
+  const Skeleton skeleton;
+  const Performance p = make_stepping_performance(12);
+  PoseSample played;
+  SamplePoseJob job{&p, &skeleton, 0.0, true, &played};
+  for (int f = 0; f < frame_count(p.timeline.duration(), 30.0); ++f) {
+    job.time = f / 30.0;
+    ASSERT_TRUE(job.run());
+    const PoseSample sought = sample(p, job.time, skeleton);
+    for (size_t j = 0; j < played.model.size(); ++j) {
+      ASSERT_EQ(played.model[j], sought.model[j]) << "joint " << j << ", t = " << job.time;
+    }
+    EXPECT_EQ(played.lion_head.translation, sought.lion_head.translation);
+    EXPECT_EQ(played.contacts, sought.contacts);
+    EXPECT_EQ(played.planted, sought.planted);
+  }
+}
+
 TEST(FrameCount, CoversTheWholeLength) {
   EXPECT_EQ(frame_count(0.0, 30.0), 1);
   EXPECT_EQ(frame_count(1.0, 30.0), 31);
