@@ -504,7 +504,16 @@ struct CheckedJob {
 CheckedJob check(const LimbIkJob& job) {
   if (job.skeleton == nullptr || job.pose.size() < static_cast<size_t>(kJointCount)) return {};
   if (static_cast<unsigned>(job.limb) > static_cast<unsigned>(Limb::right_leg)) return {};
-  if (!all_finite(&job.parent_model[0][0], 16)) return {};
+  const LimbJoints lj = limb_joints(job.limb);
+  const glm::vec3& root_t = job.pose[static_cast<size_t>(lj.root)].translation;
+  const glm::vec3 pole = job.pole.value_or(glm::vec3(0.0f));
+  // The other float inputs side by side, so the finite test runs four at a time as for
+  // the matrix: the goal, the swivel, the root joint's offset, the pole (0 without one).
+  const float inputs[16] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
+                            job.goal_rotation.y, job.goal_rotation.z, job.goal_rotation.w, job.swivel,
+                            root_t.x,            root_t.y,            root_t.z,            pole.x,
+                            pole.y,              pole.z,              0.0f,                0.0f};
+  if (!all_finite(&job.parent_model[0][0], 16) || !all_finite(inputs, 16)) return {};
   const glm::vec4 row3(job.parent_model[0][3], job.parent_model[1][3], job.parent_model[2][3], job.parent_model[3][3]);
   if (row3 != glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)) return {};
   // A rigid parent: orthonormal, right-handed rotation columns.
@@ -516,25 +525,23 @@ CheckedJob check(const LimbIkJob& job) {
     }
   }
   if (glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f) return {};
-  const float inputs[8] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
-                           job.goal_rotation.y, job.goal_rotation.z, job.goal_rotation.w, job.swivel};
-  if (!all_finite(inputs, 8)) return {};
   if (!(glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f)) return {};
-  if (job.pole && (!all_finite(&job.pole->x, 3) || !(glm::dot(*job.pole, *job.pole) > 1e-12f))) return {};
+  if (job.pole && !(glm::dot(pole, pole) > 1e-12f)) return {};
   // Limits the caller gives are checked even without apply_limits (validate() says so).
   const LimitTerms* terms = job.limits ? &terms_for(*job.limits) : nullptr;
   if (terms && !terms->valid) return {};
-  const LimbJoints lj = limb_joints(job.limb);
   const LimbGeometry& geo = limb_geometry(*job.skeleton, job.limb, lj);
   if (!geo.straight) return {};
-  const glm::vec3& root_t = job.pose[static_cast<size_t>(lj.root)].translation;
-  if (!all_finite(&root_t.x, 3)) return {};
-  // Bones never stretch: the pose keeps the bind offsets.
-  const double tol = 1e-5 * (geo.l1 + geo.l2);
-  const dvec3 mid_off = dvec3(job.pose[static_cast<size_t>(lj.mid)].translation) - geo.t1;
-  const dvec3 end_off = dvec3(job.pose[static_cast<size_t>(lj.end)].translation) - geo.t2;
-  // Written so NaN fails too.
-  if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return {};
+  // Bones never stretch: the pose keeps the bind offsets (as a rule, exactly).
+  const glm::vec3& mid_t = job.pose[static_cast<size_t>(lj.mid)].translation;
+  const glm::vec3& end_t = job.pose[static_cast<size_t>(lj.end)].translation;
+  if (mid_t != geo.key_t1 || end_t != geo.key_t2) {
+    const double tol = 1e-5 * (geo.l1 + geo.l2);
+    const dvec3 mid_off = dvec3(mid_t) - geo.t1;
+    const dvec3 end_off = dvec3(end_t) - geo.t2;
+    // Written so NaN fails too.
+    if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return {};
+  }
   if (!job.apply_limits) return {&geo, nullptr};
   return {&geo, terms ? terms : &default_terms(job.limb)};
 }
