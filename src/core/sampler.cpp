@@ -86,8 +86,8 @@ glm::vec3 default_palm_position(const Skeleton& skeleton, Side side) {
 }
 
 glm::quat grip_rotation(Side side, const glm::quat& heading, const glm::vec3& shoulder, const glm::vec3& palm) {
-  const glm::vec3 forward = heading * glm::vec3(0.0f, 0.0f, 1.0f);
-  const glm::vec3 left = heading * glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 forward = rotate_z(heading, 1.0f);  // heading * +Z
+  const glm::vec3 left = rotate_x(heading, 1.0f);     // heading * +X
   // Fingers between the heading and the reach, so the wrist bends little however far
   // out the hand swings; an overhand grip on the head's crossbar, the palm facing down
   // and a little toward the other hand. (Palms facing each other put the wrist near its
@@ -154,7 +154,7 @@ void set_leg_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, 
   glm::vec3 axis = ik.goal_position - hip;
   const float axis_len = glm::length(axis);
   axis = axis_len > 1e-5f ? axis / axis_len : glm::vec3(0.0f, -1.0f, 0.0f);
-  ik.pole = glm::cross(axis, knee_heading * glm::vec3(1.0f, 0.0f, 0.0f)) + knee_heading * glm::vec3(0.0f, 0.0f, 0.1f);
+  ik.pole = glm::cross(axis, rotate_x(knee_heading, 1.0f)) + rotate_z(knee_heading, 0.1f);
 }
 
 // An arm's goal: the wrist behind the hand track's palm centre, gripping the lion head

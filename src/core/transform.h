@@ -33,6 +33,21 @@ inline glm::mat4 child_model(const glm::mat4& parent, const Transform& local) {
   return out;
 }
 
+// q * (s, 0, 0) and q * (0, 0, s), scaled x and z axes of q: glm's q * v term by term
+// (u = q.xyz, uv = u x v, uuv = u x uv, v + 2 (w uv + uuv)) without the products by v's
+// zeros, which the compiler may not drop itself (0 * x is not 0 for every float x).
+// The same numbers for a finite q, up to the sign of a zero, at a third of the work.
+inline glm::vec3 rotate_x(const glm::quat& q, float s) {
+  const glm::vec3 uv(0.0f, q.z * s, -(s * q.y));
+  const glm::vec3 uuv(-(q.y * (s * q.y)) - (q.z * s) * q.z, (s * q.y) * q.x, q.x * (q.z * s));
+  return {s + uuv.x * 2.0f, (uv.y * q.w + uuv.y) * 2.0f, (uv.z * q.w + uuv.z) * 2.0f};
+}
+inline glm::vec3 rotate_z(const glm::quat& q, float s) {
+  const glm::vec3 uv(q.y * s, -(s * q.x), 0.0f);
+  const glm::vec3 uuv((s * q.x) * q.z, q.z * (q.y * s), -(q.x * (s * q.x)) - (q.y * s) * q.y);
+  return {(uv.x * q.w + uuv.x) * 2.0f, (uv.y * q.w + uuv.y) * 2.0f, s + uuv.z * 2.0f};
+}
+
 // A * B as transforms (apply B first).
 Transform compose(const Transform& a, const Transform& b);
 // The inverse transform.

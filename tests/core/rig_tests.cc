@@ -4,6 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <random>
+
 namespace meihua {
 namespace {
 
@@ -102,6 +104,23 @@ TEST(Rig, LionHeadSitsBetweenTheHandsFacingForward) {
   // Degenerate: both hands at one point never gives NaN.
   const Transform same = lion_head_frame(s, rw, rw * glm::translate(glm::mat4(1.0f), s.grip_offset(Side::left) * -2.0f), chest);
   EXPECT_TRUE(is_finite(same.rotation));
+}
+
+TEST(Transform, AxisRotationsAndRemainderAreGlmsAndLibms) {
+  // The shortcuts promise the same floats as what they stand for, not just close ones.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const glm::quat q = glm::normalize(glm::quat(d(rng), d(rng), d(rng), d(rng)));
+    const float s = i % 3 == 0 ? 1.0f : 2.0f * d(rng);
+    EXPECT_EQ(rotate_x(q, s), q * glm::vec3(s, 0.0f, 0.0f)) << i;
+    EXPECT_EQ(rotate_z(q, s), q * glm::vec3(0.0f, 0.0f, s)) << i;
+    const float yaw = 10.0f * d(rng);
+    EXPECT_EQ(remainder_turn(yaw), std::remainder(yaw, 2.0f * kPi)) << yaw;
+  }
+  EXPECT_EQ(remainder_turn(kPi), std::remainder(kPi, 2.0f * kPi));
+  EXPECT_EQ(remainder_turn(-kPi), std::remainder(-kPi, 2.0f * kPi));
+  EXPECT_TRUE(std::isnan(remainder_turn(std::numeric_limits<float>::infinity())));
 }
 
 }  // namespace
