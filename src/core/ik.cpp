@@ -372,6 +372,29 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   return false;
 }
 
+// The unit quaternion of a parent's rotation, normalize(quat_cast(m)) for the upper 3x3
+// of `model` (whose double form is `m`). The sampler's four limbs hang from the pelvis
+// and the two clavicles, which all keep the pelvis's rotation, so the last one is
+// remembered: keyed by the float bits, a hit is exactly what the conversion would give.
+// (No member initialisers: a trivially constructible thread_local needs no guard.)
+struct ParentRotationMemo {
+  float key[3][3];
+  bool set;
+  dquat q;
+};
+dquat parent_rotation(const glm::mat4& model, const dmat3& m) {
+  thread_local ParentRotationMemo memo;
+  const float key[3][3] = {{model[0][0], model[0][1], model[0][2]},
+                           {model[1][0], model[1][1], model[1][2]},
+                           {model[2][0], model[2][1], model[2][2]}};
+  if (!memo.set || std::memcmp(memo.key, key, sizeof key) != 0) {
+    std::memcpy(memo.key, key, sizeof key);
+    memo.set = true;
+    memo.q = glm::normalize(glm::quat_cast(m));
+  }
+  return memo.q;
+}
+
 // The bind geometry of one limb: the timeline solves the same four limbs every frame,
 // so it is derived once per thread and kept, keyed by the bind offsets themselves.
 // (No member initialisers: a trivially constructible thread_local needs no guard.)
@@ -565,7 +588,7 @@ bool LimbIkJob::run() const {
 
   // Goal into the parent's frame (v * M is M^T v: the inverse rotation).
   const dmat3 parent_m = dmat3(glm::mat3(parent_model));
-  const dquat parent_q = glm::normalize(glm::quat_cast(parent_m));
+  const dquat parent_q = parent_rotation(parent_model, parent_m);
   const dvec3 parent_t = dvec3(parent_model[3]);
   const dvec3 w = (dvec3(goal_position) - parent_t) * parent_m;
   sv.goal_q = glm::conjugate(parent_q) * glm::normalize(dquat(goal_rotation));

@@ -59,22 +59,25 @@ constexpr int kBelowChain[] = {joint::neck,       joint::head,        joint::lef
                                joint::right_hip,  joint::right_knee,  joint::right_ankle,    joint::right_toe};
 static_assert(std::size(kChain) + std::size(kBelowChain) == kJointCount);
 
-// Joint j's model matrix from its local transform and its parent's model matrix.
-void place(PoseSample& out, std::span<const int16_t> parents, int j) {
-  const int p = parents[static_cast<size_t>(j)];
-  const Transform& local = out.local[static_cast<size_t>(j)];
-  if (p < 0) {
-    out.model[static_cast<size_t>(j)] = local.matrix();
-  } else if (local.rotation == glm::identity<glm::quat>()) {
-    // Half the joints keep their bind rotation, the identity: the parent's axes carry over
-    // as they are (child_model would multiply them by the identity matrix's ones and zeros).
-    const glm::mat4& parent = out.model[static_cast<size_t>(p)];
-    const glm::vec3& t = local.translation;
+// The model matrices of `joints` (parents before children, the parents' placed) from
+// their local transforms.
+void place(PoseSample& out, std::span<const int16_t> parents, std::span<const int> joints) {
+  for (int j : joints) {
+    const int p = parents[static_cast<size_t>(j)];
+    const Transform& local = out.local[static_cast<size_t>(j)];
     glm::mat4& m = out.model[static_cast<size_t>(j)];
-    m = parent;
-    m[3] = parent[0] * t.x + parent[1] * t.y + parent[2] * t.z + parent[3];
-  } else {
-    out.model[static_cast<size_t>(j)] = child_model(out.model[static_cast<size_t>(p)], local);
+    if (p < 0) {
+      m = local.matrix();
+    } else if (local.rotation == glm::identity<glm::quat>()) {
+      // Half the joints keep their bind rotation, the identity: the parent's axes carry
+      // over as they are (child_model would multiply them by the identity's ones and zeros).
+      const glm::mat4& parent = out.model[static_cast<size_t>(p)];
+      const glm::vec3& t = local.translation;
+      m = parent;
+      m[3] = parent[0] * t.x + parent[1] * t.y + parent[2] * t.z + parent[3];
+    } else {
+      m = child_model(out.model[static_cast<size_t>(p)], local);
+    }
   }
 }
 
@@ -195,12 +198,12 @@ bool SamplePoseJob::run() const {
   stance.heading = yaw_rotation(stance.pelvis_yaw);
 
   const auto bind = skel.bind_local();
-  for (size_t j = 0; j < static_cast<size_t>(kJointCount); ++j) out.local[j] = bind[j];
+  std::copy(bind.begin(), bind.end(), out.local.begin());
   out.local[joint::pelvis] = {stance.pelvis_pos, stance.heading};
 
   // The chain from the pelvis to both clavicles (the arms' IK parents).
   const auto parents = skel.parents();
-  for (int j : kChain) place(out, parents, j);
+  place(out, parents, kChain);
 
   // Every goal first, then the four solves: the goals of different limbs do not wait
   // on one another (nor on any solve), so their square roots and divisions overlap.
@@ -229,7 +232,7 @@ bool SamplePoseJob::run() const {
 
   // FK for the joints below the chain (its five are placed already, from the same
   // locals: the limb solves change only the limbs' rotations).
-  for (int j : kBelowChain) place(out, parents, j);
+  place(out, parents, kBelowChain);
 
   out.lion_head = lion_head_frame(skel, out.model[joint::left_wrist], out.model[joint::right_wrist],
                                   out.model[joint::chest]);
