@@ -372,29 +372,6 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   return false;
 }
 
-// The unit quaternion of a parent's rotation, normalize(quat_cast(m)) for the upper 3x3
-// of `model` (whose double form is `m`). The sampler's four limbs hang from the pelvis
-// and the two clavicles, which all keep the pelvis's rotation, so the last one is
-// remembered: keyed by the float bits, a hit is exactly what the conversion would give.
-// (No member initialisers: a trivially constructible thread_local needs no guard.)
-struct ParentRotationMemo {
-  float key[3][3];
-  bool set;
-  dquat q;
-};
-dquat parent_rotation(const glm::mat4& model, const dmat3& m) {
-  thread_local ParentRotationMemo memo;
-  const float key[3][3] = {{model[0][0], model[0][1], model[0][2]},
-                           {model[1][0], model[1][1], model[1][2]},
-                           {model[2][0], model[2][1], model[2][2]}};
-  if (!memo.set || std::memcmp(memo.key, key, sizeof key) != 0) {
-    std::memcpy(memo.key, key, sizeof key);
-    memo.set = true;
-    memo.q = glm::normalize(glm::quat_cast(m));
-  }
-  return memo.q;
-}
-
 // The bind geometry of one limb: the timeline solves the same four limbs every frame,
 // so it is derived once per thread and kept, keyed by the bind offsets themselves.
 // (No member initialisers: a trivially constructible thread_local needs no guard.)
@@ -447,6 +424,48 @@ bool all_finite(const float* values, int count) {
     bad |= (bits & 0x7f800000u) == 0x7f800000u;
   }
   return bad == 0;
+}
+
+// What a solve needs of its parent's rotation, the upper 3x3 of parent_model: whether it
+// is finite and rigid (orthonormal columns within 1e-3, right-handed), and its unit
+// quaternion normalize(quat_cast()). The sampler's four limbs hang from the pelvis and the
+// two clavicles, which all keep the pelvis's rotation, so the last one is remembered:
+// keyed by its float bits, a hit is exactly what the tests and the conversion would give.
+struct ParentRotation {
+  bool rigid;
+  dquat q;
+};
+// (No member initialisers: a trivially constructible thread_local needs no guard.)
+struct ParentRotationMemo {
+  float key[3][3];
+  bool set;
+  ParentRotation value;
+};
+
+ParentRotation derive_parent_rotation(const glm::mat3& rot) {
+  ParentRotation r;
+  r.rigid = all_finite(&rot[0][0], 9);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) {
+      const float want = i == j ? 1.0f : 0.0f;
+      r.rigid &= !(std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f);
+    }
+  }
+  r.rigid &= !(glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f);
+  r.q = glm::normalize(glm::quat_cast(dmat3(rot)));
+  return r;
+}
+
+ParentRotation parent_rotation(const glm::mat4& model) {
+  thread_local ParentRotationMemo memo;
+  const glm::mat3 rot(model);
+  if (!memo.set || std::memcmp(memo.key, &rot[0][0], sizeof memo.key) != 0) {
+    static_assert(sizeof(glm::mat3) == sizeof(memo.key));
+    std::memcpy(memo.key, &rot[0][0], sizeof memo.key);
+    memo.set = true;
+    memo.value = derive_parent_rotation(rot);
+  }
+  return memo.value;
 }
 
 }  // namespace
@@ -522,6 +541,7 @@ const LimitTerms& default_terms(Limb limb) {
 struct CheckedJob {
   const LimbGeometry* geometry = nullptr;  // nullptr when the job is not valid
   const LimitTerms* terms = nullptr;       // nullptr without apply_limits
+  dquat parent_q{1, 0, 0, 0};              // the parent's rotation
 };
 
 CheckedJob check(const LimbIkJob& job) {
@@ -530,26 +550,22 @@ CheckedJob check(const LimbIkJob& job) {
   const LimbJoints lj = limb_joints(job.limb);
   const glm::vec3& root_t = job.pose[static_cast<size_t>(lj.root)].translation;
   const glm::vec3 pole = job.pole.value_or(glm::vec3(0.0f));
-  // The other float inputs side by side, so the finite test runs four at a time as for
-  // the matrix: the goal, the swivel, the root joint's offset, the pole (0 without one).
-  const float inputs[16] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
+  const glm::mat4& pm = job.parent_model;
+  // The float inputs besides the parent's rotation side by side, so the finite test runs
+  // four at a time: the goal, the swivel, the root joint's offset, the pole (0 without
+  // one), the parent's translation.
+  const float inputs[20] = {job.goal_position.x, job.goal_position.y, job.goal_position.z, job.goal_rotation.x,
                             job.goal_rotation.y, job.goal_rotation.z, job.goal_rotation.w, job.swivel,
                             root_t.x,            root_t.y,            root_t.z,            pole.x,
-                            pole.y,              pole.z,              0.0f,                0.0f};
-  if (!all_finite(&job.parent_model[0][0], 16) || !all_finite(inputs, 16)) return {};
-  const glm::vec4 row3(job.parent_model[0][3], job.parent_model[1][3], job.parent_model[2][3], job.parent_model[3][3]);
-  if (row3 != glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)) return {};
-  // A rigid parent: orthonormal, right-handed rotation columns.
-  const glm::mat3 rot(job.parent_model);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i; j < 3; ++j) {
-      const float want = i == j ? 1.0f : 0.0f;
-      if (std::fabs(glm::dot(rot[i], rot[j]) - want) > 1e-3f) return {};
-    }
-  }
-  if (glm::dot(glm::cross(rot[0], rot[1]), rot[2]) < 0.0f) return {};
-  if (!(glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f)) return {};
-  if (job.pole && !(glm::dot(pole, pole) > 1e-12f)) return {};
+                            pole.y,              pole.z,              pm[3][0],            pm[3][1],
+                            pm[3][2],            0.0f,                0.0f,                0.0f};
+  // The tests joined by & rather than one early return each (fewer branches on data).
+  const ParentRotation parent = parent_rotation(pm);
+  bool ok = parent.rigid & all_finite(inputs, 20);
+  ok &= (pm[0][3] == 0.0f) & (pm[1][3] == 0.0f) & (pm[2][3] == 0.0f) & (pm[3][3] == 1.0f);
+  ok &= glm::dot(job.goal_rotation, job.goal_rotation) > 1e-6f;
+  ok &= !job.pole | (glm::dot(pole, pole) > 1e-12f);
+  if (!ok) return {};
   // Limits the caller gives are checked even without apply_limits (validate() says so).
   const LimitTerms* terms = job.limits ? &terms_for(*job.limits) : nullptr;
   if (terms && !terms->valid) return {};
@@ -565,8 +581,8 @@ CheckedJob check(const LimbIkJob& job) {
     // Written so NaN fails too.
     if (!(glm::dot(mid_off, mid_off) <= tol * tol) || !(glm::dot(end_off, end_off) <= tol * tol)) return {};
   }
-  if (!job.apply_limits) return {&geo, nullptr};
-  return {&geo, terms ? terms : &default_terms(job.limb)};
+  if (!job.apply_limits) return {&geo, nullptr, parent.q};
+  return {&geo, terms ? terms : &default_terms(job.limb), parent.q};
 }
 
 }  // namespace
@@ -588,7 +604,7 @@ bool LimbIkJob::run() const {
 
   // Goal into the parent's frame (v * M is M^T v: the inverse rotation).
   const dmat3 parent_m = dmat3(glm::mat3(parent_model));
-  const dquat parent_q = parent_rotation(parent_model, parent_m);
+  const dquat& parent_q = checked.parent_q;
   const dvec3 parent_t = dvec3(parent_model[3]);
   const dvec3 w = (dvec3(goal_position) - parent_t) * parent_m;
   sv.goal_q = glm::conjugate(parent_q) * glm::normalize(dquat(goal_rotation));
