@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace meihua {
 namespace {
@@ -127,12 +128,20 @@ struct Stance {
 const TrackValue& value_of(const PoseSample& out, TrackId id) { return out.tracks[static_cast<size_t>(id)]; }
 bool has_keys(const Performance& perf, TrackId id) { return !track_of(perf, id).keys.empty(); }
 
+// What the sampler asks of one limb solve (the rest of its LimbIkJob is fixed).
+struct LimbGoal {
+  glm::vec3 position;
+  glm::quat rotation;
+  std::optional<glm::vec3> pole;  // none: the IK's default
+  float swivel;
+};
+
 // A leg's goal: the ankle above the foot track's sole point, the foot flat and turned to
-// its yaw, the knee pointing between the toes and the hips.
-void set_leg_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, const PoseSample& out,
-                  const Stance& stance) {
-  const Side side = limb_side(ik.limb);
-  const LimbJoints lj = limb_joints(ik.limb);
+// its yaw, the knee pointing between the toes and the hips. `parent_model`: the pelvis.
+LimbGoal leg_goal(Limb limb, const glm::mat4& parent_model, const Performance& perf, const Skeleton& skel,
+                  const PoseSample& out, const Stance& stance) {
+  const Side side = limb_side(limb);
+  const LimbJoints lj = limb_joints(limb);
   const TrackId foot = side == Side::left ? TrackId::left_foot : TrackId::right_foot;
   glm::vec3 sole;
   float yaw;
@@ -144,35 +153,39 @@ void set_leg_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, 
     sole = stance.pelvis_pos + stance.heading * (bind_sole - skel.bind_position(joint::pelvis));
     yaw = stance.pelvis_yaw;
   }
+  LimbGoal goal;
   // A flat foot turned to its yaw; the ankle sits above the sole point.
-  ik.goal_rotation = yaw_rotation(yaw);
-  ik.goal_position = sole - ik.goal_rotation * skel.sole_offset();
-  ik.swivel = value_of(out, side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
+  goal.rotation = yaw_rotation(yaw);
+  goal.position = sole - goal.rotation * skel.sole_offset();
+  goal.swivel = value_of(out, side == Side::left ? TrackId::left_leg_swivel : TrackId::right_leg_swivel).position.x;
   // The knee points between the toes and the hips (the default pole follows the
   // pelvis alone), so a turned foot shares its yaw between the hip and the ankle.
   const float knee_yaw = stance.pelvis_yaw + 0.5f * remainder_turn(yaw - stance.pelvis_yaw);
   const glm::quat knee_heading = yaw_rotation(knee_yaw);
   const glm::vec3 hip_offset = skel.bind_local()[static_cast<size_t>(lj.root)].translation;
-  const glm::vec3 hip = glm::vec3(ik.parent_model * glm::vec4(hip_offset, 1.0f));
-  glm::vec3 axis = ik.goal_position - hip;
+  const glm::vec3 hip = glm::vec3(parent_model * glm::vec4(hip_offset, 1.0f));
+  glm::vec3 axis = goal.position - hip;
   const float axis_len = glm::length(axis);
   axis = axis_len > 1e-5f ? axis / axis_len : glm::vec3(0.0f, -1.0f, 0.0f);
-  ik.pole = glm::cross(axis, rotate_x(knee_heading, 1.0f)) + rotate_z(knee_heading, 0.1f);
+  goal.pole = glm::cross(axis, rotate_x(knee_heading, 1.0f)) + rotate_z(knee_heading, 0.1f);
+  return goal;
 }
 
 // An arm's goal: the wrist behind the hand track's palm centre, gripping the lion head
-// (grip_rotation()); the elbow takes the IK's default pole.
-void set_arm_goal(LimbIkJob& ik, const Performance& perf, const Skeleton& skel, const PoseSample& out,
-                  const Stance& stance) {
-  const Side side = limb_side(ik.limb);
+// (grip_rotation()); the elbow takes the IK's default pole. `parent_model`: the clavicle.
+LimbGoal arm_goal(Limb limb, const glm::mat4& parent_model, const Performance& perf, const Skeleton& skel,
+                  const PoseSample& out, const Stance& stance) {
+  const Side side = limb_side(limb);
   const TrackId hand = side == Side::left ? TrackId::left_hand : TrackId::right_hand;
   const glm::vec3 palm_local = has_keys(perf, hand) ? value_of(out, hand).position : default_palm_position(skel, side);
   const glm::vec3 palm = stance.pelvis_pos + stance.heading * palm_local;
-  const glm::vec3 shoulder_offset = skel.bind_local()[static_cast<size_t>(limb_joints(ik.limb).root)].translation;
-  const glm::vec3 shoulder = glm::vec3(ik.parent_model * glm::vec4(shoulder_offset, 1.0f));
-  ik.goal_rotation = grip_rotation(side, stance.heading, shoulder, palm);
-  ik.goal_position = palm - ik.goal_rotation * skel.grip_offset(side);
-  ik.swivel = value_of(out, side == Side::left ? TrackId::left_arm_swivel : TrackId::right_arm_swivel).position.x;
+  const glm::vec3 shoulder_offset = skel.bind_local()[static_cast<size_t>(limb_joints(limb).root)].translation;
+  const glm::vec3 shoulder = glm::vec3(parent_model * glm::vec4(shoulder_offset, 1.0f));
+  LimbGoal goal;
+  goal.rotation = grip_rotation(side, stance.heading, shoulder, palm);
+  goal.position = palm - goal.rotation * skel.grip_offset(side);
+  goal.swivel = value_of(out, side == Side::left ? TrackId::left_arm_swivel : TrackId::right_arm_swivel).position.x;
+  return goal;
 }
 
 }  // namespace
@@ -207,22 +220,24 @@ bool SamplePoseJob::run() const {
 
   // Every goal first, then the four solves: the goals of different limbs do not wait
   // on one another (nor on any solve), so their square roots and divisions overlap.
-  std::array<LimbIkJob, 4> jobs;
-  for (size_t li = 0; li < kLimbs.size(); ++li) {
-    LimbIkJob& ik = jobs[li];
-    ik.skeleton = &skel;
-    ik.limb = kLimbs[li];
-    ik.parent_model = out.model[static_cast<size_t>(limb_joints(ik.limb).parent)];
-    ik.apply_limits = apply_limits;
-    ik.limits = &sampling_limits()[li];
-    ik.pose = out.local;
-    ik.result = &out.ik[li];
-    if (is_leg(ik.limb)) {
-      set_leg_goal(ik, perf, skel, out, stance);
-    } else {
-      set_arm_goal(ik, perf, skel, out, stance);
-    }
-  }
+  auto job = [&](size_t li) {
+    const Limb limb = kLimbs[li];
+    const glm::mat4& parent_model = out.model[static_cast<size_t>(limb_joints(limb).parent)];
+    const LimbGoal goal = is_leg(limb) ? leg_goal(limb, parent_model, perf, skel, out, stance)
+                                       : arm_goal(limb, parent_model, perf, skel, out, stance);
+    return LimbIkJob{.skeleton = &skel,
+                     .limb = limb,
+                     .parent_model = parent_model,
+                     .goal_position = goal.position,
+                     .goal_rotation = goal.rotation,
+                     .pole = goal.pole,
+                     .swivel = goal.swivel,
+                     .apply_limits = apply_limits,
+                     .limits = &sampling_limits()[li],
+                     .pose = out.local,
+                     .result = &out.ik[li]};
+  };
+  const std::array<LimbIkJob, 4> jobs = {job(0), job(1), job(2), job(3)};
   for (size_t li = 0; li < kLimbs.size(); ++li) {
     if (!jobs[li].run()) {
       // Only a non-finite goal fails (the loader rejects those); keep the bind limb.
