@@ -372,6 +372,10 @@ bool limited_swivel(const Solver& solver, const LimitTerms& t, double wanted, do
   return false;
 }
 
+// Bit for bit: two integer compares where == on three floats is three compares and six
+// branches (and a cache keyed this way never mistakes -0 for +0).
+bool same_bits(const glm::vec3& a, const glm::vec3& b) { return std::memcmp(&a, &b, sizeof(glm::vec3)) == 0; }
+
 // The bind geometry of one limb: the timeline solves the same four limbs every frame,
 // so it is derived once per thread and kept, keyed by the bind offsets themselves.
 // (No member initialisers: a trivially constructible thread_local needs no guard.)
@@ -389,7 +393,7 @@ const LimbGeometry& limb_geometry(const Skeleton& skeleton, Limb limb, const Lim
   const glm::vec3& t1 = skeleton.bind_local()[static_cast<size_t>(lj.mid)].translation;
   const glm::vec3& t2 = skeleton.bind_local()[static_cast<size_t>(lj.end)].translation;
   LimbGeometry& g = cache[static_cast<size_t>(limb)];
-  if (g.set && g.key_t1 == t1 && g.key_t2 == t2) return g;
+  if (g.set && same_bits(g.key_t1, t1) && same_bits(g.key_t2, t2)) return g;
   g = LimbGeometry{};
   g.key_t1 = t1;
   g.key_t2 = t2;
@@ -574,7 +578,7 @@ CheckedJob check(const LimbIkJob& job) {
   // Bones never stretch: the pose keeps the bind offsets (as a rule, exactly).
   const glm::vec3& mid_t = job.pose[static_cast<size_t>(lj.mid)].translation;
   const glm::vec3& end_t = job.pose[static_cast<size_t>(lj.end)].translation;
-  if (mid_t != geo.key_t1 || end_t != geo.key_t2) {
+  if (!same_bits(mid_t, geo.key_t1) || !same_bits(end_t, geo.key_t2)) {
     const double tol = 1e-5 * (geo.l1 + geo.l2);
     const dvec3 mid_off = dvec3(mid_t) - geo.t1;
     const dvec3 end_off = dvec3(end_t) - geo.t2;
