@@ -55,8 +55,33 @@ size_t Timeline::key_count() const {
 }
 
 int find_segment(std::span<const Key> keys, double t) {
-  const auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const Key& k) { return v < k.time; });
-  return static_cast<int>(it - keys.begin()) - 1;
+  // The first key after t, as std::upper_bound finds it, but with every other probe
+  // placed where t falls between the ends of the range by time (interpolation) rather
+  // than in its middle: keys come at a fairly even pace, so a seek in 10 000 keys takes
+  // about three probes instead of fourteen, each of them a cache miss. The bisections in
+  // between keep the worst case at twice the binary search's; a short range (in cache,
+  // where a division costs more than a probe) is bisected only. Any probe inside the
+  // range narrows it the same way, so the answer is upper_bound's.
+  constexpr size_t kShort = 32;
+  size_t lo = 0, hi = keys.size();  // keys before lo are at or before t, from hi on after
+  for (bool interpolate = true; lo < hi; interpolate = !interpolate) {
+    size_t m = lo + (hi - lo) / 2;
+    if (interpolate && hi - lo > kShort) {
+      const double t0 = keys[lo].time, t1 = keys[hi - 1].time;
+      if (t1 > t0) {
+        const double last = static_cast<double>(hi - 1 - lo);
+        double at = (t - t0) / (t1 - t0) * last;
+        at = at > 0.0 ? (at < last ? at : last) : 0.0;  // NaN goes to 0
+        m = lo + static_cast<size_t>(at);
+      }
+    }
+    if (t < keys[m].time) {
+      hi = m;
+    } else {
+      lo = m + 1;
+    }
+  }
+  return static_cast<int>(lo) - 1;
 }
 
 int find_segment(std::span<const Key> keys, double t, int hint) {

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
 
 namespace meihua {
 namespace {
@@ -300,6 +304,31 @@ TEST(SamplePoseJob, SteppingPerformanceKeepsPlantedFeetOnTheirPoles) {
     EXPECT_TRUE(s.planted[0] >= 0 || s.planted[1] >= 0) << "t = " << f / 30.0;
   }
   EXPECT_GT(planted_frames, frames);
+}
+
+TEST(FindSegment, AgreesWithTheBinarySearch) {
+  // The interpolating search must land where std::upper_bound does, however uneven the
+  // key times: steady, bunched, geometric, and t anywhere (before, after, on keys, NaN).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> gap(0.0, 1.0);
+  for (int shape = 0; shape < 3; ++shape) {
+    std::vector<Key> keys(shape == 0 ? 10000 : 3000);
+    double time = -5.0;
+    for (size_t i = 0; i < keys.size(); ++i) {
+      const double step = shape == 0 ? 0.5 : shape == 1 ? (i % 100 == 0 ? 50.0 : 1e-3 * gap(rng)) : 1e-6 * std::pow(1.01, i);
+      time += step + 1e-9;
+      keys[i].time = time;
+    }
+    const double t0 = keys.front().time, t1 = keys.back().time;
+    std::uniform_real_distribution<double> at(t0 - 1.0, t1 + 1.0);
+    std::vector<double> ts = {t0, t1, t0 - 1.0, t1 + 1.0, keys[keys.size() / 2].time, std::nan(""),
+                              std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (int i = 0; i < 2000; ++i) ts.push_back(i % 5 == 0 ? keys[static_cast<size_t>(i) % keys.size()].time : at(rng));
+    for (const double t : ts) {
+      const auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const Key& k) { return v < k.time; });
+      ASSERT_EQ(find_segment(keys, t), static_cast<int>(it - keys.begin()) - 1) << "shape " << shape << ", t = " << t;
+    }
+  }
 }
 
 TEST(EvaluateTracks, SameValuesAsEachTrackAlone) {
