@@ -71,7 +71,8 @@ void place(PoseSample& out, std::span<const int16_t> parents, std::span<const in
       m = local.matrix();
     } else if (local.rotation == glm::identity<glm::quat>()) {
       // Half the joints keep their bind rotation, the identity: the parent's axes carry
-      // over as they are (child_model would multiply them by the identity's ones and zeros).
+      // over as they are (child_model would multiply them by the identity's ones and zeros;
+      // the same values, but for the sign of a zero in the last row, now the parent's).
       const glm::mat4& parent = out.model[static_cast<size_t>(p)];
       const glm::vec3& t = local.translation;
       m = parent;
