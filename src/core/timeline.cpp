@@ -1,8 +1,10 @@
 #include "core/timeline.h"
 #include "core/performance.h"
+#include "core/transform.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace meihua {
 namespace {
@@ -53,8 +55,33 @@ size_t Timeline::key_count() const {
 }
 
 int find_segment(std::span<const Key> keys, double t) {
-  const auto it = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const Key& k) { return v < k.time; });
-  return static_cast<int>(it - keys.begin()) - 1;
+  // The first key after t, as std::upper_bound finds it, but with every other probe
+  // placed where t falls between the ends of the range by time (interpolation) rather
+  // than in its middle: keys come at a fairly even pace, so a seek in 10 000 keys takes
+  // about three probes instead of fourteen, each of them a cache miss. The bisections in
+  // between keep the worst case at twice the binary search's; a short range (in cache,
+  // where a division costs more than a probe) is bisected only. Any probe inside the
+  // range narrows it the same way, so the answer is upper_bound's.
+  constexpr size_t kShort = 32;
+  size_t lo = 0, hi = keys.size();  // keys before lo are at or before t, from hi on after
+  for (bool interpolate = true; lo < hi; interpolate = !interpolate) {
+    size_t m = lo + (hi - lo) / 2;
+    if (interpolate && hi - lo > kShort) {
+      const double t0 = keys[lo].time, t1 = keys[hi - 1].time;
+      if (t1 > t0) {
+        const double last = static_cast<double>(hi - 1 - lo);
+        double at = (t - t0) / (t1 - t0) * last;
+        at = at > 0.0 ? (at < last ? at : last) : 0.0;  // NaN goes to 0
+        m = lo + static_cast<size_t>(at);
+      }
+    }
+    if (t < keys[m].time) {
+      hi = m;
+    } else {
+      lo = m + 1;
+    }
+  }
+  return static_cast<int>(lo) - 1;
 }
 
 int find_segment(std::span<const Key> keys, double t, int hint) {
@@ -71,9 +98,39 @@ int find_segment(std::span<const Key> keys, double t, int hint) {
   return find_segment(keys, t);
 }
 
-TrackValue evaluate_track(std::span<const Key> keys, double t, double g) { return evaluate_track(keys, t, g, -2); }
+namespace {
 
-TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint) {
+// Eased fractions already found at one time, by time fraction and ease: the tracks of one
+// poser group share key times and eases, so their segments ease alike. The key is
+// compared bit for bit, so a hit returns exactly what ease() would.
+class EaseShare {
+ public:
+  double ease(const Ease& e, double u) {
+    for (int i = 0; i < count_; ++i) {
+      if (std::memcmp(&keys_[i].u, &u, sizeof u) == 0 && std::memcmp(&keys_[i].ease, &e, sizeof e) == 0) return f_[i];
+    }
+    const double f = meihua::ease(e, u);
+    if (count_ < kTrackCount) {
+      keys_[count_] = {u, e};
+      f_[count_++] = f;
+    }
+    return f;
+  }
+
+ private:
+  struct Key {
+    double u;
+    Ease ease;
+  };
+  std::array<Key, kTrackCount> keys_;  // (no initialisers: only the first count_ are read)
+  std::array<double, kTrackCount> f_;
+  int count_ = 0;
+};
+static_assert(sizeof(Ease) == 4 * sizeof(float), "Ease compared as four floats, no padding");
+
+// evaluate_track, easing through `ease_fn(ease, u)`.
+template <class EaseFn>
+TrackValue evaluate(std::span<const Key> keys, double t, double g, int hint, EaseFn&& ease_fn) {
   TrackValue out;
   if (keys.empty()) return out;
   const int i = find_segment(keys, t, hint);
@@ -88,9 +145,8 @@ TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hin
   const Key& b = keys[static_cast<size_t>(i) + 1];
   const double span = b.time - a.time;
   const double u = span > 0.0 ? std::clamp((t - a.time) / span, 0.0, 1.0) : 1.0;
-  float yaw_delta = b.yaw - a.yaw;
   // Shorter way round.
-  yaw_delta = std::remainder(yaw_delta, 2.0f * 3.14159265358979f);
+  const float yaw_delta = remainder_turn(b.yaw - a.yaw);
   out.segment = i;
   if (a.interp == Interp::ballistic) {
     // p(tau) = p0 + v tau + a tau^2 / 2 with v chosen so p(span) = p1.
@@ -104,12 +160,28 @@ TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hin
     return out;
   }
   // In double until the result (docs/design.md §4.3).
-  const double f = ease(a.ease, u);
+  const double f = ease_fn(a.ease, u);
   const glm::dvec3 p0(a.position);
   out.fraction = static_cast<float>(f);
   out.position = glm::vec3(p0 + (glm::dvec3(b.position) - p0) * f);
   out.yaw = static_cast<float>(static_cast<double>(a.yaw) + static_cast<double>(yaw_delta) * f);
   return out;
+}
+
+}  // namespace
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g) { return evaluate_track(keys, t, g, -2); }
+
+TrackValue evaluate_track(std::span<const Key> keys, double t, double g, int hint) {
+  return evaluate(keys, t, g, hint, [](const Ease& e, double u) { return ease(e, u); });
+}
+
+void evaluate_tracks(const Timeline& timeline, double t, double g, std::span<TrackValue, kTrackCount> values) {
+  EaseShare share;
+  for (size_t i = 0; i < static_cast<size_t>(kTrackCount); ++i) {
+    values[i] = evaluate(timeline.tracks[i].keys, t, g, values[i].segment,
+                         [&](const Ease& e, double u) { return share.ease(e, u); });
+  }
 }
 
 std::string_view routine_kind_name(RoutineItem::Kind kind) {
