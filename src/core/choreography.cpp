@@ -214,15 +214,16 @@ class Builder {
   }
 
   // The generator fields a ChoreographyState keeps, and their copies in `s`.
-  auto state_fields() { return std::tie(st_, body_t_, hand_t_, prev_action_, prev_gesture_, groups_); }
-  auto state_fields() const { return std::tie(st_, body_t_, hand_t_, prev_action_, prev_gesture_, groups_); }
+  static auto state_fields(auto& self) {
+    return std::tie(self.st_, self.body_t_, self.hand_t_, self.prev_action_, self.prev_gesture_, self.groups_);
+  }
   static auto saved_fields(auto& s) { return std::tie(s.pose, s.body_t, s.hand_t, s.prev_action, s.prev_gesture, s.groups); }
   void save(ChoreographyState& s) const {
-    saved_fields(s) = state_fields();
+    saved_fields(s) = state_fields(*this);
     for (size_t t = 0; t < s.keys.size(); ++t) s.keys[t] = tl_.tracks[t].keys.size();
     s.jumps = tl_.jumps.size();
   }
-  void load(const ChoreographyState& s) { state_fields() = saved_fields(s); }
+  void load(const ChoreographyState& s) { state_fields(*this) = saved_fields(s); }
 
   bool fail(const std::string& what) {
     std::string label = "routine[" + std::to_string(index_) + "]";
