@@ -42,7 +42,7 @@ if(MEIHUA_FUZZ)
 endif()
 
 # ---- core: C++20 + GLM only (no Vulkan, no ImGui, no GLFW) -------------------
-file(GLOB MEIHUA_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+file(GLOB_RECURSE MEIHUA_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(meihua_core STATIC ${MEIHUA_CORE_SOURCES})
 target_include_directories(meihua_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(meihua_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE fmt::fmt meihua_warnings)

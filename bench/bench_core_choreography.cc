@@ -1,9 +1,9 @@
 // Google Benchmark: planning one action through the Stance Action Graph, one poser key,
 // and regenerating the whole demo routine (what the editor pays when a routine item changes).
-#include "core/action_graph.h"
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/posers.h"
+#include "core/choreography/action_graph.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/choreography/posers.h"
 
 #include <benchmark/benchmark.h>
 

@@ -3,7 +3,7 @@
 // --only pose` reports the headline figures; the limb IK and FK alone are in
 // bench_core_easing_ik.cc.
 #include "bench/lib/fixtures.h"
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 
 #include <benchmark/benchmark.h>
 

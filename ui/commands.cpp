@@ -1,8 +1,8 @@
 #include "ui/commands.h"
 
-#include "core/file_io.h"
-#include "core/jump_retime.h"
-#include "core/performance_io.h"
+#include "core/io/file_io.h"
+#include "core/choreography/jump_retime.h"
+#include "core/io/performance_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <limits>
 #include <map>
 
-#include "core/choreography.h"
+#include "core/choreography/choreography.h"
 
 namespace meihua::ui {
 

@@ -110,7 +110,7 @@ Result set_key_value(EditorModel& model, const KeyRef& key, const glm::vec3& pos
 Result set_jump(EditorModel& model, int jump, const JumpParams& params, uint64_t merge = 0);
 // Sets the performance's gravity (> 0, m/s²) and retimes every reachable jump.
 Result set_gravity(EditorModel& model, double g, uint64_t merge = 0);
-// Regenerates every key and jump span from the routine (core/choreography.h), as one
+// Regenerates every key and jump span from the routine (core/choreography/choreography.h), as one
 // undoable edit; a routine that cannot be generated is refused and nothing changes.
 Result regenerate(EditorModel& model);
 

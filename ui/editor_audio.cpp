@@ -1,6 +1,6 @@
 #include "ui/editor_audio.h"
 
-#include "core/tempo_io.h"
+#include "core/io/tempo_io.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "ui/editor_model.h"
 
-#include "core/jump.h"
+#include "core/choreography/jump.h"
 
 #include <algorithm>
 #include <cmath>

@@ -55,7 +55,7 @@ struct JumpStatus {
   double flight_time = 0.0;  // seconds (reachable only)
   double least_v0 = 0.0;     // the least launch speed that reaches the landing pole
   // R and Δh are between the pelvis keys at takeoff and landing (the centre of mass,
-  // core/jump.h) when the timeline has them, else between the two pole tops.
+  // core/choreography/jump.h) when the timeline has them, else between the two pole tops.
   std::string problem;       // one line when unreachable or malformed, else empty
 };
 

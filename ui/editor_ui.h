@@ -5,7 +5,7 @@
 // camera and the curve view live here, not in the model: they are not part of the file.
 #pragma once
 
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 #include "render/scene.h"
 #include "ui/commands.h"
 #include "ui/curve_view.h"

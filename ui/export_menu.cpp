@@ -1,6 +1,6 @@
 #include "ui/export_menu.h"
 
-#include "core/routine_check.h"
+#include "core/choreography/routine_check.h"
 #include "export/export_bvh.h"
 #include "export/export_gltf.h"
 

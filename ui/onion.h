@@ -3,8 +3,8 @@
 // a range of time, world space, for the viewport to draw over the 3D image.
 #pragma once
 
-#include "core/rig.h"
-#include "core/sampler.h"
+#include "core/anim/rig.h"
+#include "core/anim/sampler.h"
 #include "ui/editor_model.h"
 
 #include <glm/glm.hpp>

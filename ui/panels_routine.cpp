@@ -1,7 +1,7 @@
 #include "ui/panels_routine.h"
 
-#include "core/performance_io.h"
-#include "core/stage_layout.h"
+#include "core/io/performance_io.h"
+#include "core/route/stage_layout.h"
 #include "ui/direct_state.h"
 #include "ui/routine_commands.h"
 

@@ -1,7 +1,7 @@
 #include "ui/rhythm.h"
 
-#include "core/rhythm.h"
-#include "core/rig.h"
+#include "core/rhythm/rhythm.h"
+#include "core/anim/rig.h"
 #include "ui/editor_model.h"
 
 #include <fmt/format.h>

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "core/performance.h"
-#include "core/tempo.h"
+#include "core/rhythm/tempo.h"
 #include "ui/commands.h"
 
 #include <optional>
@@ -56,7 +56,7 @@ class TapTempo {
 
 // Undoable edits (one history entry each; `merge` folds a drag into one).
 //
-// The rhythm controls regenerate the routine (core/rhythm.h): hand edits stay on their
+// The rhythm controls regenerate the routine (core/rhythm/rhythm.h): hand edits stay on their
 // keys with their time offsets scaled by their item's new length. When the routine
 // cannot be generated (an empty stage, an item that does not generate) a tempo change
 // still sets the map and says the keys were left as they were; the other controls are

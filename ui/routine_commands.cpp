@@ -1,7 +1,7 @@
 #include "ui/routine_commands.h"
 
-#include "core/choreography.h"
-#include "core/routine_edits.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/routine_edits.h"
 
 #include <algorithm>
 #include <cmath>

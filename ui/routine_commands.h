@@ -3,7 +3,7 @@
 // Like ui/commands.h, each validates, changes model.doc through model.history (one
 // undoable edit) and refreshes; a refused command changes nothing and says why.
 // Routine edits regenerate from the first changed item on and keep the hand edits of
-// the items they do not touch (core/routine_edits.h); model.status then lists the edits
+// the items they do not touch (core/choreography/routine_edits.h); model.status then lists the edits
 // a change dropped. Stage edits regenerate the routine with every edit kept relative to
 // its item.
 //
@@ -14,7 +14,7 @@
 // change that leaves not even the earlier items standing is refused.
 #pragma once
 
-#include "core/route.h"
+#include "core/route/route.h"
 #include "ui/commands.h"
 
 #include <glm/glm.hpp>
@@ -71,7 +71,7 @@ Result delete_pole_keep_items(EditorModel& model, int id);
 std::string overlap_problem(const std::vector<Pole>& poles);
 
 // ---- routes -----------------------------------------------------------------------------
-// Plans from where the routine ends to `to` (core/route.h) without changing anything.
+// Plans from where the routine ends to `to` (core/route/route.h) without changing anything.
 RouteResult plan_route_from_end(const EditorModel& model, RouteStance to, double max_v0 = 5.0);
 // Plans from the stance before routine item `first` (the stance the routine reaches
 // there; first = the routine's length: its end). Refused (bad_request, error) when an

@@ -1,6 +1,6 @@
 #include "ui/scene_frame.h"
 
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -2,7 +2,7 @@
 // the pose at the playhead, the poles, every jump's arc and the selected key's effector.
 #pragma once
 
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 #include "render/scene.h"
 #include "ui/editor_model.h"
 

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "core/performance.h"
-#include "core/route.h"
+#include "core/route/route.h"
 #include "render/scene.h"
 
 #include <glm/glm.hpp>

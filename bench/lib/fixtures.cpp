@@ -1,7 +1,7 @@
 #include "bench/lib/fixtures.h"
 
-#include "core/demo_performance.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/sampler.h"
 
 #include <glm/gtc/quaternion.hpp>
 

@@ -3,12 +3,12 @@
 // Core types only; the GPU fixtures are in gpu_timer.h.
 #pragma once
 
-#include "core/easing.h"
-#include "core/ik.h"
-#include "core/mesh.h"
+#include "core/anim/easing.h"
+#include "core/anim/ik.h"
+#include "core/mesh/mesh.h"
 #include "core/performance.h"
-#include "core/rig.h"
-#include "core/skinning.h"
+#include "core/anim/rig.h"
+#include "core/anim/skinning.h"
 
 #include <cstdint>
 #include <vector>

@@ -4,9 +4,9 @@
 #include "app/command.h"
 #include "bench/lib/fixtures.h"
 #include "bench/lib/timing.h"
-#include "core/easing.h"
-#include "core/ik.h"
-#include "core/rig.h"
+#include "core/anim/easing.h"
+#include "core/anim/ik.h"
+#include "core/anim/rig.h"
 
 #include <vector>
 

@@ -10,7 +10,7 @@
 // disk is not in it).
 #include "bench/lib/timing.h"
 #include "app/command.h"
-#include "core/demo_performance.h"
+#include "core/choreography/demo_performance.h"
 #include "export/export_bvh.h"
 #include "export/export_gltf.h"
 

@@ -9,9 +9,9 @@
 //   save_mb_per_s         save_performance() of it (canonical text, check, safe write)
 // Goals: load_mb_per_s >= 30 and load_peak_memory_ratio <= 10.
 #include "app/command.h"
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
 
 #include <malloc.h>
 #include <sys/resource.h>

@@ -11,8 +11,8 @@
 #include "app/command.h"
 #include "bench/lib/fixtures.h"
 #include "bench/lib/timing.h"
-#include "core/demo_performance.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/sampler.h"
 
 #include <vector>
 

@@ -7,12 +7,12 @@
 // long routine for load tests: `meihua edit --bench-frames` on a thousand keys).
 #include "app/command.h"
 #include "app/render_command.h"
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/easing.h"
-#include "core/ik.h"
-#include "core/performance_io.h"
-#include "core/rig.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/easing.h"
+#include "core/anim/ik.h"
+#include "core/io/performance_io.h"
+#include "core/anim/rig.h"
 
 #include <cstdio>
 

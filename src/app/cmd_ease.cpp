@@ -1,7 +1,7 @@
 // `meihua ease H1 H2 [--samples N] [--json]`: the pinned timing curve
 // cubic-bezier(h1, 0, 1 - h2, 1) sampled at N + 1 evenly spaced u in [0, 1].
 #include "app/command.h"
-#include "core/easing.h"
+#include "core/anim/easing.h"
 
 #include <cerrno>
 #include <cmath>

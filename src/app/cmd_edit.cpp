@@ -3,7 +3,7 @@
 #include "app/command.h"
 
 #if MEIHUA_HAS_UI
-#include "core/demo_performance.h"
+#include "core/choreography/demo_performance.h"
 #include "ui/commands.h"
 #include "ui/editor_app.h"
 

@@ -6,10 +6,10 @@
 // written, which spans were baked and the largest error against `meihua sample`.
 #include "app/command.h"
 #include "app/performance_input.h"
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/routine_check.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/choreography/routine_check.h"
 #include "export/export_bvh.h"
 #include "export/export_gltf.h"
 

@@ -2,7 +2,7 @@
 // limb of the bind-pose performer for a model-space goal (docs/design.md §5). The goal keeps the
 // end joint's bind orientation; an unreachable goal is reported, not an error.
 #include "app/command.h"
-#include "core/ik.h"
+#include "core/anim/ik.h"
 
 #include <cerrno>
 #include <cmath>

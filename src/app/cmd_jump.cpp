@@ -1,8 +1,8 @@
 // `meihua jump --distance R --v0 V [--rise DH] [--g G] [--json]`: the launch angle,
 // apex and flight time of both arcs of one jump (docs/design.md §6).
 #include "app/command.h"
-#include "core/jump.h"
-#include "core/transform.h"
+#include "core/choreography/jump.h"
+#include "core/anim/transform.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,10 +1,10 @@
 // `meihua new [--layout competition|line:N|grid:RxC|random:N] [--seed S] --write FILE`: a
 // new performance on a stage of that layout, the performer standing on its first two
 // poles, an empty routine (the start keys generated). `random` keeps the rules of a real
-// stage (core/stage_layout.h).
+// stage (core/route/stage_layout.h).
 #include "app/command.h"
-#include "core/performance_io.h"
-#include "core/stage_layout.h"
+#include "core/io/performance_io.h"
+#include "core/route/stage_layout.h"
 
 #include <cstdio>
 #include <stdexcept>

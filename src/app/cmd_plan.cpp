@@ -2,7 +2,7 @@
 // `meihua plan --hand FROM TO [--json]`: the poser sequence of one action, planned
 // through the shipped Stance Action Graph (or the hand graph).
 #include "app/command.h"
-#include "core/action_graph.h"
+#include "core/choreography/action_graph.h"
 
 #include <cstdio>
 

@@ -9,7 +9,7 @@
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 #include "render/image_io.h"
 #include "render/offscreen.h"
 

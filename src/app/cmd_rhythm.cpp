@@ -24,9 +24,9 @@
 #include "audio/beats.h"
 #include "audio/decode.h"
 #include "audio/performance_audio.h"
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/rhythm.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/rhythm/rhythm.h"
 
 #include <cstdio>
 #include <filesystem>

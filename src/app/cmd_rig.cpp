@@ -1,7 +1,7 @@
 // `meihua rig [--json]`: the performer skeleton in its bind pose.
 #include "app/command.h"
-#include "core/mesh.h"
-#include "core/rig.h"
+#include "core/mesh/mesh.h"
+#include "core/anim/rig.h"
 
 #include <cstdio>
 

@@ -1,17 +1,17 @@
 // `meihua route [FILE] --from POLE[,POLE] --to POLE[,POLE] [--via POLE,...] [--max-v0 V]
 // [--prefer time|steps|jumps] [--write OUT] [--json]`: plans the stance actions and jumps
 // from one stance to another over the stage of FILE (the demo without one); see
-// core/route.h. --write saves the stage with the planned routine and its keys. --json
+// core/route/route.h. --write saves the stage with the planned routine and its keys. --json
 // prints {"feasible": true, "cost", "items": [{"kind", "name", "left_pole", "right_pole",
 // "duration"}...], "expanded"}. No route: exit 2 with the gap that could not be crossed.
 #include "bench/lib/timing.h"
 #include "app/command.h"
 #include "app/performance_input.h"
-#include "core/demo_performance.h"
-#include "core/stage_layout.h"
-#include "core/performance_io.h"
-#include "core/route.h"
-#include "core/routine_edits.h"
+#include "core/choreography/demo_performance.h"
+#include "core/route/stage_layout.h"
+#include "core/io/performance_io.h"
+#include "core/route/route.h"
+#include "core/choreography/routine_edits.h"
 
 #include <chrono>
 #include <cstdio>

@@ -5,10 +5,10 @@
 // `meihua rig`; rotations are quaternions [x, y, z, w]; numbers rounded to 1e-6.
 #include "app/command.h"
 #include "app/performance_input.h"
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/sampler.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/anim/sampler.h"
 
 #include <cmath>
 #include <cstdio>

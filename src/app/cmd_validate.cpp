@@ -3,8 +3,8 @@
 // audio file that is missing or does not decode is such an error too.
 #include "app/command.h"
 #include "audio/performance_audio.h"
-#include "core/performance_io.h"
-#include "core/routine_check.h"
+#include "core/io/performance_io.h"
+#include "core/choreography/routine_check.h"
 
 #include <cstdio>
 

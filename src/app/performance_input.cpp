@@ -1,7 +1,7 @@
 #include "app/performance_input.h"
 
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
 
 #include <cstdio>
 

@@ -1,8 +1,8 @@
 #include "audio/performance_audio.h"
 
-#include "core/file_io.h"
-#include "core/performance_io.h"
-#include "core/tempo_io.h"
+#include "core/io/file_io.h"
+#include "core/io/performance_io.h"
+#include "core/io/tempo_io.h"
 
 
 namespace meihua::audio {

@@ -6,7 +6,7 @@
 
 #include "audio/decode.h"
 #include "core/performance.h"
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 
 #include <memory>
 #include <string>

@@ -2,7 +2,7 @@
 // recording (the editor's "use these beats", the command line's fitting to the drum).
 #pragma once
 
-#include "core/tempo.h"
+#include "core/rhythm/tempo.h"
 
 #include <span>
 

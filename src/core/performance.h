@@ -3,8 +3,8 @@
 // editor's edits change keys only; a performance file stores all three.
 #pragma once
 
-#include "core/tempo.h"
-#include "core/timeline.h"
+#include "core/rhythm/tempo.h"
+#include "core/anim/timeline.h"
 
 #include <map>
 #include <optional>
@@ -73,7 +73,7 @@ struct RoutineItem {
 std::string_view routine_kind_name(RoutineItem::Kind kind);
 
 // A hand edit of a generated key, kept relative to the key its routine item generates
-// (core/routine_edits.h), so the edit survives when the routine is regenerated.
+// (core/choreography/routine_edits.h), so the edit survives when the routine is regenerated.
 struct KeyEdit {
   TrackId track = TrackId::pelvis;
   int item = -1;                // routine item whose keys it edits; -1: the start keys

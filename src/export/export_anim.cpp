@@ -1,6 +1,6 @@
 #include "export/export_anim.h"
 
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 
 #include <algorithm>
 #include <array>

@@ -26,7 +26,7 @@
 
 #include "core/error.h"
 #include "core/performance.h"
-#include "core/rig.h"
+#include "core/anim/rig.h"
 
 #include <glm/glm.hpp>
 

@@ -1,6 +1,6 @@
 #include "export/export_bvh.h"
 
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 #include "export/export_file.h"
 
 #include <glm/gtc/matrix_transform.hpp>

@@ -1,6 +1,6 @@
 #include "export/export_file.h"
 
-#include "core/file_io.h"
+#include "core/io/file_io.h"
 
 namespace meihua {
 

@@ -1,6 +1,6 @@
 #include "export/export_gltf.h"
 
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 #include "export/export_file.h"
 
 #include <tiny_gltf.h>

@@ -3,7 +3,7 @@
 // Two paths over the same mesh:
 // - exact:  float inputs (SkinVertexExact), mat4 palette and dual quaternions in storage
 //           buffers, float output (SkinnedVertexExact). Agrees with the CPU reference
-//           (core/skinning.h) to 1e-5; used by the tests.
+//           (core/anim/skinning.h) to 1e-5; used by the tests.
 // - packed: SkinVertexPacked inputs (joints 4x8 bit, weights unorm8 in the .w of two
 //           16-byte loads, through a texel view), a 3x4 palette in a texel buffer,
 //           DrawVertex output (position + 10-bit normal) that the scene draw reads
@@ -33,8 +33,8 @@
 // vertex input, transfers and shaders (the barrier the draw needs).
 #pragma once
 
-#include "core/mesh.h"
-#include "core/skinning.h"
+#include "core/mesh/mesh.h"
+#include "core/anim/skinning.h"
 #include "render/resources.h"
 
 #include <glm/gtc/type_precision.hpp>

@@ -1,7 +1,7 @@
 #include "render/performance_scene.h"
 
-#include "core/demo_performance.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/sampler.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "core/performance.h"
-#include "core/rig.h"
+#include "core/anim/rig.h"
 #include "render/scene.h"
 
 #include <vector>
@@ -13,7 +13,7 @@ namespace meihua::render {
 
 class PerformanceScene {
  public:
-  // The built-in demo performance (core/demo_performance.h).
+  // The built-in demo performance (core/choreography/demo_performance.h).
   PerformanceScene();
   // A loaded performance.
   explicit PerformanceScene(Performance performance);

@@ -5,7 +5,7 @@
 // Space: world (right-handed, +Y up, metres; the floor is y = 0). Angles in radians.
 #pragma once
 
-#include "core/rig.h"
+#include "core/anim/rig.h"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>

@@ -14,7 +14,7 @@
 // have completed (wait on its fence) before calling it.
 #pragma once
 
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 #include "render/gpu_skinning.h"
 #include "render/resources.h"
 #include "render/scene.h"

@@ -2,7 +2,7 @@
 // broken one is a located error while the performance itself still loads.
 #include "audio/performance_audio.h"
 #include "audio/synth.h"
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 
 #include <gtest/gtest.h>
 

@@ -13,8 +13,8 @@
 // the folder: the stale temporaries of both the file and its autosave are gone.
 //
 // Usage: hostile_editor_save SOURCE.json SCRATCH_DIR [TRIALS]
-#include "core/file_io.h"
-#include "core/performance_io.h"
+#include "core/io/file_io.h"
+#include "core/io/performance_io.h"
 #include "ui/commands.h"
 
 #include <dirent.h>

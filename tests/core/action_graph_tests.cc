@@ -1,4 +1,4 @@
-#include "core/action_graph.h"
+#include "core/choreography/action_graph.h"
 
 #include <gtest/gtest.h>
 

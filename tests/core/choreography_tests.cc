@@ -1,7 +1,7 @@
-#include "core/choreography.h"
+#include "core/choreography/choreography.h"
 
-#include "core/jump.h"
-#include "core/posers.h"
+#include "core/choreography/jump.h"
+#include "core/choreography/posers.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include "core/demo_performance.h"
+#include "core/choreography/demo_performance.h"
 
-#include "core/choreography.h"
-#include "core/performance_io.h"
-#include "core/sampler.h"
+#include "core/choreography/choreography.h"
+#include "core/io/performance_io.h"
+#include "core/anim/sampler.h"
 
 #include <gtest/gtest.h>
 

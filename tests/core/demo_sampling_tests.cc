@@ -1,9 +1,9 @@
 // The built-in demo sampled at its fps over its whole length (docs/design.md §5.6): planted feet stay
 // on their pole tops, bones never stretch, nothing is NaN, nothing jumps between frames;
 // and the demo survives the performance file unchanged.
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/anim/sampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/easing.h"
+#include "core/anim/easing.h"
 
 #include <gtest/gtest.h>
 

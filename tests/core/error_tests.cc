@@ -1,6 +1,6 @@
 // The core's error type: where in the document (a JSON pointer) and what.
-#include "core/choreography.h"
-#include "core/demo_performance.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
 #include "core/error.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // BVH export: the text parses back (a reader written here from the format, not from the
 // exporter), and joint positions rebuilt from it equal SamplePoseJob at every frame.
-#include "core/demo_performance.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/sampler.h"
 #include "export/export_bvh.h"
 
 #include <gtest/gtest.h>

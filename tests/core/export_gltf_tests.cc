@@ -1,10 +1,10 @@
 // glTF export: the file loads back with tinygltf, and its animation, evaluated here from
 // the file alone (samplers read from the accessors, nodes composed from the scene down),
 // puts every joint where SamplePoseJob does.
-#include "core/demo_performance.h"
-#include "core/easing.h"
-#include "core/mesh.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/anim/easing.h"
+#include "core/mesh/mesh.h"
+#include "core/anim/sampler.h"
 #include "export/export_gltf.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Reading only regular files, and saving safely: exclusive unique temporaries, the old
 // mode kept, symlinks written through, stale temporaries removed.
-#include "core/file_io.h"
-#include "core/performance_io.h"
+#include "core/io/file_io.h"
+#include "core/io/performance_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-// core/jump_retime.h: a jump's flight gets a new length; the keys inside it scale, the
+// core/choreography/jump_retime.h: a jump's flight gets a new length; the keys inside it scale, the
 // keys after it shift, and the mid-flight body keys move onto the new parabola.
-#include "core/jump_retime.h"
+#include "core/choreography/jump_retime.h"
 
 #include <gtest/gtest.h>
 

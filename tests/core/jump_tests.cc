@@ -1,5 +1,5 @@
-#include "core/jump.h"
-#include "core/timeline.h"
+#include "core/choreography/jump.h"
+#include "core/anim/timeline.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 
-#include "core/rig.h"
-#include "core/skinning.h"
+#include "core/anim/rig.h"
+#include "core/anim/skinning.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests of the performance file: canonical round trip, located errors, hostile input,
 // atomic save.
-#include "core/performance_io.h"
-#include "core/transform.h"
+#include "core/io/performance_io.h"
+#include "core/anim/transform.h"
 
 #include <gtest/gtest.h>
 

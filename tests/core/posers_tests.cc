@@ -1,4 +1,4 @@
-#include "core/posers.h"
+#include "core/choreography/posers.h"
 
 #include <gtest/gtest.h>
 

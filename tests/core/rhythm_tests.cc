@@ -1,10 +1,10 @@
 // The rhythm controls: lengths in beats and tempo changes, exaggeration and its clamps,
 // the timing of an item's phases, landing on the beat, fitting to a drum's beats, and
 // the file's new fields.
-#include "core/rhythm.h"
+#include "core/rhythm/rhythm.h"
 
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
 
 #include <gtest/gtest.h>
 

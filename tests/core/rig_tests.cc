@@ -1,4 +1,4 @@
-#include "core/rig.h"
+#include "core/anim/rig.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
-// core/route.h: plans are feasible move by move when regenerated and sampled, optimal
+// core/route/route.h: plans are feasible move by move when regenerated and sampled, optimal
 // against a brute-force search on small stages, and a missing route names its gap.
-#include "core/route.h"
+#include "core/route/route.h"
 
-#include "core/choreography.h"
-#include "core/demo_performance.h"
-#include "core/jump.h"
-#include "core/sampler.h"
-#include "core/stage_layout.h"
+#include "core/choreography/choreography.h"
+#include "core/choreography/demo_performance.h"
+#include "core/choreography/jump.h"
+#include "core/anim/sampler.h"
+#include "core/route/stage_layout.h"
 
 #include <gtest/gtest.h>
 

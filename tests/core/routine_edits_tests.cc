@@ -1,10 +1,10 @@
-// core/routine_edits.h: a routine change keeps the hand edits of the items it does not
+// core/choreography/routine_edits.h: a routine change keeps the hand edits of the items it does not
 // touch (before it: the same bytes; after it: the same offset from the new keys), says
 // which it drops, and the edits round-trip through the file with located errors.
-#include "core/routine_edits.h"
+#include "core/choreography/routine_edits.h"
 
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
 
 #include <gtest/gtest.h>
 

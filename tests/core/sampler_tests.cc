@@ -1,5 +1,5 @@
 // Tests of SamplePoseJob on small hand-made performances.
-#include "core/sampler.h"
+#include "core/anim/sampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-// core/stage_layout.h: every layout keeps the rules of a real stage, a new performance
+// core/route/stage_layout.h: every layout keeps the rules of a real stage, a new performance
 // stands on the first two poles and round-trips through the file, bad specs are refused.
-#include "core/stage_layout.h"
+#include "core/route/stage_layout.h"
 
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/sampler.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/anim/sampler.h"
 
 #include <gtest/gtest.h>
 

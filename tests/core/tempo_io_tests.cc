@@ -1,7 +1,7 @@
 // The performance file's "tempo" and "audio" fields: round trips, canonical bytes, and
 // every bad value reported at its line:col.
-#include "core/performance_io.h"
-#include "core/tempo_io.h"
+#include "core/io/performance_io.h"
+#include "core/io/tempo_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/tempo.h"
+#include "core/rhythm/tempo.h"
 
 #include <gtest/gtest.h>
 

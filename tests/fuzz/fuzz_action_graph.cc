@@ -1,7 +1,7 @@
 // libFuzzer harness: the Stance Action Graph / hand graph loader on arbitrary bytes. A
 // graph it accepts must also plan: every declared action from every declared action
 // gets back to the start node (the loader promises it, so planning must not fail).
-#include "core/action_graph.h"
+#include "core/choreography/action_graph.h"
 
 #include <algorithm>
 #include <cstdint>

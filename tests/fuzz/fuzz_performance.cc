@@ -2,7 +2,7 @@
 // the checks of meaning) on arbitrary bytes. Beyond "no crash, no sanitizer report" it
 // checks what the loader promises: a refused file has located errors, and a file that
 // loads saves to canonical text that loads to the same canonical text again.
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 
 #include <cstdint>
 #include <cstdio>

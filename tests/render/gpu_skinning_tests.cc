@@ -1,15 +1,15 @@
 // render/gpu_skinning: the compute skinning pass against the CPU reference
-// (core/skinning.h), LBS and DQS, exact and packed layouts, on the active device
+// (core/anim/skinning.h), LBS and DQS, exact and packed layouts, on the active device
 // (lavapipe here) with the validation layers on: random poses, and the demo performance
 // sampled at several times on the meshes the renderer draws.
 #include "render/gpu_layout.h"
 #include "render/gpu_skinning.h"
 #include "render/vk_test_env.h"
 
-#include "core/demo_performance.h"
-#include "core/mesh.h"
-#include "core/sampler.h"
-#include "core/skinning.h"
+#include "core/choreography/demo_performance.h"
+#include "core/mesh/mesh.h"
+#include "core/anim/sampler.h"
+#include "core/anim/skinning.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>

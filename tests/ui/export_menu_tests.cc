@@ -1,5 +1,5 @@
 // File > Export: the document is written next to its file, and the status bar says so.
-#include "core/demo_performance.h"
+#include "core/choreography/demo_performance.h"
 #include "ui/export_menu.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // ui/commands.h files: open, save (atomic, makes clean), dirty flag, autosave and recovery.
 #include "ui/commands.h"
 
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 #include "ui_fixture.h"
 
 #include <gtest/gtest.h>

@@ -9,7 +9,7 @@
 #include "ui/key_taps.h"
 #include "ui/scene_frame.h"
 
-#include "core/performance_io.h"
+#include "core/io/performance_io.h"
 #include "ui_fixture.h"
 
 #include <glm/gtc/matrix_transform.hpp>

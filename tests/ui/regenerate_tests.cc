@@ -2,7 +2,7 @@
 // refused and leaves the keys alone.
 #include "ui/commands.h"
 
-#include "core/demo_performance.h"
+#include "core/choreography/demo_performance.h"
 #include "ui_fixture.h"
 
 #include <gtest/gtest.h>

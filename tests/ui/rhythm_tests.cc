@@ -6,8 +6,8 @@
 #include "ui_fixture.h"
 
 #include "audio/synth.h"
-#include "core/demo_performance.h"
-#include "core/rhythm.h"
+#include "core/choreography/demo_performance.h"
+#include "core/rhythm/rhythm.h"
 
 #include <gtest/gtest.h>
 

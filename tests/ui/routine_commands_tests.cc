@@ -3,10 +3,10 @@
 // changed - every edit undoable, hand edits of untouched items kept, saved and reopened.
 #include "ui/routine_commands.h"
 
-#include "core/demo_performance.h"
-#include "core/performance_io.h"
-#include "core/routine_edits.h"
-#include "core/stage_layout.h"
+#include "core/choreography/demo_performance.h"
+#include "core/io/performance_io.h"
+#include "core/choreography/routine_edits.h"
+#include "core/route/stage_layout.h"
 
 #include <gtest/gtest.h>
 

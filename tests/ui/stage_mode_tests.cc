@@ -7,9 +7,9 @@
 
 #include "ui/commands.h"
 
-#include "core/choreography.h"
-#include "core/performance_io.h"
-#include "core/routine_edits.h"
+#include "core/choreography/choreography.h"
+#include "core/io/performance_io.h"
+#include "core/choreography/routine_edits.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,43 @@
+#include "core/choreography/routine_check.h"
+
+#include "core/choreography/choreography.h"
+
+#include <cstdio>
+
+namespace meihua {
+
+std::vector<PerformanceError> check_routine_jumps(const Performance& performance, std::string_view file_name,
+                                                  std::string_view text) {
+  std::vector<PerformanceError> errors;
+  if (performance.routine.empty()) return errors;
+  Performance copy = performance;
+  const std::optional<Error> err = generate_timeline(copy);
+  if (!err || err->routine_index() < 0 || static_cast<size_t>(err->routine_index()) >= performance.routine.size()) {
+    return errors;
+  }
+  if (performance.routine[static_cast<size_t>(err->routine_index())].kind != RoutineItem::Kind::jump) return errors;
+  PerformanceError e;
+  e.file = std::string(file_name);
+  e.pointer = "/routine/" + std::to_string(err->routine_index()) + "/v0";
+  e.message = err->message;
+  if (!text.empty()) {
+    JsonPositionIndex index;
+    if (!build_json_position_index(text, index)) e.position = index.find(e.pointer);
+  }
+  errors.push_back(std::move(e));
+  return errors;
+}
+
+std::vector<PerformanceError> check_routine_jumps_of_file(const Performance& performance, const std::string& path) {
+  if (performance.routine.empty()) return {};
+  std::string text;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    char buf[1 << 16];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() < kMaxPerformanceFileBytes) text.append(buf, n);
+    std::fclose(f);
+  }
+  return check_routine_jumps(performance, path, text);
+}
+
+}  // namespace meihua

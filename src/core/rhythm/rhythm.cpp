@@ -1,0 +1,468 @@
+#include "core/rhythm/rhythm.h"
+
+#include "core/choreography/jump.h"
+#include "core/choreography/routine_edits.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace meihua {
+namespace {
+
+// Amplitudes and the value that means "none of it". The rise of PT3 is measured from
+// the horse stance PT1 holds; a gesture's raise and thrust from the hold (PH2).
+constexpr AmplitudeParam kAmplitudes[] = {
+    {Poser::PT2, "depth", 0.0f},       // pelvis crouch (and a jump's anticipation dip)
+    {Poser::PT3, "extension", 0.88f},  // pelvis rise above the horse stance
+    {Poser::PT3, "lean", 0.0f},        // lean towards the target
+    {Poser::PF2, "lift", 0.0f},        // knee lift
+    {Poser::PF2, "tuck", 0.0f},        // the lifted foot drawn in
+    {Poser::PH1, "height", 0.50f},     // rear up: the lion head raised above the hold
+    {Poser::PH2, "drop", 0.0f},        // bow: below the hold
+    {Poser::PH3, "swing", 0.0f},       // shake: sideways travel
+    {Poser::PH4, "reach", 0.32f},      // bite: thrust beyond the hold
+};
+
+const PoserParam* find_param(Poser poser, std::string_view name) {
+  for (const PoserParam& p : poser_params(poser)) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+// The routine item's span in seconds, from a generated report.
+double span_of(const ItemReport& r) { return r.end - r.start; }
+
+// The generation of a document as it stands (not its hand-edited keys): keys, the state
+// before each item, and each item's report. ok false when it does not generate.
+struct OldGeneration {
+  bool ok = false;
+  GeneratedRoutine g;
+  std::vector<ItemReport> reports;
+};
+OldGeneration generate_old(const Performance& old, const Skeleton& skeleton) {
+  OldGeneration out;
+  Performance tmp = stage_of(old);
+  tmp.routine = old.routine;
+  if (generate_timeline(tmp, skeleton, &out.g.states)) return out;
+  out.g.keys = std::move(tmp.timeline);
+  out.reports = std::move(tmp.reports);
+  out.ok = true;
+  return out;
+}
+
+// regenerate_rhythm with old's generation already known (one generation fewer).
+std::optional<Error> regenerate_from_old(const Performance& old, const OldGeneration& before, Performance& next,
+                                                     const Skeleton& skeleton) {
+  std::vector<KeyEdit> edits;
+  if (before.ok) edits = diff_key_edits(old, before.g);
+  const std::vector<ItemReport>& old_reports = before.reports;
+  std::vector<ChoreographyState> states;
+  if (auto e = generate_timeline(next, skeleton, &states)) return e;
+  if (edits.empty()) {
+    next.edits.clear();
+    return std::nullopt;
+  }
+  GeneratedRoutine fresh;
+  fresh.keys = next.timeline;
+  fresh.states = states;
+  for (const KeyEdit& e : edits) {
+    const size_t t = static_cast<size_t>(e.track);
+    const size_t base = e.item < 0 ? 0 : states[static_cast<size_t>(e.item)].keys[t];
+    const size_t end = e.item < 0 ? states[0].keys[t] : states[static_cast<size_t>(e.item) + 1].keys[t];
+    const size_t k = base + static_cast<size_t>(e.key);
+    auto& keys = next.timeline.tracks[t].keys;
+    double scale = 1.0;
+    if (e.item >= 0 && static_cast<size_t>(e.item) < old_reports.size() &&
+        static_cast<size_t>(e.item) < next.reports.size() && span_of(old_reports[static_cast<size_t>(e.item)]) > 0.0) {
+      scale = span_of(next.reports[static_cast<size_t>(e.item)]) / span_of(old_reports[static_cast<size_t>(e.item)]);
+    }
+    if (k < end && k < keys.size()) {
+      const Key edited = apply_key_edit(keys[k], e, scale);
+      if ((k == 0 || edited.time > keys[k - 1].time) && (k + 1 >= keys.size() || edited.time < keys[k + 1].time)) {
+        keys[k] = edited;
+      }
+    }
+  }
+  next.edits = diff_key_edits(next, fresh);
+  return std::nullopt;
+}
+
+// Gives each item with beats == 0 the beats it lasts in `reports` (a generation at `tempo`).
+void pin_beats_from(std::vector<RoutineItem>& routine, const std::vector<ItemReport>& reports, const TempoMap& tempo) {
+  for (size_t i = 0; i < routine.size() && i < reports.size(); ++i) {
+    RoutineItem& item = routine[i];
+    if (item.beats > 0.0) continue;
+    item.beats = tempo.beat_at(reports[i].end) - tempo.beat_at(reports[i].start);
+  }
+}
+
+}  // namespace
+
+std::optional<Error> regenerate_rhythm(const Performance& old, Performance& next,
+                                                          const Skeleton& skeleton) {
+  return regenerate_from_old(old, generate_old(old, skeleton), next, skeleton);
+}
+
+// ---- tempo ---------------------------------------------------------------------------
+
+TempoMap performance_tempo(const Performance& performance) {
+  if (performance.tempo) return *performance.tempo;
+  TempoSettings s;
+  s.bpm = kDefaultBpm;
+  return TempoMap(s);
+}
+
+double beats_to_seconds(const TempoMap& tempo, double t0, double beats) {
+  const double b0 = tempo.beat_at(t0);
+  const auto& changes = tempo.settings().changes;
+  // A change strictly inside (b0, b0 + beats): the map's own conversion.
+  const auto it = std::upper_bound(changes.begin(), changes.end(), b0,
+                                   [](double b, const TempoChange& c) { return b < c.beat; });
+  if (it != changes.end() && it->beat < b0 + beats) return tempo.time_at(b0 + beats) - t0;
+  return beats * 60.0 / tempo.bpm_at_beat(b0);
+}
+
+// ---- exaggeration --------------------------------------------------------------------
+
+std::span<const AmplitudeParam> amplitude_params() { return kAmplitudes; }
+
+float item_exaggeration(const Performance& performance, const RoutineItem& item) {
+  const float x = performance.exaggerate * item.exaggerate;
+  if (!std::isfinite(x)) return 1.0f;
+  return std::clamp(x, 0.0f, kMaxExaggeration);
+}
+
+void exaggerate_params(Poser poser, PoserParams& params, float x, std::string* clamped) {
+  if (x == 1.0f) return;
+  for (const AmplitudeParam& a : kAmplitudes) {
+    if (a.poser != poser) continue;
+    const PoserParam* p = find_param(poser, a.name);
+    if (!p) continue;
+    const std::string key(a.name);
+    const auto it = params.find(key);
+    const float value = it != params.end() ? it->second : p->value;
+    const float wanted = a.neutral + (value - a.neutral) * x;
+    const float kept = std::clamp(wanted, p->min, p->max);
+    if (kept != wanted && clamped) {
+      const std::string what = std::string(poser_name(poser)) + " " + key +
+                               fmt::format(" {:.3g} -> {:.3g} (its ", wanted, kept) + (kept == p->max ? "largest)" : "least)");
+      if (clamped->find(what) == std::string::npos) *clamped += (clamped->empty() ? "" : "; ") + what;
+    }
+    params[key] = kept;
+  }
+}
+
+// ---- lengths in beats ------------------------------------------------------------------
+
+std::optional<Error> pin_item_beats(Performance& performance, const Skeleton& skeleton) {
+  Performance next = performance;
+  if (auto e = generate_timeline(next, skeleton)) return e;
+  pin_beats_from(next.routine, next.reports, performance_tempo(next));
+  if (auto e = generate_timeline(next, skeleton)) return e;
+  performance = std::move(next);
+  return std::nullopt;
+}
+
+std::optional<Error> set_tempo(Performance& performance, const Skeleton& skeleton,
+                                           std::optional<TempoMap> tempo) {
+  // One generation of the routine as it stands serves the pinning (each item's length in
+  // beats at the old tempo) and the hand edits (their keys and offsets), as the items'
+  // lengths in beats do not change what the old tempo generates.
+  const OldGeneration before = generate_old(performance, skeleton);
+  if (!before.ok) {
+    Performance check = performance;
+    if (auto e = generate_timeline(check, skeleton)) return e;
+  }
+  Performance next = performance;
+  pin_beats_from(next.routine, before.reports, performance_tempo(performance));
+  next.tempo = std::move(tempo);
+  if (auto e = regenerate_from_old(performance, before, next, skeleton)) return e;
+  performance = std::move(next);
+  return std::nullopt;
+}
+
+// ---- land on the beat -----------------------------------------------------------------
+
+namespace {
+
+// The flight of the given arc at v0, or nullopt when it cannot make the jump (or would
+// reach a higher landing still rising).
+std::optional<double> flight_at(double distance, double rise, double v0, bool high, double g) {
+  JumpSolution sol;
+  JumpJob job{distance, rise, static_cast<float>(v0), g, &sol};
+  if (!job.run()) return std::nullopt;
+  const JumpArc& arc = high ? sol.high : sol.low;
+  if (rise > 0.0 && arc.apex_time >= arc.flight_time) return std::nullopt;
+  return arc.flight_time;
+}
+
+}  // namespace
+
+BeatLanding land_on_beat(const Performance& perf, size_t index, float max_v0) {
+  BeatLanding out;
+  if (index >= perf.routine.size() || perf.routine[index].kind != RoutineItem::Kind::jump) {
+    out.why = "routine[" + std::to_string(index) + "] is not a jump";
+    return out;
+  }
+  const JumpSpan* span = nullptr;
+  for (const JumpSpan& j : perf.timeline.jumps) {
+    if (j.routine_index == static_cast<int>(index)) span = &j;
+  }
+  if (!span) {
+    out.why = "routine[" + std::to_string(index) + "] has no generated jump (generate the routine first)";
+    return out;
+  }
+  // R and the rise from the pelvis keys at take-off and landing (the arc's ends).
+  const auto& pelvis = perf.timeline.track(TrackId::pelvis).keys;
+  const TrackValue p0 = evaluate_track(pelvis, span->takeoff, perf.g);
+  const TrackValue p1 = evaluate_track(pelvis, span->landing, perf.g);
+  const double distance = std::hypot(double(p1.position.x) - p0.position.x, double(p1.position.z) - p0.position.z);
+  const double rise = double(p1.position.y) - double(p0.position.y);
+  JumpSolution sol;
+  JumpJob least{distance, rise, max_v0, perf.g, &sol};
+  if (!(max_v0 > 0.0f) || !least.run()) {
+    out.why = fmt::format("no v0 up to {:.2f} m/s makes this jump ({:.2f} m, rise {:.2f} m)", max_v0, distance, rise);
+    return out;
+  }
+  // The flight of each arc over v0 in [least, max] (the low arc shortens with v0, the
+  // high one lengthens; a low arc reaching a higher pole still rising is no flight):
+  // sampled, then each bracket of a target bisected.
+  constexpr int kSamples = 512;
+  const double v_least = sol.least_v0 * (1.0 + 1e-6);
+  struct Sample {
+    double v0;
+    std::optional<double> flight;
+  };
+  std::array<std::vector<Sample>, 2> arcs;
+  double shortest = 1e300, longest = -1.0;
+  for (int arc = 0; arc < 2; ++arc) {
+    for (int k = 0; k <= kSamples; ++k) {
+      const double v = v_least + (double(max_v0) - v_least) * k / kSamples;
+      const auto f = flight_at(distance, rise, v, arc == 1, perf.g);
+      arcs[static_cast<size_t>(arc)].push_back({v, f});
+      if (f) {
+        shortest = std::min(shortest, *f);
+        longest = std::max(longest, *f);
+      }
+    }
+  }
+  if (longest < 0.0) {
+    out.why = fmt::format("no v0 up to {:.2f} m/s makes this jump without reaching the pole still rising", max_v0);
+    return out;
+  }
+  const TempoMap tempo = performance_tempo(perf);
+  const double first_beat = std::ceil(tempo.beat_at(span->takeoff + shortest) - 1e-9);
+  for (double beat = first_beat; beat < first_beat + 4.0; beat += 1.0) {
+    const double target = tempo.time_at(beat) - span->takeoff;
+    if (target > longest + 1e-9) break;
+    for (int arc = 0; arc < 2; ++arc) {
+      const std::vector<Sample>& samples = arcs[static_cast<size_t>(arc)];
+      for (size_t k = 0; k + 1 < samples.size(); ++k) {
+        const Sample &a = samples[k], &b = samples[k + 1];
+        if (!a.flight || !b.flight) continue;
+        if ((*a.flight - target) * (*b.flight - target) > 0.0) continue;
+        double lo = a.v0, hi = b.v0;
+        const bool rising = *b.flight > *a.flight;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const auto f = flight_at(distance, rise, mid, arc == 1, perf.g);
+          if (!f) break;
+          if ((*f < target) == rising) {
+            lo = mid;
+          } else {
+            hi = mid;
+          }
+        }
+        const double v = 0.5 * (lo + hi);
+        const auto f = flight_at(distance, rise, v, arc == 1, perf.g);
+        if (!f || std::fabs(*f - target) > 1e-6) continue;
+        out.ok = true;
+        out.v0 = static_cast<float>(v);
+        out.high_arc = arc == 1;
+        out.flight = *f;
+        out.beat_time = tempo.time_at(beat);
+        out.landing = span->takeoff + *f;
+        return out;
+      }
+    }
+  }
+  out.why = fmt::format("no v0 up to {:.2f} m/s lands on a beat: the next beat is {:.3f} s after take-off, flights of {:.3f} to ",
+                max_v0, tempo.time_at(first_beat) - span->takeoff, shortest) +
+            fmt::format("{:.3f} s are possible", longest);
+  return out;
+}
+
+BeatLanding apply_land_on_beat(Performance& performance, const Skeleton& skeleton, size_t index, float max_v0) {
+  BeatLanding l = land_on_beat(performance, index, max_v0);
+  if (!l.ok) return l;
+  Performance next = performance;
+  RoutineItem& item = next.routine[index];
+  item.jump.v0 = l.v0;
+  item.jump.high_arc = l.high_arc;
+  if (auto e = generate_timeline(next, skeleton)) {
+    l.ok = false;
+    l.why = e->message;
+    return l;
+  }
+  if (index < next.reports.size() && std::fabs(next.reports[index].accent - l.beat_time) > 1e-6 && item.beats > 0.0) {
+    // A length in beats rescales the ground phases around the new flight: pin the
+    // landing to the beat instead.
+    const TempoMap tempo = performance_tempo(next);
+    const ItemReport& r = next.reports[index];
+    const double accent = tempo.beat_at(l.beat_time) - tempo.beat_at(r.start);
+    item.timing.accent = accent;
+    item.beats = std::max(item.beats, accent + (tempo.beat_at(r.end) - tempo.beat_at(r.accent)));
+    if (auto e = generate_timeline(next, skeleton)) {
+      l.ok = false;
+      l.why = e->message;
+      return l;
+    }
+  }
+  l.landing = next.reports[index].accent;
+  performance = std::move(next);
+  return l;
+}
+
+// ---- fit to the drum -------------------------------------------------------------------
+
+double worst_contact_offset(const Performance& performance, std::span<const double> beats) {
+  double worst = 0.0;
+  if (beats.empty()) return worst;
+  for (const ItemReport& r : performance.reports) {
+    for (double c : r.contacts) {
+      const auto it = std::lower_bound(beats.begin(), beats.end(), c);
+      double d = 1e300;
+      if (it != beats.end()) d = std::min(d, *it - c);
+      if (it != beats.begin()) d = std::min(d, c - *(it - 1));
+      worst = std::max(worst, d);
+    }
+  }
+  return worst;
+}
+
+FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats) {
+  FitReport out;
+  if (beats.size() < 2) {
+    out.error = "fit to the drum needs at least two beats, got " + std::to_string(beats.size());
+    return out;
+  }
+  // The tempo map through every beat: beat k of the map is beats[k].
+  TempoSettings s;
+  s.first_beat = beats[0];
+  s.beats_per_bar = performance.tempo ? performance.tempo->settings().beats_per_bar : 4;
+  // A new tempo only where no one tempo keeps the next beat within kBeatTolerance of the
+  // drum's: each segment of the map runs from a beat (at the map's time for it) at the
+  // one period that fits the most beats after it, all within the tolerance (the
+  // intersection of each beat's interval of periods). So a steady drum gives one tempo,
+  // however its beats jitter inside the tolerance, and every beat of the map lies within
+  // the tolerance of the drum's (far inside half a frame).
+  constexpr double kBeatTolerance = 0.5e-3;
+  for (size_t k = 0; k + 1 < beats.size(); ++k) {
+    const double gap = beats[k + 1] - beats[k];
+    if (!(gap > 0.0) || !std::isfinite(gap)) {
+      out.error = fmt::format("beat {:.0f} ({:.3f} s) does not come after the one before it", double(k + 1), beats[k + 1]);
+      return out;
+    }
+    if (60.0 / gap < kMinBpm || 60.0 / gap > kMaxBpm) {
+      out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
+      return out;
+    }
+  }
+  size_t seg = 0;           // the segment's first beat
+  double seg_time = beats[0];  // the map's time of it
+  while (seg + 1 < beats.size()) {
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    size_t j = seg + 1;
+    for (; j < beats.size(); ++j) {
+      const double n = static_cast<double>(j - seg);
+      const double jlo = std::max(lo, (beats[j] - kBeatTolerance - seg_time) / n);
+      const double jhi = std::min(hi, (beats[j] + kBeatTolerance - seg_time) / n);
+      if (jlo > jhi) break;
+      lo = jlo, hi = jhi;
+    }
+    const size_t last = j - 1;  // beats seg..last fit one period
+    const double period = 0.5 * (lo + hi);
+    const double bpm = 60.0 / period;
+    if (!(bpm >= kMinBpm && bpm <= kMaxBpm)) {
+      out.error = fmt::format("beats {} to {} need a tempo outside 20 to 400 BPM", seg, last);
+      return out;
+    }
+    if (seg == 0) {
+      s.bpm = bpm;
+    } else {
+      s.changes.push_back({static_cast<double>(seg), bpm});
+    }
+    seg_time += static_cast<double>(last - seg) * period;
+    seg = last;
+  }
+  if (s.changes.size() > kMaxTempoChanges) {
+    out.error = "fit to the drum: more than " + std::to_string(kMaxTempoChanges) + " tempo changes";
+    return out;
+  }
+  const TempoMap tempo(s);
+
+  // The design's phases at that tempo: each item at its default length and timing.
+  Performance design = performance;
+  design.tempo = tempo;
+  for (RoutineItem& item : design.routine) {
+    item.beats = 0.0;
+    item.timing = ItemTiming{};
+  }
+  if (auto e = generate_timeline(design, skeleton)) {
+    out.error = e->message;
+    return out;
+  }
+  Performance next = performance;
+  next.tempo = tempo;
+  // Body items follow each other; a fitted one ends on a whole beat, so the next starts there.
+  double start_beat = tempo.beat_at(design.reports.empty() ? 0.0 : design.reports[0].start);
+  for (size_t i = 0; i < next.routine.size(); ++i) {
+    RoutineItem& item = next.routine[i];
+    const ItemReport& d = design.reports[i];
+    if (item.kind == RoutineItem::Kind::gesture) continue;  // the hands run alongside
+    const double spb = 60.0 / tempo.bpm_at_beat(std::max(start_beat, 0.0));
+    const double length_b = (d.end - d.start) / spb;
+    if (d.accent < 0.0) {
+      // No contact (a stand): keep its length, ending on a whole beat.
+      const double end = std::max(std::ceil(start_beat + 0.5 * length_b), std::round(start_beat + length_b));
+      item.beats = end - start_beat;
+      item.timing = ItemTiming{};
+      start_beat = end;
+      continue;
+    }
+    const double pre_b = (d.accent - d.start) / spb, post_b = (d.end - d.accent) / spb;
+    const double least_pre = std::max(0.5 * pre_b, (d.flight + 0.15) / spb);
+    double accent = std::max(0.0, std::round(start_beat + pre_b));
+    while (accent - start_beat < least_pre) accent += 1.0;
+    const double post = std::max(1.0, std::round(post_b));
+    item.timing = ItemTiming{};
+    item.timing.accent = accent - start_beat;
+    item.beats = accent + post - start_beat;
+    start_beat = accent + post;
+    ++out.items;
+  }
+  if (auto e = generate_timeline(next, skeleton)) {
+    out.error = e->message;
+    out.items = 0;
+    return out;
+  }
+  // After the drum's last beat the map goes on at its last tempo: the contacts there are
+  // on those beats.
+  std::vector<double> grid(beats.begin(), beats.end());
+  const double end = next.timeline.duration() + 60.0 / kMinBpm;
+  for (double k = static_cast<double>(beats.size()); grid.back() < end && grid.size() < 1000000; k += 1.0) {
+    grid.push_back(tempo.time_at(k));
+  }
+  out.worst = worst_contact_offset(next, grid);
+  out.outlasts = std::max(0.0, next.timeline.duration() - beats.back());
+  next.edits.clear();
+  performance = std::move(next);
+  return out;
+}
+
+}  // namespace meihua
