@@ -12,6 +12,9 @@ if(TARGET meihua_render)
 endif()
 target_compile_options(meihua_bench PRIVATE -O3)
 
+if(NOT MEIHUA_BUILD_BENCHMARKS)
+  return()
+endif()
 # One Google Benchmark binary per bench_*.cc file, for finer study than `meihua bench`.
 function(meihua_add_bench f)
   get_filename_component(stem ${f} NAME_WE)

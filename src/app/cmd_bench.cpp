@@ -22,7 +22,10 @@ std::vector<Section>& sections() {
 
 int run_bench(bool json, const BenchOptions& options, const std::vector<std::string>& only) {
   auto& list = sections();
-  std::stable_sort(list.begin(), list.end(), [](const Section& a, const Section& b) { return a.order < b.order; });
+  // By order, then by name (sections register from static initialisers in any order).
+  std::sort(list.begin(), list.end(), [](const Section& a, const Section& b) {
+    return a.order != b.order ? a.order < b.order : a.name < b.name;
+  });
   for (const std::string& name : only) {
     if (std::none_of(list.begin(), list.end(), [&](const Section& s) { return s.name == name; })) {
       std::string known;

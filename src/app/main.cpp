@@ -44,7 +44,11 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   auto& list = commands();
-  std::stable_sort(list.begin(), list.end(), [](const Command& a, const Command& b) { return a.order < b.order; });
+  // By order, then by name: commands register from static initialisers, whose order
+  // across files the linker decides, so ties must not be left to it.
+  std::sort(list.begin(), list.end(), [](const Command& a, const Command& b) {
+    return a.order != b.order ? a.order < b.order : a.name < b.name;
+  });
   std::function<int()> runner;
   std::vector<std::function<int()>> runners(list.size());
   for (size_t i = 0; i < list.size(); ++i) {

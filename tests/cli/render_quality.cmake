@@ -1,7 +1,8 @@
 # `meihua render --quality draft|final` and `--camera follow` (lavapipe, validation on).
 set(rq_dir ${CMAKE_BINARY_DIR}/test-scratch/render-quality)
-add_test(NAME cli.render.quality_final COMMAND sh -c
-  "rm -rf ${rq_dir}/final ${rq_dir}/draft && $<TARGET_FILE:meihua> render --out ${rq_dir}/final --quality final --frames 450:450 --size 320x180 --camera 30,10,2.2,-0.58,2.2,2.6 && $<TARGET_FILE:meihua> render --out ${rq_dir}/draft --quality draft --frames 450:450 --size 320x180 --camera 30,10,2.2,-0.58,2.2,2.6 && test -s ${rq_dir}/final/frame_00450.png && ! cmp -s ${rq_dir}/final/frame_00450.png ${rq_dir}/draft/frame_00450.png")
+# --quality final anti-aliases: closer to a 16-samples-a-pixel reference than draft is.
+add_test(NAME cli.render.quality_final COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/render_quality_final.sh
+  $<TARGET_FILE:meihua> ${rq_dir}/quality)
 set_tests_properties(cli.render.quality_final PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
 add_test(NAME cli.render.quality_bad COMMAND sh -c
   "$<TARGET_FILE:meihua> render --out ${rq_dir}/bad --quality best 2>&1 | grep -- '--quality' && { $<TARGET_FILE:meihua> render --out ${rq_dir}/bad --quality best; test $? -eq 2; }")

@@ -27,7 +27,8 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
     validate ${_data}/bad_values.json)
   meihua_sample_validate_cli(validate_missing_file output 2 "nonexistent\\.json: cannot open: No such file or directory"
     validate ${_data}/nonexistent.json)
-  meihua_sample_validate_cli(validate_no_file output 2 "file" validate)
+  # No file: CLI11's one line naming the missing argument, on stderr, nothing else.
+  meihua_sample_validate_cli(validate_no_file output 2 "^meihua: file is required \\(see meihua --help\\)\n$" validate)
 
   # sample: the text summary, the JSON shape (checked field by field below), bad input.
   meihua_sample_validate_cli(sample_demo_text output 0 "^demo: 21 poles, [0-9]+ routine items, [0-9]+ keys, [0-9.]+ s; 1 frame\nt +1\\.000 +pelvis \\("

@@ -5,22 +5,76 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <optional>
+#include <string>
 
 namespace meihua::render {
 namespace {
 
 using testing::VulkanFixture;
 
+// Sets an environment variable for one scope and puts the old value back.
+struct ScopedEnv {
+  std::string name;
+  std::optional<std::string> old;
+  ScopedEnv(const char* n, const char* value) : name(n) {
+    if (const char* v = std::getenv(n)) old = v;
+    setenv(n, value, 1);
+  }
+  ~ScopedEnv() {
+    if (old) setenv(name.c_str(), old->c_str(), 1);
+    else unsetenv(name.c_str());
+  }
+};
+
+// MEIHUA_VALIDATE=1 turns the layers on for an instance that did not ask for them, and
+// the layers then count a real error: a sampler with anisotropy, which the device was
+// created without, is invalid (VUID-VkSamplerCreateInfo-anisotropyEnable-01070).
 TEST(Validation, EnvVariableTurnsItOn) {
-  // tests/CMakeLists.txt sets MEIHUA_VALIDATE=1 for every test.
-  EXPECT_TRUE(validation_requested_by_env());
+  ScopedEnv env("MEIHUA_VALIDATE", "1");
+  Instance instance;
+  InstanceOptions options;
+  options.validate = false;
+  options.print_messages = false;
+  Status s = createInstance(instance, options);
+  MEIHUA_SKIP_IF_NO_DEVICE(s);
+  ASSERT_TRUE(s) << s.message;
+  EXPECT_TRUE(instance.validation);
+  EXPECT_NE(instance.messenger, VK_NULL_HANDLE);
+  Device device;
+  s = createDevice(device, instance);
+  ASSERT_TRUE(s) << s.message;
+  const ValidationCounts before = validation_counts();
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.anisotropyEnable = VK_TRUE;
+  info.maxAnisotropy = 4.0f;
+  VkSampler sampler = VK_NULL_HANDLE;
+  vkCreateSampler(device.device, &info, nullptr, &sampler);
+  EXPECT_GT(validation_counts().errors, before.errors) << "the validation layers did not report an invalid sampler";
+  if (sampler != VK_NULL_HANDLE) vkDestroySampler(device.device, sampler, nullptr);
+  destroyDevice(device);
+  destroyInstance(instance);
+}
+
+// MEIHUA_VALIDATE=0 (or unset) leaves an instance that did not ask for validation without it.
+TEST(Validation, EnvVariableZeroLeavesItOff) {
+  ScopedEnv env("MEIHUA_VALIDATE", "0");
+  EXPECT_FALSE(validation_requested_by_env());
+  Instance instance;
+  Status s = createInstance(instance, {});
+  MEIHUA_SKIP_IF_NO_DEVICE(s);
+  ASSERT_TRUE(s) << s.message;
+  EXPECT_FALSE(instance.validation);
+  EXPECT_EQ(instance.messenger, VK_NULL_HANDLE);
+  destroyInstance(instance);
 }
 
 TEST(Device, ListsAtLeastOneSuitableDevice) {
   Instance instance;
   Status s = createInstance(instance, {});
-  if (s.code == Status::no_device) GTEST_SKIP() << s.message;
+  MEIHUA_SKIP_IF_NO_DEVICE(s);
   ASSERT_TRUE(s) << s.message;
   const auto devices = listDevices(instance);
   ASSERT_FALSE(devices.empty());

@@ -1,7 +1,9 @@
 // Shared set-up of the render tests: one Vulkan instance + device (lavapipe in CI) with
 // the validation layers on (MEIHUA_VALIDATE=1 from tests/CMakeLists.txt), and a check
 // that the layers reported no error. Tests skip (not fail) only when the machine has no
-// Vulkan device at all; with MEIHUA_VALIDATE set, missing layers are a failure.
+// Vulkan device at all, and never under CI=true: there a missing lavapipe fails, so a CI
+// run cannot go green without the render tests. With MEIHUA_VALIDATE set, missing layers
+// are a failure.
 #pragma once
 
 #include "render/device.h"
@@ -9,6 +11,26 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string_view>
+
+namespace meihua::render::testing {
+
+// True when the tests run in CI (CI=true, as CI services set it).
+inline bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string_view(ci) == "true";
+}
+
+}  // namespace meihua::render::testing
+
+// In a test body or SetUp: a Status of no_device skips the test, or fails it under CI.
+#define MEIHUA_SKIP_IF_NO_DEVICE(status)                                                       \
+  if ((status).code == ::meihua::render::Status::no_device) {                                 \
+    if (::meihua::render::testing::in_ci()) {                                                 \
+      FAIL() << "no Vulkan device under CI=true (install mesa-vulkan-drivers): " << (status).message; \
+    }                                                                                         \
+    GTEST_SKIP() << (status).message;                                                         \
+  }
 
 namespace meihua::render::testing {
 
@@ -22,11 +44,11 @@ struct VulkanFixture : ::testing::Test {
     InstanceOptions options;
     options.validate = true;
     Status s = createInstance(instance, options);
-    if (s.code == Status::no_device) GTEST_SKIP() << s.message;
+    MEIHUA_SKIP_IF_NO_DEVICE(s);
     ASSERT_TRUE(s) << s.message;
     ASSERT_TRUE(instance.validation);
     s = createDevice(device, instance);
-    if (s.code == Status::no_device) GTEST_SKIP() << s.message;
+    MEIHUA_SKIP_IF_NO_DEVICE(s);
     ASSERT_TRUE(s) << s.message;
   }
   void TearDown() override {

@@ -19,7 +19,7 @@ WORK=$2
 
 # shellcheck source=tests/ui/window_test_common.sh
 . "$(dirname "$0")/window_test_common.sh"
-command -v ffprobe >/dev/null 2>&1 || { echo "skip: ffprobe is not installed (./run deps)"; exit 77; }
+command -v ffprobe >/dev/null 2>&1 || skip_or_fail "ffprobe is not installed (./run deps)"
 run_under_xvfb "$WORK" "$0" "$@"
 
 LOG="$WORK/editor.log"

@@ -4,18 +4,26 @@
 # define fail().
 #
 #   run_under_xvfb WORK_DIR "$0" "$@"
-# Outside Xvfb: skips the test (exit 77) when xvfb-run or xdotool is missing, makes a
+# Outside Xvfb: skips the test (exit 77; under CI=true fails) when xvfb-run or xdotool is
+# missing, makes a
 # fresh WORK_DIR and a private XDG_RUNTIME_DIR, and runs the calling script again inside
 # a 1280x720 Xvfb (it does not return). Inside (MEIHUA_XVFB_INNER=1): returns at once.
 # GLIBC_TUNABLES comes from MEIHUA_XVFB_TUNABLES (set by tests/cli/edit.cmake and ./run):
 # it keeps Xvfb's frame-sized malloc buffers, without which Xvfb spends ~25 ms of CPU
 # faulting in each 1280x720 frame.
+# Skips the test (exit 77) with REASON, except under CI=true, where what a test needs
+# missing is a failure (exit 1): a CI run must not go green without its window tests.
+skip_or_fail() {
+  if [ "${CI:-}" = true ]; then echo "FAIL: $1 (CI=true: window tests must run)"; exit 1; fi
+  echo "skip: $1"; exit 77
+}
+
 run_under_xvfb() {
   [ "${MEIHUA_XVFB_INNER:-}" = 1 ] && return 0
   local work=$1 tool
   shift
   for tool in xvfb-run xdotool; do
-    command -v "$tool" >/dev/null 2>&1 || { echo "skip: $tool is not installed (./run deps)"; exit 77; }
+    command -v "$tool" >/dev/null 2>&1 || skip_or_fail "$tool is not installed (./run deps)"
   done
   rm -rf "$work" && mkdir -p "$work"
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work/xdg-runtime}
