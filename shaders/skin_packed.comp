@@ -5,7 +5,7 @@
 // workgroups of 256. Weights are unorm8, so positions differ from the float path by the
 // weight quantisation only (the CPU reference with the same weights agrees to 1e-5).
 //
-// What made it faster on lavapipe (A/B measured, figures in gpu_skinning.h): reading the
+// What made it faster on lavapipe (A/B measured; the figures are in docs/benchmarks.md): reading the
 // vertices through a uniform texel buffer (a vector gather; a storage-buffer load is a
 // per-lane loop), a do-while loop over the weights that ends when the remaining ones are
 // zero (an `if` runs both sides under a mask, a loop stops once no lane needs another

@@ -75,8 +75,8 @@ struct RenderMemoryPlan {
 //   (2 per worker) and one being encoded by each worker - at most 3 x workers + 1;
 //   each encoding worker's scratch, 8 (stb's filtered rows, 4, and its deflate output);
 // plus two shadow maps of 2 bytes a texel (D16) and 140 MiB for the driver (LLVM), the
-// scene and the program. Measured on lavapipe (peak RSS, 2 PNG workers) it is 1.1 to 1.4
-// times what a render takes, from 640x360 to 8192x8192, draft and final (docs/hardening.md).
+// scene and the program. It is meant to be a little above what a render takes, never
+// below it: docs/hardening.md compares it with measured peaks.
 inline uint64_t render_memory_bytes(const RenderMemoryPlan& p) {
   const uint64_t pixels = uint64_t{p.width} * p.height;
   const uint64_t frames = p.frames > 0 ? static_cast<uint64_t>(p.frames) : 1;

@@ -7,25 +7,15 @@
 // - packed: SkinVertexPacked inputs (joints 4x8 bit, weights unorm8 in the .w of two
 //           16-byte loads, through a texel view), a 3x4 palette in a texel buffer,
 //           DrawVertex output (position + 10-bit normal) that the scene draw reads
-//           directly as its vertex buffer. 5-10x faster than the exact path on lavapipe;
+//           directly as its vertex buffer. Much faster than the exact path on lavapipe;
 //           the renderer uses this path. Its weights are quantised (quantize_weights): the
 //           CPU reference run with those weights agrees to 1e-5 in position. Its normal is
 //           the CPU reference's direction to 10-bit precision; for LBS it is not
 //           normalised (the blended 3x3 times the normal, as the draw normalises anyway),
 //           for DQS it is unit. See shared.h, "packed skinning path".
 //
-// Packed-path speed on lavapipe (2 cores, 1 M-vertex performer, A/B interleaved in one
-// process, idle machine; bench/bench_render_skinning.cc measures it): LBS 0.91e8 -> 1.8e8
-// vertices/s, DQS 0.82e8 -> 1.46e8. Each choice against the final shader: vertices read
-// through a texel view +60% (a storage-buffer load is a per-lane loop in llvmpipe), the
-// do-while over the non-zero weights +37% over four unrolled joints and +17% over a
-// first joint peeled in front of a while loop, no LBS normalize +7%, one uvec4 store +2%.
-// Tried and slower or no better: palette as a uniform buffer (-35%) or storage buffer
-// (-45%), output through a storage texel buffer (-7%), buffer-device-address loads and
-// stores (-10% to -50%), LBS from quaternion + translation (2 texels a joint, -4%),
-// uniform palette loads via subgroupBroadcastFirst (-9%), workgroups of 64 (-5%) or 128
-// (-2%; 512 and 1024 equal 256), no skip of out-of-range invocations (0%), dropping the
-// pack's clamp (+1%, kept for scaled palettes). No fp16 palette: 5 mm steps at 10 m.
+// Why the packed layout is the fast one on lavapipe: docs/lavapipe.md; what each choice
+// gained or cost, measured A/B: docs/benchmarks.md.
 
 // Usage: createSkinningPass once per mesh; per frame setSkinningPalette (host write, so
 // the previous submission that read the palette must have finished), then

@@ -1,4 +1,4 @@
-# `meihua plan` and `meihua jump`: the seed's exact sequences, JSON shapes, exit codes.
+# `meihua plan` and `meihua jump`: the exact sequences of the thesis's chapter 5 (docs/references.md), JSON shapes, exit codes.
 # Exact-output checks run tests/cli/scripts/check_output.cmake (cmake -P): no python needed.
 set(_mh $<TARGET_FILE:meihua>)
 set(_check ${CMAKE_CURRENT_LIST_DIR}/scripts/check_output.cmake)

@@ -123,7 +123,8 @@ TEST(Choreography, ContinuousTriangleStepFollowsTheSeed) {
   p.routine = {action("AS4", -1, 2), action("AS4", 3, -1)};
   ASSERT_EQ(generate_timeline(p), std::nullopt);
   expect_clean(p);
-  // The second step is (AS4, AS4): the keys come out in the seed's order.
+  // The second step is (AS4, AS4): the keys come out in the order of the thesis's
+  // triangle step (chapter 5.1 of the thesis in docs/references.md; docs/design.md §3.3).
   const auto& pelvis = p.timeline.track(TrackId::pelvis).keys;
   // Find where the second action starts: the pelvis key after the first one's last PT1.
   std::vector<double> pt1;

@@ -33,7 +33,7 @@ TEST(JumpJob, Validation) {
   EXPECT_FALSE((JumpJob{2.0, 0.0, 5.0, kG, nullptr}.run()));
 }
 
-// The seed's formulas: R = V0² sin 2θ / g, H = V0² sin² θ / (2g).
+// The thesis's formulas (chapter 5.3 of the thesis in docs/references.md): R = V0² sin 2θ / g, H = V0² sin² θ / (2g).
 TEST(JumpJob, LevelJumpMatchesTheSeed) {
   const double r = 2.0, v0 = 5.0;
   bool ok = false;

@@ -14,7 +14,7 @@ namespace {
 using test::make_test_model;
 using test::times;
 
-TEST(JumpStatus, LevelJumpMatchesTheSeedFormulas) {
+TEST(JumpStatus, LevelJumpMatchesTheThesisFormulas) {
   Performance doc = test::make_test_performance();
   doc.poles[2].height = 1.5f;  // level with pole 1
   doc.timeline.track(TrackId::pelvis).keys[4].position.y = 2.3f;  // lands as high as it took off

@@ -416,7 +416,7 @@ bool SkinningJob::validate() const {
     }
   }
   // Every slot must address the palette, even under a zero weight, so the contract does
-  // not depend on the weights. A max over bytes vectorises: ~3% of an LBS pass.
+  // not depend on the weights. A max over bytes vectorises, so the scan is a small part of a pass.
   if (joints.empty()) return true;
   const uint8_t* bytes = &joints.data()->x;
   const size_t count = joints.size() * 4;

@@ -69,8 +69,8 @@ struct SkinningJob {
   std::span<glm::vec3> out_normals;        // output when normals are given: size >=
                                            // positions.size(); unit (zero stays zero)
 
-  // Checks sizes and that every joint index is < palette.size() (a scan of `joints`,
-  // about 3% of an LBS pass). Outputs must not overlap inputs.
+  // Checks sizes and that every joint index is < palette.size() (a vectorised scan
+  // of `joints`). Outputs must not overlap inputs.
   bool validate() const;
   // False (and nothing written) when validate() fails.
   bool run() const;
