@@ -133,12 +133,27 @@ if(MEIHUA_UI_SOURCES)
   target_link_libraries(meihua_ui PUBLIC meihua_render meihua_imgui meihua_export meihua_audio PRIVATE meihua_warnings)
 endif()
 
+# ---- perf: what `meihua bench` and the Google Benchmark binaries share -----------
+# Thread-CPU timing, the benchmark fixtures and the GPU timer (src/perf), so both time
+# the same work the same way. Part of the program: it needs no benchmark library.
+set(MEIHUA_PERF_SOURCES src/perf/fixtures.cpp)
+if(TARGET meihua_render)
+  list(APPEND MEIHUA_PERF_SOURCES src/perf/gpu_timer.cpp)
+endif()
+add_library(meihua_perf STATIC ${MEIHUA_PERF_SOURCES})
+target_include_directories(meihua_perf PUBLIC src)
+target_link_libraries(meihua_perf PUBLIC meihua_core PRIVATE meihua_warnings)
+if(TARGET meihua_render)
+  target_link_libraries(meihua_perf PUBLIC meihua_render)
+endif()
+target_compile_options(meihua_perf PRIVATE -O3)
+
 # ---- the meihua executable ---------------------------------------------------
 # Subcommands register themselves (src/app/cmd_*.cpp), so app sources are linked
 # directly into the executable, never through a library that could drop them.
 file(GLOB MEIHUA_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(meihua ${MEIHUA_APP_SOURCES})
-target_link_libraries(meihua PRIVATE meihua_core meihua_export meihua_audio meihua_bench CLI11::CLI11 meihua_warnings)
+target_link_libraries(meihua PRIVATE meihua_core meihua_export meihua_audio meihua_perf CLI11::CLI11 meihua_warnings)
 if(TARGET meihua_render)
   target_link_libraries(meihua PRIVATE meihua_render)
   target_compile_definitions(meihua PRIVATE MEIHUA_HAS_RENDER=1)

@@ -1,17 +1,5 @@
-# The bench library: fixtures, timing and the GPU timer that `meihua bench` and the
-# Google Benchmark binaries share (docs/design.md §9.1).
-set(MEIHUA_BENCH_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/fixtures.cpp)
-if(TARGET meihua_render)
-  list(APPEND MEIHUA_BENCH_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/gpu_timer.cpp)
-endif()
-add_library(meihua_bench STATIC ${MEIHUA_BENCH_LIB_SOURCES})
-target_include_directories(meihua_bench PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(meihua_bench PUBLIC meihua_core PRIVATE meihua_warnings)
-if(TARGET meihua_render)
-  target_link_libraries(meihua_bench PUBLIC meihua_render)
-endif()
-target_compile_options(meihua_bench PRIVATE -O3)
-
+# The Google Benchmark binaries, for finer study than `meihua bench`; they time the same
+# fixtures with the same clocks through meihua_perf (src/perf).
 if(NOT MEIHUA_BUILD_BENCHMARKS)
   return()
 endif()
@@ -19,7 +7,7 @@ endif()
 function(meihua_add_bench f)
   get_filename_component(stem ${f} NAME_WE)
   add_executable(${stem} ${f})
-  target_link_libraries(${stem} PRIVATE meihua_bench benchmark::benchmark meihua_warnings)
+  target_link_libraries(${stem} PRIVATE meihua_perf benchmark::benchmark meihua_warnings)
   target_compile_options(${stem} PRIVATE -O3)
 endfunction()
 file(GLOB core_benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_core_*.cc)

@@ -1,6 +1,6 @@
 // Google Benchmark: one ease evaluation, one limb IK solve, whole-skeleton FK, on the
-// fixtures `meihua bench` (section core) uses (bench/lib/fixtures.h).
-#include "bench/lib/fixtures.h"
+// fixtures `meihua bench` (section core) uses (src/perf/fixtures.h).
+#include "perf/fixtures.h"
 
 #include <benchmark/benchmark.h>
 

@@ -2,7 +2,7 @@
 // and the track evaluations, and the cost of a seek as the key count grows. `meihua bench
 // --only pose` reports the headline figures; the limb IK and FK alone are in
 // bench_core_easing_ik.cc.
-#include "bench/lib/fixtures.h"
+#include "perf/fixtures.h"
 #include "core/anim/sampler.h"
 
 #include <benchmark/benchmark.h>

@@ -1,7 +1,7 @@
 // CPU skinning speed: LBS and DQS on 1 M vertices with 4 influences each (positions +
 // normals), one core; items_per_second is vertices per second. Also the performer mesh
 // at ~200 k vertices (segments 104, mostly 1-2 influences).
-#include "bench/lib/fixtures.h"
+#include "perf/fixtures.h"
 
 #include <benchmark/benchmark.h>
 

@@ -6,9 +6,9 @@
 // through the texel view (what the renderer uses) or as a storage buffer (the fallback for
 // meshes past maxTexelBufferElements / 2), and the exact (float) path.
 // Validation layers are off (as in `meihua bench`).
-#include "bench/lib/fixtures.h"
-#include "bench/lib/gpu_timer.h"
-#include "bench/lib/timing.h"
+#include "perf/fixtures.h"
+#include "perf/gpu_timer.h"
+#include "perf/timing.h"
 #include "render/device.h"
 #include "render/gpu_skinning.h"
 

@@ -1,9 +1,9 @@
 // `meihua bench` section "core": one ease evaluation, one limb IK solve, whole-skeleton
-// FK: median of a few repeats, in thread CPU time (bench/lib/timing.h), so other processes
+// FK: median of a few repeats, in thread CPU time (src/perf/timing.h), so other processes
 // on a shared machine do not inflate the figures.
 #include "app/command.h"
-#include "bench/lib/fixtures.h"
-#include "bench/lib/timing.h"
+#include "perf/fixtures.h"
+#include "perf/timing.h"
 #include "core/anim/easing.h"
 #include "core/anim/ik.h"
 #include "core/anim/rig.h"

@@ -8,7 +8,7 @@
 //   export_demo_bvh_ms    the same for `--bvh demo.bvh`
 // Median of several runs after a warm-up, in thread CPU time (the fsync's wait for the
 // disk is not in it).
-#include "bench/lib/timing.h"
+#include "perf/timing.h"
 #include "app/command.h"
 #include "core/choreography/demo_performance.h"
 #include "export/export_bvh.h"

@@ -9,8 +9,8 @@
 // figure is the median of several runs after a warm-up run, in thread CPU time, so other
 // processes on a shared machine do not inflate it.
 #include "app/command.h"
-#include "bench/lib/fixtures.h"
-#include "bench/lib/timing.h"
+#include "perf/fixtures.h"
+#include "perf/timing.h"
 #include "core/choreography/demo_performance.h"
 #include "core/anim/sampler.h"
 

@@ -22,9 +22,9 @@
 
 #if MEIHUA_HAS_RENDER
 #include "app/render_command.h"
-#include "bench/lib/fixtures.h"
-#include "bench/lib/gpu_timer.h"
-#include "bench/lib/timing.h"
+#include "perf/fixtures.h"
+#include "perf/gpu_timer.h"
+#include "perf/timing.h"
 #include "render/performance_scene.h"
 #include "render/gpu_layout.h"
 #include "render/gpu_skinning.h"

@@ -9,8 +9,8 @@
 // (other processes taking turns on the core) does not distort. Google Benchmark's
 // items_per_second (bench/bench_core_skinning.cc) is measured the same way.
 #include "app/command.h"
-#include "bench/lib/fixtures.h"
-#include "bench/lib/timing.h"
+#include "perf/fixtures.h"
+#include "perf/timing.h"
 
 namespace meihua::app {
 namespace {

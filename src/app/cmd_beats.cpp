@@ -2,7 +2,7 @@
 // FLAC or OGG), with a confidence. The method is described in src/audio/beats.h.
 // Also the `beats` section of `meihua bench`: beats_60s_ms, decoding and tracking a 60 s
 // drum track.
-#include "bench/lib/timing.h"
+#include "perf/timing.h"
 #include "app/command.h"
 #include "audio/beats.h"
 #include "audio/decode.h"

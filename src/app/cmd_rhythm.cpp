@@ -17,7 +17,7 @@
 // at the tempo the file had). Prints one line of what it wrote, then one line per item
 // whose exaggeration had to be clamped. Bad arguments or input: one line, exit 2;
 // a failed write: exit 1.
-#include "bench/lib/timing.h"
+#include "perf/timing.h"
 #include "app/arg_checks.h"
 #include "app/command.h"
 #include "app/performance_input.h"

@@ -4,7 +4,7 @@
 // core/route/route.h. --write saves the stage with the planned routine and its keys. --json
 // prints {"feasible": true, "cost", "items": [{"kind", "name", "left_pole", "right_pole",
 // "duration"}...], "expanded"}. No route: exit 2 with the gap that could not be crossed.
-#include "bench/lib/timing.h"
+#include "perf/timing.h"
 #include "app/command.h"
 #include "app/performance_input.h"
 #include "core/choreography/demo_performance.h"

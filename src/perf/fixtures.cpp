@@ -1,4 +1,4 @@
-#include "bench/lib/fixtures.h"
+#include "perf/fixtures.h"
 
 #include "core/choreography/demo_performance.h"
 #include "core/anim/sampler.h"

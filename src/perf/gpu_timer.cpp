@@ -1,6 +1,6 @@
-#include "bench/lib/gpu_timer.h"
+#include "perf/gpu_timer.h"
 
-#include "bench/lib/timing.h"
+#include "perf/timing.h"
 #include "render/resources.h"
 #include "render/vk_check.h"
 

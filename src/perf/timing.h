@@ -1,4 +1,4 @@
-// meihua bench library: timing, shared by `meihua bench` and the Google Benchmark
+// meihua perf: timing, shared by `meihua bench` and the Google Benchmark
 // binaries in bench/ (docs/design.md §9.1).
 #pragma once
 

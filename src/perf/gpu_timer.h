@@ -1,4 +1,4 @@
-// meihua bench library: the one GPU timer of the benchmarks. Timestamps around the
+// meihua perf: the one GPU timer of the benchmarks. Timestamps around the
 // commands one callback records, submitted and waited for (docs/lavapipe.md: timestamps
 // work on lavapipe's one queue; the first dispatch of a pipeline compiles it, so time
 // after warm-up runs).

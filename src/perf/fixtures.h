@@ -1,4 +1,4 @@
-// meihua bench library: the inputs every benchmark times, so `meihua bench` and the
+// meihua perf: the inputs every benchmark times, so `meihua bench` and the
 // Google Benchmark binaries in bench/ measure the same work (docs/design.md §9.1).
 // Core types only; the GPU fixtures are in gpu_timer.h.
 #pragma once
