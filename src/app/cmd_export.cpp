@@ -26,7 +26,7 @@ namespace meihua::app {
 namespace {
 
 struct ExportOptions {
-  std::string file, gltf, bvh, frames, interpolation = "auto", units = "m";
+  std::string file, gltf, bvh, frames, interpolation = "linear", units = "m";
   double fps = 0.0;
   int lod = 32;
   bool gltf_only_given = false;  // --interpolation or --lod on the command line
@@ -250,7 +250,7 @@ const bool registered = register_command({"export", "Export the performance as g
       sub.add_option("--fps", o->fps, "Bake rate, frames per second (default: the performance's)");
       CLI::Option* interpolation = sub.add_option(
           "--interpolation", o->interpolation,
-          "glTF keys: auto (cubic pieces where exact to 0.1 mm, baked elsewhere), linear or cubicspline (baked)");
+          "glTF keys: linear (default: a key every frame, played alike by every importer), auto (cubic-spline pieces where exact to 0.1 mm, baked elsewhere) or cubicspline (baked with tangents)");
       CLI::Option* lod = sub.add_option("--lod", o->lod, "glTF mesh detail: segments around each ring, 6..512 (default 32)");
       CLI::Option* units = sub.add_option("--units", o->units, "BVH positions and offsets: m (default) or cm");
       return [=] {

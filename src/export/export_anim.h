@@ -76,7 +76,10 @@ struct BakeOptions {
   double start = 0.0;           // seconds of the performance: the first exported time
   double end = -1.0;            // the last one; < 0 = the end of the performance
   double fps = 30.0;            // bake rate, frames per second, (0, 1000]
-  KeyInterpolation interpolation = KeyInterpolation::automatic;
+  // linear (the default): a key at every frame, which every importer plays as written;
+  // automatic: exact cubic-spline pieces where they match, which Blender's importer does
+  // not play the way the glTF specification defines them (docs/export.md).
+  KeyInterpolation interpolation = KeyInterpolation::linear;
   double tolerance = 1e-4;      // metres: what `automatic` accepts as exact
   // Called now and then with the fraction done, in [0, 1].
   std::function<void(double)> progress;
