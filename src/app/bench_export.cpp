@@ -1,7 +1,7 @@
 // `meihua bench` section "export": writing the built-in demo as glTF and BVH.
 //   export_demo_ms        `meihua export --gltf demo.glb` without the printing: the whole
-//                         demo sampled, keyed (auto: exact pieces, baked elsewhere at the
-//                         demo's fps), its error measured, the meshes built at the default
+//                         demo sampled, keyed with the default (linear: a key every
+//                         frame at the demo's fps), its error measured, the meshes built at the default
 //                         detail, serialised and saved (temporary file + fsync + rename)
 //   export_demo_glb_bytes the size of that file
 //   export_demo_max_error_mm  its largest joint error against the sampler
