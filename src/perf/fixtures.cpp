@@ -5,6 +5,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -165,6 +166,32 @@ std::vector<glm::mat4> demo_jump_palette(const Skeleton& skeleton) {
   std::vector<glm::mat4> palette(kJointCount, glm::mat4(1.0f));
   if (sample_pose(performance, skeleton, t, pose)) SkinningPaletteJob{pose.model, skeleton.inverse_bind_model(), palette}.run();
   return palette;
+}
+
+CostumeFixture demo_costume(const Performance& performance, const Skeleton& skeleton) {
+  CostumeFixture f;
+  f.spec.rest_lengths.assign(8, 1.25f / 8);
+  f.spec.rest_lengths.insert(f.spec.rest_lengths.end(), 4, 0.70f / 4);
+  f.spec.rest_lengths.insert(f.spec.rest_lengths.end(), 3, 0.1f);
+  f.spec.pinned = {0, 8, 12};
+  const double end = performance.timeline.duration();
+  f.drive = [&performance, &skeleton, end](double s) {
+    PoseSample pose;
+    sample_pose(performance, skeleton, std::clamp(s, 0.0, end), pose);
+    const glm::vec3 pelvis(pose.model[joint::pelvis][3]), neck(pose.model[joint::neck][3]), head(pose.model[joint::head][3]);
+    glm::vec3 forward(pose.model[joint::pelvis][2]);
+    forward.y = 0.0f;
+    forward = glm::length(forward) > 1e-6f ? glm::normalize(forward) : glm::vec3(0.0f, 0.0f, 1.0f);
+    const glm::vec3 lion_back = pose.lion_head.translation - 0.25f * (pose.lion_head.rotation * glm::vec3(0.0f, 0.0f, 1.0f));
+    const glm::vec3 hips = pelvis - 1.1f * forward - glm::vec3(0.0f, 0.1f, 0.0f);
+    const glm::vec3 shoulders = hips + 0.5f * forward;
+    const glm::vec3 up(0.0f, 1.0f, 0.0f);
+    CostumeDrive d;
+    d.pins = {lion_back, shoulders + 0.15f * up, hips + 0.15f * up - 0.2f * forward};
+    d.colliders = {{pelvis, neck, 0.14f, -forward}, {neck, head + 0.12f * up, 0.11f, up}, {hips, shoulders, 0.13f, up}};
+    return d;
+  };
+  return f;
 }
 
 }  // namespace meihua::bench

@@ -3,6 +3,7 @@
 // Core types only; the GPU fixtures are in gpu_timer.h.
 #pragma once
 
+#include "core/anim/costume.h"
 #include "core/anim/easing.h"
 #include "core/anim/ik.h"
 #include "core/mesh/mesh.h"
@@ -11,6 +12,7 @@
 #include "core/anim/skinning.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace meihua::bench {
@@ -64,5 +66,16 @@ SkinningJob skinning_job(SkinBenchData& d);
 // built-in demo at the middle of its first jump.
 SkinnedMesh gpu_skinning_mesh(const Skeleton& skeleton);
 std::vector<glm::mat4> demo_jump_palette(const Skeleton& skeleton);
+
+// The lion costume's cloth chain over the demo: 8 links from the back of the lion head to a
+// tail dancer's shoulders, 4 over its back to its hips, 3 of tail; pinned at the lion head,
+// the shoulders and the hips. The demo has one dancer, so the tail dancer is a stand-in:
+// its back level, 1.1 m behind the head dancer's pelvis along the heading. Capsules: the
+// head dancer's torso and head, the stand-in's back. The drive samples the demo's pose.
+struct CostumeFixture {
+  CostumeChainSpec spec;
+  std::function<CostumeDrive(double)> drive;
+};
+CostumeFixture demo_costume(const Performance& performance, const Skeleton& skeleton);
 
 }  // namespace meihua::bench
