@@ -317,6 +317,7 @@ TEST(ExportGltf, EaseIsExactOnlyWithHandlesAtThirds) {
   };
   const Skeleton skeleton;
   BakeOptions o;
+  o.interpolation = KeyInterpolation::automatic;
   AnimationBake thirds, css;
   ASSERT_FALSE(bake_animation(glide(Ease{1.0f / 3.0f, 0.0f, 2.0f / 3.0f, 1.0f}), skeleton, o, thirds));
   ASSERT_FALSE(bake_animation(glide(Ease::ease_in_out()), skeleton, o, css));
@@ -411,6 +412,7 @@ TEST(ExportGltf, TextGltfLoadsToo) {
   o.lod = 8;
   o.bake.start = 0.0;
   o.bake.end = 2.0;
+  o.bake.interpolation = KeyInterpolation::automatic;  // exact between frames, to 1 mm at random times
   std::string text;
   ASSERT_FALSE(build_gltf(demo(), o, text));
   EXPECT_EQ(text.rfind("{", 0), 0u);
