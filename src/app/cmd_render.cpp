@@ -7,6 +7,83 @@
 #include "app/spawn.h"
 #include "app/video_audio.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace meihua::app {
+
+std::string frame_file_name(int64_t frame) {
+  char name[40];
+  std::snprintf(name, sizeof(name), "frame_%05lld.png", static_cast<long long>(frame));
+  return name;
+}
+
+void encode_video(const std::string& frames_dir, const std::string& video, const Performance& performance,
+                  const std::string& performance_path, double fps, int64_t first, int64_t frames, const char* who) {
+  if (!find_program("ffmpeg")) {
+    throw CommandError(kExitFailure, std::string(who) + ": --video needs the ffmpeg command (apt install ffmpeg); the PNG frames are in " +
+                                         frames_dir);
+  }
+  const double seconds = static_cast<double>(frames) / fps;
+  // An argument vector, never a shell: no character of a path is interpreted. "file:"
+  // keeps ffmpeg from reading a name like "pipe:x" or "-y" as anything but a file.
+  std::vector<std::string> argv = {
+      "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", std::to_string(fps),
+      "-start_number", std::to_string(first), "-i", (std::filesystem::path(frames_dir) / "frame_%05d.png").string()};
+  // The drum the performance names, cut to the rendered frames (app/video_audio.h).
+  const VideoAudio drum = video_audio(performance, performance_path);
+  if (!drum.warning.empty()) std::fprintf(stderr, "%s\n", drum.warning.c_str());
+  for (std::string& a : audio_input_args(drum, static_cast<double>(first) / fps, seconds)) argv.push_back(std::move(a));
+  // With sound the output's length (-t, set there) limits the frames: ffmpeg's
+  // -frames:v would also cut the audio at its first packets.
+  const std::vector<std::string> audio_out = audio_output_args(drum, seconds);
+  if (audio_out.empty()) {
+    argv.push_back("-frames:v");
+    argv.push_back(std::to_string(frames));
+  }
+  for (const std::string& a : audio_out) argv.push_back(a);
+  for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"}) argv.push_back(a);
+  argv.push_back("file:" + video);
+  std::string spawn_error;
+  const int status = run_program(argv, &spawn_error);
+  if (status != 0) {
+    throw CommandError(kExitFailure, std::string(who) + ": ffmpeg failed to write " + video +
+                                         (status < 0 ? " (" + spawn_error + ")" : " (exit status " + std::to_string(status) + ")"));
+  }
+}
+
+void parse_render_camera(const std::string& text, RenderOptions& o, const char* who) {
+  if (text == "follow") {
+    o.camera_follow = true;
+    return;
+  }
+  if (text.empty()) return;
+  float y = 0, pt = 0, d = 0, tx = 0, ty = 0, tz = 0;
+  char extra = 0;
+  const int n = std::sscanf(text.c_str(), "%f,%f,%f,%f,%f,%f%c", &y, &pt, &d, &tx, &ty, &tz, &extra);
+  if ((n != 3 && n != 6) || !std::isfinite(y) || !std::isfinite(pt) || !(d > 0.0f) || !std::isfinite(d) ||
+      std::abs(pt) >= 89.0f || (n == 6 && !(std::isfinite(tx) && std::isfinite(ty) && std::isfinite(tz)))) {
+    throw CommandError(kExitUsage, std::string(who) + ": --camera '" + text +
+                                       "' is not yaw,pitch,distance[,x,y,z] (degrees, degrees in (-89, 89), metres > 0, "
+                                       "the orbited point in metres)");
+  }
+  o.camera_yaw_deg = y;
+  o.camera_pitch_deg = pt;
+  o.camera_distance = d;
+  if (n == 6) o.camera_target = glm::vec3(tx, ty, tz);
+}
+
+int64_t last_render_frame(const Performance& performance, double fps) {
+  // A loaded performance is at most kMaxPerformanceSeconds long; the clamp keeps a
+  // hand-built one from overflowing the count as well.
+  const double duration = std::max(0.0, performance.timeline.duration());
+  return static_cast<int64_t>(std::floor(std::min(duration * fps, 1e15) + 1e-9));
+}
+
+}  // namespace meihua::app
+
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
 #include "core/io/performance_io.h"
@@ -112,33 +189,40 @@ void progress_bar(int done, int total) {
   std::fflush(stderr);
 }
 
-}  // namespace
+// What a render was asked for, checked: the performance, the rate and the frames.
+struct RenderPlan {
+  std::optional<render::PerformanceScene> source;
+  double fps = 30.0;
+  int64_t first = 0, last = 0;  // inclusive
+  unsigned png_workers = 1;
+  int total() const { return static_cast<int>(last - first + 1); }  // <= the performance's frames
+};
 
-int render_to_directory(const RenderOptions& o, RenderStats* stats) {
+void check_size(const RenderOptions& o) {
   if (o.out_dir.empty()) throw CommandError(kExitUsage, "render: --out DIR is required");
   if (o.width == 0 || o.height == 0 || o.width > kMaxRenderSide || o.height > kMaxRenderSide) {
     throw CommandError(kExitUsage, "render: --size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                                        " is out of range (1.." + std::to_string(kMaxRenderSide) + " each)");
   }
-  const unsigned png_workers = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  std::optional<render::PerformanceScene> source;
-  if (o.file.empty()) {
-    source.emplace();
-  } else {
-    PerformanceLoadResult loaded = load_performance(o.file);
-    if (!loaded.ok()) {
-      throw CommandError(kExitUsage, loaded.errors.empty() ? o.file + ": cannot load" : loaded.errors.front().to_string());
-    }
-    source.emplace(std::move(*loaded.performance));
+}
+
+render::PerformanceScene load_scene(const std::string& file) {
+  if (file.empty()) return render::PerformanceScene();
+  PerformanceLoadResult loaded = load_performance(file);
+  if (!loaded.ok()) {
+    throw CommandError(kExitUsage, loaded.errors.empty() ? file + ": cannot load" : loaded.errors.front().to_string());
   }
-  const double fps = o.fps > 0.0 ? o.fps : source->fps();
+  return render::PerformanceScene(std::move(*loaded.performance));
+}
+
+// The frame range against the performance's length at `fps`.
+void plan_frames(const RenderOptions& o, RenderPlan& plan) {
+  const double fps = o.fps > 0.0 ? o.fps : plan.source->fps();
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 1000.0) {
     throw CommandError(kExitUsage, "render: --fps must be in (0, 1000]");
   }
-  // A loaded performance is at most kMaxPerformanceSeconds long; the clamp keeps a
-  // hand-built one from overflowing the count as well.
-  const int64_t last_available =
-      static_cast<int64_t>(std::floor(std::min(source->duration() * fps, 1e15) + 1e-9));
+  plan.fps = fps;
+  const int64_t last_available = last_render_frame(plan.source->performance(), fps);
   const int64_t first = o.first_frame;
   const int64_t last = o.last_frame < 0 ? last_available : o.last_frame;
   if (first < 0 || last < first) {
@@ -146,136 +230,164 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
                                        " is not a range A:B with 0 <= A <= B");
   }
   if (last > last_available) {
-    char fps_text[32];
-    std::snprintf(fps_text, sizeof(fps_text), "%g", fps);
     throw CommandError(kExitUsage, "render: --frames " + std::to_string(first) + ":" + std::to_string(last) +
                                        " is past the end: the performance has frames 0.." + std::to_string(last_available) +
-                                       " at " + fps_text + " fps");
+                                       " at " + short_number(fps) + " fps");
   }
+  plan.first = first;
+  plan.last = last;
+}
+
+RenderPlan plan_render(const RenderOptions& o) {
+  check_size(o);
+  RenderPlan plan;
+  plan.png_workers = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  plan.source.emplace(load_scene(o.file));
+  plan_frames(o, plan);
   RenderMemoryPlan memory;  // (the renderer options below, as --quality sets them)
   memory.width = o.width;
   memory.height = o.height;
   memory.samples = o.quality == "final" ? 4 : 1;
   memory.shadow_size = o.quality == "final" ? 4096 : 1024;
-  memory.png_workers = png_workers;
-  memory.frames = last - first + 1;
+  memory.png_workers = plan.png_workers;
+  memory.frames = plan.last - plan.first + 1;
   check_render_memory(memory);
-  const std::string& skinning = o.skinning;
-  if (skinning != "lbs" && skinning != "dqs") {
-    throw CommandError(kExitUsage, "render: --skinning must be lbs or dqs, not '" + skinning + "'");
+  if (o.skinning != "lbs" && o.skinning != "dqs") {
+    throw CommandError(kExitUsage, "render: --skinning must be lbs or dqs, not '" + o.skinning + "'");
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec || !std::filesystem::is_directory(o.out_dir)) {
     throw CommandError(kExitFailure, "render: cannot create output directory " + o.out_dir + " (" + ec.message() + ")");
   }
+  return plan;
+}
+
+// The Vulkan objects of one render, created in order and destroyed in reverse.
+class RenderGpu {
+ public:
+  explicit RenderGpu(const RenderOptions& o) {
+    try {
+      create(o);
+    } catch (...) {
+      release();
+      throw;
+    }
+  }
+  RenderGpu(const RenderGpu&) = delete;
+  RenderGpu& operator=(const RenderGpu&) = delete;
+  ~RenderGpu() { release(); }
+
+  // Destroys everything; returns whether the validation layers were on.
+  bool release() {
+    if (have_renderer_) {
+      render::destroyOffscreen(offscreen, device);
+      render::destroySceneRenderer(renderer, device);
+      have_renderer_ = false;
+    }
+    if (have_device_) render::destroyDevice(device);
+    have_device_ = false;
+    const bool validated = have_instance_ && instance.validation;
+    if (have_instance_) render::destroyInstance(instance);
+    have_instance_ = false;
+    return validated;
+  }
 
   render::Instance instance;
-  render::InstanceOptions instance_options;
-  instance_options.validate = o.validate;
-  if (render::Status s = render::createInstance(instance, instance_options); !s) {
-    throw CommandError(s.code == render::Status::no_device ? kExitNoDevice : kExitFailure, s.message);
-  }
   render::Device device;
-  render::DeviceOptions device_options;
-  device_options.select = o.device;
-  if (render::Status s = render::createDevice(device, instance, device_options); !s) {
-    render::destroyInstance(instance);
-    throw CommandError(s.code == render::Status::bad_request ? kExitUsage
-                       : s.code == render::Status::no_device ? kExitNoDevice : kExitFailure,
-                       s.message);
-  }
-  render::RendererOptions renderer_options;
-  renderer_options.width = o.width;
-  renderer_options.height = o.height;
-  renderer_options.skinning = skinning == "dqs" ? SkinningMethod::dqs : SkinningMethod::lbs;
-  if (o.quality == "final") {
-    renderer_options.msaa = 4;
-    renderer_options.shadow_map_size = 4096;
-    renderer_options.soft_shadows = 1;
-  }
   render::SceneRenderer renderer;
-  if (render::Status s = render::createSceneRenderer(renderer, device, renderer_options); !s) {
-    render::destroyDevice(device);
-    render::destroyInstance(instance);
-    throw CommandError(kExitFailure, s.message);
-  }
   render::Offscreen offscreen;
-  render::createOffscreen(offscreen, device);
 
+ private:
+  void create(const RenderOptions& o) {
+    render::InstanceOptions instance_options;
+    instance_options.validate = o.validate;
+    if (render::Status s = render::createInstance(instance, instance_options); !s) {
+      throw CommandError(s.code == render::Status::no_device ? kExitNoDevice : kExitFailure, s.message);
+    }
+    have_instance_ = true;
+    render::DeviceOptions device_options;
+    device_options.select = o.device;
+    if (render::Status s = render::createDevice(device, instance, device_options); !s) {
+      throw CommandError(s.code == render::Status::bad_request ? kExitUsage
+                         : s.code == render::Status::no_device ? kExitNoDevice : kExitFailure,
+                         s.message);
+    }
+    have_device_ = true;
+    render::RendererOptions renderer_options;
+    renderer_options.width = o.width;
+    renderer_options.height = o.height;
+    renderer_options.skinning = o.skinning == "dqs" ? SkinningMethod::dqs : SkinningMethod::lbs;
+    if (o.quality == "final") {
+      renderer_options.msaa = 4;
+      renderer_options.shadow_map_size = 4096;
+      renderer_options.soft_shadows = 1;
+    }
+    if (render::Status s = render::createSceneRenderer(renderer, device, renderer_options); !s) {
+      throw CommandError(kExitFailure, s.message);
+    }
+    have_renderer_ = true;
+    render::createOffscreen(offscreen, device);
+  }
+  bool have_instance_ = false, have_device_ = false, have_renderer_ = false;
+};
+
+// What frame `frame` shows: the performance at its time with the camera the options ask
+// for. Depends on the frame number alone (the follow camera too), so chunks splice.
+render::SceneFrame scene_at(const RenderOptions& o, const RenderPlan& plan, int64_t frame, float aspect) {
+  const double t = static_cast<double>(frame) / plan.fps;
+  render::SceneFrame scene = plan.source->frame(t, aspect);
+  if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
+  if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
+  if (o.camera_distance) scene.camera.distance = *o.camera_distance;
+  if (o.camera_target) scene.camera.target = *o.camera_target;
+  if (o.camera_follow) scene.camera = plan.source->follow_camera(t, scene.camera, aspect);
+  if (!o.overlays) {  // the editor's marks (the jump's arc), only when asked for
+    scene.arcs.clear();
+    scene.highlight.reset();
+  }
+  return scene;
+}
+
+// Renders plan's frames to out_dir/frame_NNNNN.png; returns the first write error ("").
+std::string render_frames(const RenderOptions& o, const RenderPlan& plan, RenderGpu& gpu) {
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
-  const int total = static_cast<int>(last - first + 1);  // <= the performance's frames
+  PngWriter writer(plan.png_workers);
+  std::vector<uint8_t> rgba;
+  for (int64_t frame = plan.first; frame <= plan.last; ++frame) {
+    const render::SceneFrame scene = scene_at(o, plan, frame, aspect);
+    render::renderFrame(gpu.offscreen, gpu.device, gpu.renderer, scene, &rgba);
+    writer.push((std::filesystem::path(o.out_dir) / frame_file_name(frame)).string(), gpu.renderer.width,
+                gpu.renderer.height, std::move(rgba));
+    rgba = {};
+    if (o.progress) progress_bar(static_cast<int>(frame - plan.first + 1), plan.total());
+  }
+  return writer.finish();
+}
+
+}  // namespace
+
+int render_to_directory(const RenderOptions& o, RenderStats* stats) {
+  const RenderPlan plan = plan_render(o);
   std::string write_error;
-  const auto start = std::chrono::steady_clock::now();
   {
-    PngWriter writer(png_workers);
-    render::CameraFollow follow;  // --camera follow
-    std::vector<uint8_t> rgba;
-    for (int64_t frame = first; frame <= last; ++frame) {
-      render::SceneFrame scene = source->frame(static_cast<double>(frame) / fps, aspect);
-      if (o.camera_yaw_deg) scene.camera.yaw = deg_to_rad(*o.camera_yaw_deg);
-      if (o.camera_pitch_deg) scene.camera.pitch = deg_to_rad(*o.camera_pitch_deg);
-      if (o.camera_distance) scene.camera.distance = *o.camera_distance;
-      if (o.camera_target) scene.camera.target = *o.camera_target;
-      if (o.camera_follow) {
-        follow.step(scene.camera, render::frame_performer(scene.joint_model, scene.lion_head, scene.camera, aspect),
-                    static_cast<float>(1.0 / fps), true);
-      }
-      render::renderFrame(offscreen, device, renderer, scene, &rgba);
-      char name[32];
-      std::snprintf(name, sizeof(name), "frame_%05lld.png", static_cast<long long>(frame));
-      writer.push((std::filesystem::path(o.out_dir) / name).string(), renderer.width, renderer.height, std::move(rgba));
-      rgba = {};
-      if (o.progress) progress_bar(static_cast<int>(frame - first + 1), total);
+    RenderGpu gpu(o);
+    const auto start = std::chrono::steady_clock::now();
+    write_error = render_frames(o, plan, gpu);
+    if (stats) {
+      stats->frames = plan.total();
+      stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      stats->device = gpu.device.info.name;
     }
-    write_error = writer.finish();
+    const bool validated = gpu.release();
+    if (!write_error.empty()) throw CommandError(kExitFailure, "render: " + write_error);
+    if (validated && render::validation_counts().errors > 0) {
+      throw CommandError(kExitFailure, "render: " + std::to_string(render::validation_counts().errors) +
+                                           " Vulkan validation errors (printed above)");
+    }
   }
-  if (stats) {
-    stats->frames = total;
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    stats->device = device.info.name;
-  }
-
-  render::destroyOffscreen(offscreen, device);
-  render::destroySceneRenderer(renderer, device);
-  render::destroyDevice(device);
-  const bool validated = instance.validation;
-  render::destroyInstance(instance);
-  if (!write_error.empty()) throw CommandError(kExitFailure, "render: " + write_error);
-  if (validated && render::validation_counts().errors > 0) {
-    throw CommandError(kExitFailure, "render: " + std::to_string(render::validation_counts().errors) +
-                                         " Vulkan validation errors (printed above)");
-  }
-
   if (!o.video.empty()) {
-    if (!find_program("ffmpeg")) {
-      throw CommandError(kExitFailure, "render: --video needs the ffmpeg command (apt install ffmpeg); the PNG frames are in " + o.out_dir);
-    }
-    // An argument vector, never a shell: no character of a path is interpreted. "file:"
-    // keeps ffmpeg from reading a name like "pipe:x" or "-y" as anything but a file.
-    std::vector<std::string> argv = {
-        "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", std::to_string(fps),
-        "-start_number", std::to_string(first), "-i", (std::filesystem::path(o.out_dir) / "frame_%05d.png").string()};
-    // The drum the performance names, cut to the rendered frames (app/video_audio.h).
-    const VideoAudio drum = video_audio(source->performance(), o.file);
-    if (!drum.warning.empty()) std::fprintf(stderr, "%s\n", drum.warning.c_str());
-    for (std::string& a : audio_input_args(drum, static_cast<double>(first) / fps, total / fps)) argv.push_back(std::move(a));
-    // With sound the output's length (-t, set there) limits the frames: ffmpeg's
-    // -frames:v would also cut the audio at its first packets.
-    const std::vector<std::string> audio_out = audio_output_args(drum, total / fps);
-    if (audio_out.empty()) {
-      argv.push_back("-frames:v");
-      argv.push_back(std::to_string(total));
-    }
-    for (const std::string& a : audio_out) argv.push_back(a);
-    for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"}) argv.push_back(a);
-    argv.push_back("file:" + o.video);
-    std::string spawn_error;
-    const int status = run_program(argv, &spawn_error);
-    if (status != 0) {
-      throw CommandError(kExitFailure, "render: ffmpeg failed to write " + o.video +
-                                           (status < 0 ? " (" + spawn_error + ")" : " (exit status " + std::to_string(status) + ")"));
-    }
+    encode_video(o.out_dir, o.video, plan.source->performance(), o.file, plan.fps, plan.first, plan.total(), "render");
   }
   return kExitOk;
 }
@@ -302,34 +414,22 @@ const bool registered = register_command({"render", "Render the performance head
       sub.add_option("--skinning", p->options.skinning, "lbs or dqs")->check(CLI::IsMember({"lbs", "dqs"}));
       sub.add_option("--camera", p->camera,
                      "yaw,pitch,distance[,x,y,z]: degrees, degrees, metres, and the point it orbits (pan), metres; "
-                     "or follow: the camera follows the performer (smoothed), framing it to about half the image");
+                     "or follow: the camera follows the performer, framing it to about half the image, smoothed over a window of "
+                     "the motion around each frame's time (so any range of frames matches a longer render)");
       sub.add_option("--quality", p->options.quality,
                      "draft (default: fast) or final (4096 shadow map with filtered edges, 4x MSAA)")
           ->check(CLI::IsMember({"draft", "final"}));
       sub.add_option("--video", p->options.video, "Also encode this MP4 with ffmpeg")->check(non_empty("--video FILE"));
+      sub.add_flag("--overlays", p->options.overlays,
+                   "Also draw the editor's marks (the arc of the jump in progress or coming next); "
+                   "by default a render shows the scene only");
       sub.add_flag("--validate", p->options.validate, "Enable the Vulkan validation layers");
       sub.add_option("--device", p->options.device, "Vulkan device index or name substring (see meihua devices)");
       return [p] {
         RenderOptions o = p->options;
         if (!p->frames.empty()) parse_frame_range(p->frames, o.first_frame, o.last_frame);
         if (!p->size.empty()) parse_image_size(p->size, o.width, o.height);
-        if (p->camera == "follow") {
-          o.camera_follow = true;
-        } else if (!p->camera.empty()) {
-          float y = 0, pt = 0, d = 0, tx = 0, ty = 0, tz = 0;
-          char extra = 0;
-          const int n = std::sscanf(p->camera.c_str(), "%f,%f,%f,%f,%f,%f%c", &y, &pt, &d, &tx, &ty, &tz, &extra);
-          if ((n != 3 && n != 6) || !std::isfinite(y) || !std::isfinite(pt) || !(d > 0.0f) || !std::isfinite(d) ||
-              std::abs(pt) >= 89.0f || (n == 6 && !(std::isfinite(tx) && std::isfinite(ty) && std::isfinite(tz)))) {
-            throw CommandError(kExitUsage, "render: --camera '" + p->camera +
-                                               "' is not yaw,pitch,distance[,x,y,z] (degrees, degrees in (-89, 89), metres > 0, "
-                                               "the orbited point in metres)");
-          }
-          o.camera_yaw_deg = y;
-          o.camera_pitch_deg = pt;
-          o.camera_distance = d;
-          if (n == 6) o.camera_target = glm::vec3(tx, ty, tz);
-        }
+        parse_render_camera(p->camera, o, "render");
         o.progress = true;
         return render_to_directory(o);
       };

@@ -2,6 +2,8 @@
 // of `meihua render`, shared with `meihua demo --out DIR`.
 #pragma once
 
+#include "core/performance.h"
+
 #include <cstdint>
 #include <optional>
 
@@ -22,9 +24,12 @@ struct RenderOptions {
   // (pan), world metres (unset = frame the stage).
   std::optional<float> camera_yaw_deg, camera_pitch_deg, camera_distance;
   std::optional<glm::vec3> camera_target;
-  // The camera follows the performer (smoothed from frame to frame) at the default angle,
-  // framing it to about half the image (--camera follow).
+  // The camera follows the performer at the default angle, framing it to about half the
+  // image, smoothed over a window of the motion around each frame's time, so a frame's
+  // picture does not depend on the frames rendered before it (--camera follow).
   bool camera_follow = false;
+  // Also draw the editor's marks (the jump's arc); a render shows the scene only by default.
+  bool overlays = false;
   // "draft" (the device's defaults: fast on lavapipe) or "final": a 4096 shadow map with
   // filtered (5-tap PCF) edges and 4x MSAA, whatever it costs.
   std::string quality = "draft";
@@ -44,5 +49,22 @@ struct RenderStats {
 // Renders the frames. Returns the exit code (0 ok); throws CommandError with a one-line
 // message on failure (2 bad input, 3 no Vulkan device, 1 anything else).
 int render_to_directory(const RenderOptions& options, RenderStats* stats = nullptr);
+
+// Reads `render --camera TEXT` into `o` ("follow", or yaw,pitch,distance[,x,y,z]; "" =
+// the default camera). Throws CommandError (exit 2) with a message that starts with `who`.
+void parse_render_camera(const std::string& text, RenderOptions& o, const char* who);
+
+// The last frame `render` can draw of `performance` at `fps` (frames 0..N).
+int64_t last_render_frame(const Performance& performance, double fps);
+
+// "frame_00042.png": the name `render` gives frame 42 (five digits at least).
+std::string frame_file_name(int64_t frame);
+
+// Encodes frames_dir/frame_NNNNN.png, `frames` of them from `first`, at `fps` into the MP4
+// `video` with ffmpeg, with the drum `performance` names (resolved against
+// `performance_path`'s folder) cut to those frames. Throws CommandError (exit 1) when
+// ffmpeg is missing or fails; `who` starts the message ("render", "farm").
+void encode_video(const std::string& frames_dir, const std::string& video, const Performance& performance,
+                  const std::string& performance_path, double fps, int64_t first, int64_t frames, const char* who);
 
 }  // namespace meihua::app

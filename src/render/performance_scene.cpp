@@ -58,4 +58,15 @@ SceneFrame PerformanceScene::frame(double t, float aspect) const {
   return f;
 }
 
+OrbitCamera PerformanceScene::framed_performer(double t, const OrbitCamera& from, float aspect) const {
+  PoseSample pose;
+  if (!sample_pose(performance_, skeleton_, std::clamp(t, 0.0, duration_), pose)) return from;
+  return frame_performer(pose.model, pose.lion_head.matrix(), from, aspect);
+}
+
+OrbitCamera PerformanceScene::follow_camera(double t, const OrbitCamera& from, float aspect,
+                                            const FollowWindow& window) const {
+  return follow_camera_at(from, t, [&](double s) { return framed_performer(s, from, aspect); }, window);
+}
+
 }  // namespace meihua::render

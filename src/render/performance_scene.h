@@ -27,6 +27,13 @@ class PerformanceScene {
   // this aspect ratio and leaning toward the performer.
   SceneFrame frame(double t, float aspect) const;
 
+  // `from` turned to frame the performer's pose at time t (clamped; frame_performer()).
+  OrbitCamera framed_performer(double t, const OrbitCamera& from, float aspect) const;
+  // The follow camera at time t (follow_camera_at() over framed_performer()): a function
+  // of t alone, so every frame of a render split into ranges is the frame a whole render
+  // draws.
+  OrbitCamera follow_camera(double t, const OrbitCamera& from, float aspect, const FollowWindow& window = {}) const;
+
  private:
   void init();
   Performance performance_;

@@ -80,6 +80,33 @@ void CameraFollow::step(OrbitCamera& cam, const OrbitCamera& framed, float dt, b
   if (follow_distance) cam.distance += (framed.distance - cam.distance) * a;
 }
 
+int FollowWindow::samples_each_side() const {
+  if (!(step > 0.0) || !(half_width >= 0.0) || !std::isfinite(half_width / step)) return 0;
+  return static_cast<int>(std::min(600.0, std::floor(half_width / step + 1e-9)));
+}
+
+OrbitCamera follow_camera_at(const OrbitCamera& base, double t, const std::function<OrbitCamera(double)>& framed_at,
+                             const FollowWindow& window) {
+  const int n = window.samples_each_side();
+  const double sigma = window.sigma > 0.0 ? window.sigma : 1.0;
+  // Summed in double, in a fixed order from the earliest sample: the same t gives the same
+  // bits whichever frames were rendered before.
+  glm::dvec3 target(0.0);
+  double distance = 0.0, total = 0.0;
+  for (int k = -n; k <= n; ++k) {
+    const double offset = k * window.step;
+    const double w = std::exp(-0.5 * (offset / sigma) * (offset / sigma));
+    const OrbitCamera framed = framed_at(t + offset);
+    target += w * glm::dvec3(framed.target);
+    distance += w * framed.distance;
+    total += w;
+  }
+  OrbitCamera cam = base;
+  cam.target = glm::vec3(target / total);
+  cam.distance = static_cast<float>(distance / total);
+  return cam;
+}
+
 void OrbitCamera::zoom(float factor) {
   distance = std::clamp(distance * factor, 0.2f, 500.0f);
   keep_above_floor(*this);

@@ -11,6 +11,7 @@
 #include <glm/gtc/type_precision.hpp>
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -85,11 +86,32 @@ OrbitCamera frame_performer(std::span<const glm::mat4> joint_model, const glm::m
 
 // A camera that follows the performer smoothly: each step moves the orbited point (and
 // the distance, when `follow_distance`) toward the framed one by 1 - exp(-dt / tau).
+// It carries state from step to step, so it suits the editor's live view; a render uses
+// follow_camera_at() instead, whose camera depends on the frame's time alone.
 struct CameraFollow {
   float tau = 0.35f;  // seconds: the time constant of the smoothing
   bool primed = false;
   // The first step jumps to `framed`; later ones ease toward it.
   void step(OrbitCamera& cam, const OrbitCamera& framed, float dt, bool follow_distance);
 };
+
+// The window follow_camera_at() smooths over: the framed camera at the times
+// t + k * step for |k * step| <= half_width, weighted by a Gaussian of `sigma`.
+struct FollowWindow {
+  double sigma = 0.25;         // seconds
+  double half_width = 0.75;    // seconds (3 sigma: the weights past it are under 1.2 %)
+  double step = 1.0 / 60.0;    // seconds between samples
+  int samples_each_side() const;  // floor(half_width / step), 0..600
+};
+
+// The follow camera at time `t`, a function of `t` alone: `base` with the orbited point
+// and the distance the weighted means of framed_at(s) over the window around `t` (yaw,
+// pitch and the lens stay base's). Any range of frames therefore renders the same
+// pictures as a longer render that contains it, so renders split into chunks splice.
+// framed_at(s) gives the camera framing the performer at time s (frame_performer()) and
+// is called once per sample, at times that may lie before 0 or past the end (the caller
+// clamps them to the performance).
+OrbitCamera follow_camera_at(const OrbitCamera& base, double t, const std::function<OrbitCamera(double)>& framed_at,
+                             const FollowWindow& window = {});
 
 }  // namespace meihua::render
