@@ -1,4 +1,4 @@
-// meihua app: starting external programs (ffmpeg) without a shell.
+// meihua app: starting external programs (ffmpeg, sbatch, squeue) without a shell.
 //
 // The program gets an argument vector (posix_spawnp), so no character of a file name is
 // ever interpreted: a path with an apostrophe, a space or "$(...)" is passed as it is.
@@ -17,5 +17,11 @@ bool find_program(const std::string& name);
 // (128 + signal number when a signal ended it). -1 when it could not be started;
 // `error` then says why.
 int run_program(const std::vector<std::string>& argv, std::string* error);
+
+// run_program() that also collects what the program writes to stdout and stderr (each
+// cut at `max_bytes`; the rest is read and dropped so the program never blocks on a full
+// pipe). Its stdin is /dev/null.
+int run_program_capture(const std::vector<std::string>& argv, std::string* out, std::string* err, std::string* error,
+                        size_t max_bytes = 1 << 20);
 
 }  // namespace meihua::app
