@@ -131,7 +131,7 @@ struct Source {
   std::string audio_name;  // its name in DIR
 };
 
-Source load_source(const std::string& file) {
+Source load_source(const std::string& file, const std::string& dir) {
   Source s;
   if (file.empty()) {
     s.performance = make_demo_performance();
@@ -144,7 +144,10 @@ Source load_source(const std::string& file) {
   }
   if (!s.performance.audio.empty()) {
     const std::string drum = resolve_audio_path(file, s.performance.audio);
-    if (!check_regular_file(drum)) {
+    std::error_code ec;
+    if (!check_regular_file(drum) && fs::equivalent(fs::path(drum).parent_path().empty() ? "." : fs::path(drum).parent_path(), dir, ec)) {
+      s.performance.audio = fs::path(drum).filename().string();  // already in DIR (FILE is DIR's copy)
+    } else if (!check_regular_file(drum)) {
       s.audio_from = drum;
       s.audio_name = "audio-" + fs::path(drum).filename().string();
       s.performance.audio = s.audio_name;
@@ -236,7 +239,7 @@ SubmitPlan plan_submit(const SubmitOptions& o) {
   p.height = render.height;
   check_sbatch_args(o.sbatch_args);
   if (!o.video.empty()) p.video = check_video_path(o.video);
-  p.source = load_source(o.file);
+  p.source = load_source(o.file, p.dir);
   p.fps = o.fps.empty() ? p.source.performance.fps : parse_finite(o.fps).value_or(0.0);
   if (!(p.fps > 0.0) || p.fps > 1000.0) throw CommandError(kExitUsage, "farm submit: --fps must be in (0, 1000]");
   const int64_t available = last_render_frame(p.source.performance, p.fps);

@@ -47,6 +47,16 @@ set_tests_properties(cli.farm.dry_run_writes_nothing PROPERTIES DEPENDS cli.farm
 # A folder name with a quote, a space and $(...) stays one word of the script.
 meihua_farm_cli(dry_run_quotes 0 "'--out' '[^\n]*/it'\\\\''s \\$\\(id\\)'"
   farm submit --out "${farm_dir}/it's $(id)" --frames 0:2 --chunk 3 --size 160x90 --dry-run)
+# Not regular files: a FIFO given as DIR, as the manifest or named like a frame is refused
+# or skipped without being opened (nothing hangs); a symlink to a folder is followed.
+add_test(NAME cli.farm.fifos COMMAND sh -c "set -e; d='${farm_dir}/fifos'; rm -rf \"$d\"; mkdir -p \"$d/m\" \"$d/s\" \"$d/real\"; mkfifo \"$d/pipe\" \"$d/m/farm.json\" \"$d/s/frame_00001.png\"; ln -s \"$d/real\" \"$d/link\"
+  m=$<TARGET_FILE:meihua>
+  if timeout 20 $m farm submit --out \"$d/pipe\" --dry-run 2>\"$d/e1\"; then exit 1; else test $? -eq 2; fi; grep -q 'pipe is not a directory' \"$d/e1\"
+  if timeout 20 $m farm status \"$d/m\" 2>\"$d/e2\"; then exit 1; else test $? -eq 2; fi; grep -q 'FIFO' \"$d/e2\"
+  printf '{\"format\": \"meihua-farm\", \"frames\": {\"first\": 0, \"last\": 2, \"chunk\": 3}, \"size\": [160, 90]}' >\"$d/s/farm.json\"
+  timeout 20 $m farm status \"$d/s\" | grep -q '0 of 3 frames (0 of 1 chunks complete)'
+  timeout 20 $m farm submit --out \"$d/link\" --frames 0:2 --dry-run | grep -q -- \"--out' '$d/link'\"")
+set_tests_properties(cli.farm.fifos PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
 # No Slurm: one line, exit 3 (like a missing Vulkan device).
 add_test(NAME cli.farm.no_sbatch COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:meihua>
   "-DARGS=farm|submit|--out|${farm_dir}/nosb|--frames|0:2" -DRC=3

@@ -18,7 +18,7 @@ fail() { echo "farm_slurm: FAIL: $*" >&2; exit 1; }
 note() { echo "farm_slurm: $*" >&2; }
 
 missing=()
-for p in munged slurmctld slurmd sbatch squeue scontrol scancel sinfo ffprobe ffmpeg ss; do
+for p in munged slurmctld slurmd sbatch squeue scontrol sinfo ffprobe ffmpeg; do
   command -v "$p" >/dev/null 2>&1 || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -49,11 +49,16 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# A TCP port no socket uses (local or remote side, IPv4 or IPv6), from /proc/net.
 free_port() {
-  local p
+  local p hex
   for _ in $(seq 100); do
     p=$((20000 + RANDOM % 30000))
-    if ! ss -Htan "( sport = :$p )" | grep -q . && [ "$p" != "${CTL_PORT:-}" ]; then echo "$p"; return 0; fi
+    hex=$(printf '%04X' "$p")
+    if ! cat /proc/net/tcp /proc/net/tcp6 2>/dev/null | grep -qi ":$hex " && [ "$p" != "${CTL_PORT:-}" ]; then
+      echo "$p"
+      return 0
+    fi
   done
   return 1
 }
