@@ -172,10 +172,10 @@ array_done() {
     [ "$s" = COMPLETED ] || return 1
   done
 }
-wait_for 300 array_done || fail "the array did not complete: $(scontrol show job -o "$render_job" | sed -n 's/.*\(JobId=[^ ]*\).*\(JobState=[^ ]*\).*/\1 \2/p')"
+wait_for 180 array_done || fail "the array did not complete: $(scontrol show job -o "$render_job" | sed -n 's/.*\(JobId=[^ ]*\).*\(JobState=[^ ]*\).*/\1 \2/p')"
 scontrol release "$video_job"
 video_done() { case "$(state "$video_job")" in COMPLETED) return 0 ;; FAILED | CANCELLED) fail "video job: $(state "$video_job")" ;; esac; return 1; }
-wait_for 300 video_done || fail "the video job did not complete (state $(state "$video_job"), $(scontrol show job "$video_job" | grep -o 'Reason=[^ ]*'))"
+wait_for 120 video_done || fail "the video job did not complete (state $(state "$video_job"), $(scontrol show job "$video_job" | grep -o 'Reason=[^ ]*'))"
 [ "$(restarts "$victim")" -ge 1 ] || fail "task $victim shows no restart after completing"
 
 # The frames equal a local render of the same frames, byte for byte.
@@ -206,7 +206,7 @@ out=$("$MEIHUA" farm submit "$T/perf.json" --out "$T/out" --frames 0:8 --chunk 3
 again=$(sed -n 's/^farm: render job \([0-9]*\):.*/\1/p' <<<"$out")
 [ -n "$again" ] || fail "no job id from the resubmission: $out"
 again_done() { [ "$(state "${again}_1")" = COMPLETED ]; }
-wait_for 300 again_done || fail "the resubmitted chunk did not complete"
+wait_for 120 again_done || fail "the resubmitted chunk did not complete"
 cmp -s "$T/out/frame_00004.png" "$T/local/frame_00004.png" || fail "the resubmitted chunk's frame 4 differs"
 "$MEIHUA" farm status "$T/out" | grep -q "9 of 9 frames" || fail "status after the resubmission"
 note "ok: 9 frames byte-equal, video with 9 frames and audio, task requeued, resubmission rendered chunk 1 only"
