@@ -120,4 +120,148 @@ SynthTrack drum_pattern(double bpm, double first_beat, double seconds, int sampl
   return out;
 }
 
+std::vector<double> steady_beats(double bpm, double first_beat, double seconds) {
+  return beat_times(bpm, first_beat, seconds);
+}
+
+std::vector<double> ramp_beats(double bpm0, double bpm1, double first_beat, double ramp_from, double ramp_to,
+                               double seconds) {
+  // The beat phase grows at bpm(t) / 60: integrated in small steps, a beat where it
+  // passes a whole number.
+  std::vector<double> beats;
+  const double dt = 1e-4;
+  double phase = 0.0;
+  beats.push_back(first_beat);
+  for (double t = first_beat; t < seconds - 0.05; t += dt) {
+    auto bpm = [&](double u) {
+      if (u <= ramp_from) return bpm0;
+      if (u >= ramp_to) return bpm1;
+      return bpm0 + (bpm1 - bpm0) * (u - ramp_from) / (ramp_to - ramp_from);
+    };
+    const double step = 0.5 * (bpm(t) + bpm(t + dt)) / 60.0 * dt;
+    if (std::floor(phase + step) > std::floor(phase)) {
+      const double frac = (std::floor(phase + step) - phase) / step;
+      if (t + frac * dt < seconds - 0.05) beats.push_back(t + frac * dt);
+    }
+    phase += step;
+  }
+  return beats;
+}
+
+std::vector<double> drifting_beats(double bpm, double drift, double period, double first_beat, double seconds) {
+  std::vector<double> beats;
+  const double dt = 1e-4;
+  double phase = 0.0;
+  beats.push_back(first_beat);
+  for (double t = first_beat; t < seconds - 0.05; t += dt) {
+    const double step = bpm * (1.0 + drift * std::sin(kTwoPi * (t + 0.5 * dt) / period)) / 60.0 * dt;
+    if (std::floor(phase + step) > std::floor(phase)) {
+      const double frac = (std::floor(phase + step) - phase) / step;
+      if (t + frac * dt < seconds - 0.05) beats.push_back(t + frac * dt);
+    }
+    phase += step;
+  }
+  return beats;
+}
+
+SynthTrack drum_track(const DrumSpec& spec) {
+  SynthTrack out;
+  out.sample_rate = spec.sample_rate;
+  out.samples.assign(static_cast<size_t>(spec.seconds * spec.sample_rate), 0.0f);
+  const int rate = spec.sample_rate;
+  std::vector<float>& s = out.samples;
+  Noise hiss{spec.seed * 2654435761u + 17u};
+  Noise jitter{spec.seed * 40503u + 99u};
+  // A normal deviate (Box-Muller on the uniform source).
+  auto normal = [&] {
+    const double u1 = 0.5 * (jitter.next() + 1.0f) * 0.999 + 0.0005, u2 = 0.5 * (jitter.next() + 1.0f);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+  };
+  auto gain_at = [&](double t) { return t < spec.intro_until ? spec.intro_gain : 1.0; };
+  // Instruments: f(u) for u seconds after the stroke.
+  auto big_drum = [&](double amp) {
+    return [amp, &hiss](double u) {
+      const double phase = kTwoPi * (75.0 * u + 60.0 * 0.02 * (1.0 - std::exp(-u / 0.02)));
+      const double body = std::sin(phase) * std::exp(-u / 0.18);
+      const double skin = std::sin(kTwoPi * 310.0 * u) * std::exp(-u / 0.03);
+      const double slap = hiss.next() * std::exp(-u / 0.004);
+      return amp * (0.7 * body + 0.25 * skin + 0.45 * slap);
+    };
+  };
+  auto kick = [&](double amp) {
+    return [amp, &hiss](double u) {
+      const double phase = kTwoPi * (55.0 * u + 90.0 * 0.015 * (1.0 - std::exp(-u / 0.015)));
+      return amp * (0.9 * std::sin(phase) * std::exp(-u / 0.15) + 0.3 * hiss.next() * std::exp(-u / 0.002));
+    };
+  };
+  auto snare = [&](double amp) {
+    return [amp, &hiss](double u) {
+      return amp * (0.4 * std::sin(kTwoPi * 190.0 * u) * std::exp(-u / 0.05) + 0.6 * hiss.next() * std::exp(-u / 0.06));
+    };
+  };
+  auto hat = [&](double amp) {
+    return [amp, &hiss](double u) { return amp * hiss.next() * std::exp(-u / 0.012); };
+  };
+  // Cymbals: noise with a few inharmonic partials, ringing for `decay` seconds.
+  auto cymbal = [&](double amp, double decay) {
+    return [amp, decay, &hiss](double u) {
+      double ring = 0.0;
+      for (double f : {523.0, 787.0, 1213.0, 1879.0, 2731.0}) ring += std::sin(kTwoPi * f * u);
+      return amp * (0.6 * hiss.next() + 0.08 * ring) * std::exp(-u / decay) * (1.0 - std::exp(-u / 0.0007));
+    };
+  };
+  const std::vector<double>& beats = spec.beats;
+  const int bpb = std::max(1, spec.beats_per_bar);
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const double intended = beats[i];
+    if (intended < spec.silence) continue;
+    out.beats.push_back(intended);
+    const double t = intended + (spec.jitter_ms > 0.0 ? spec.jitter_ms * 1e-3 * normal() : 0.0);
+    const double period = i + 1 < beats.size() ? beats[i + 1] - beats[i] : (i > 0 ? beats[i] - beats[i - 1] : 0.5);
+    const int in_bar = static_cast<int>(i % static_cast<size_t>(bpb));
+    const size_t bar = i / static_cast<size_t>(bpb);
+    const double g = gain_at(t);
+    if (spec.style == DrumStyle::lion_dance) {
+      const bool accent = in_bar == 0 || in_bar == 2;
+      add_hit(s, rate, t, 0.8, big_drum(g * (accent ? 1.0 : 0.45)));
+      add_hit(s, rate, t + period / 2, 0.5, cymbal(g * 0.3, 0.12));
+      if (in_bar == 0 && bar % 4 == 0) add_hit(s, rate, t, 2.0, cymbal(g * 0.5, 0.6));
+      if (bar % 4 == 3 && in_bar >= bpb - 2) {
+        for (int r = 1; r <= 3; ++r) add_hit(s, rate, t + period * r / 4, 0.3, big_drum(g * 0.3));
+      }
+    } else {
+      if (in_bar % 2 == 0) add_hit(s, rate, t, 0.5, kick(g * 0.9));
+      if (in_bar == 2) add_hit(s, rate, t + period / 2, 0.5, kick(g * 0.6));
+      if (in_bar % 2 == 1) add_hit(s, rate, t, 0.4, snare(g * 0.8));
+      add_hit(s, rate, t, 0.1, hat(g * 0.25));
+      add_hit(s, rate, t + period / 2, 0.1, hat(g * 0.18));
+    }
+  }
+  if (spec.pad && !out.beats.empty()) {
+    // Chords (A minor, F, C, G) two bars each, every note with a 0.3 s attack and release.
+    const double chords[4][3] = {{220.0, 261.63, 329.63}, {174.61, 220.0, 261.63}, {261.63, 329.63, 392.0},
+                                 {196.0, 246.94, 293.66}};
+    const size_t step = static_cast<size_t>(2 * bpb);
+    for (size_t i = 0, c = 0; i < beats.size(); i += step, ++c) {
+      if (beats[i] < spec.silence) continue;
+      const double t0 = beats[i];
+      const double t1 = i + step < beats.size() ? beats[i + step] : spec.seconds;
+      const double len = t1 - t0 + 0.3, g = gain_at(t0) * 0.12;
+      for (double f : chords[c % 4]) {
+        add_hit(s, rate, t0, len, [=](double u) {
+          const double env = std::min({1.0, u / 0.3, (len - u) / 0.3});
+          return g * env * std::sin(kTwoPi * f * u + 0.3 * std::sin(kTwoPi * 5.0 * u));
+        });
+      }
+    }
+  }
+  add_noise(s, 0.0005f, spec.seed + 4243u);
+  float peak = 0.0f;
+  for (float v : s) peak = std::max(peak, std::fabs(v));
+  if (peak > 0.99f) {
+    for (float& v : s) v *= 0.99f / peak;
+  }
+  return out;
+}
+
 }  // namespace meihua::audio

@@ -3,6 +3,7 @@
 // arguments give the same samples.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 namespace meihua::audio {
@@ -24,5 +25,44 @@ SynthTrack click_track(double bpm, double first_beat, double seconds, int sample
 // roll; over noise at -50 dB.
 SynthTrack drum_pattern(double bpm, double first_beat, double seconds, int sample_rate = 44100,
                         int beats_per_bar = 4);
+
+// ---- a test set of drum tracks with known beats --------------------------------------
+
+// Beat grids (the intended beat times, seconds, every beat before `seconds` - 0.05).
+// A steady tempo from `first_beat`.
+std::vector<double> steady_beats(double bpm, double first_beat, double seconds);
+// A tempo that holds at bpm0 until ramp_from, moves linearly in time to bpm1 at ramp_to,
+// then holds.
+std::vector<double> ramp_beats(double bpm0, double bpm1, double first_beat, double ramp_from, double ramp_to,
+                               double seconds);
+// A live drummer's slow drift: the tempo is bpm * (1 + drift * sin(2 pi t / period)).
+std::vector<double> drifting_beats(double bpm, double drift, double period, double first_beat, double seconds);
+
+enum class DrumStyle {
+  // The lion-dance drum: a big drum stroke on every beat, accented on beats 1 and 3
+  // (1.0) with beats 2 and 4 soft (0.45); a roll of sixteenths over the last two beats of
+  // every fourth bar; a crash cymbal on the first beat of every fourth bar; Chinese
+  // cymbals (a bright, ringing crash, 0.3) on every off-beat.
+  lion_dance,
+  // Steady rock: kick on 1 and 3 (and on the off-beat after 3), snare on 2 and 4,
+  // closed hi-hat on every eighth.
+  rock,
+};
+
+struct DrumSpec {
+  DrumStyle style = DrumStyle::rock;
+  std::vector<double> beats;    // the intended beats (the track's true beats)
+  double seconds = 30.0;
+  int sample_rate = 44100;
+  int beats_per_bar = 4;
+  double jitter_ms = 0.0;       // each beat's strokes come early or late by a normal deviate of this sigma
+  double silence = 0.0;         // no stroke before this time ...
+  double intro_until = 0.0;     // ... and strokes before this time are played at intro_gain
+  double intro_gain = 1.0;
+  bool pad = false;             // a tonal pad (three-note chords, slow attack, a new chord every two bars)
+  uint32_t seed = 1;
+};
+// The track; its `beats` are the intended beats from `silence` on (the ones with strokes).
+SynthTrack drum_track(const DrumSpec& spec);
 
 }  // namespace meihua::audio
