@@ -4,79 +4,293 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <memory>
+#include <numeric>
 
 namespace meihua::audio {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
-
-struct AubioOnsetDeleter {
-  void operator()(aubio_onset_t* o) const { del_aubio_onset(o); }
+struct PvocDeleter {
+  void operator()(aubio_pvoc_t* p) const { del_aubio_pvoc(p); }
+};
+struct FftDeleter {
+  void operator()(aubio_fft_t* f) const { del_aubio_fft(f); }
 };
 struct FvecDeleter {
   void operator()(fvec_t* v) const { del_fvec(v); }
 };
+struct CvecDeleter {
+  void operator()(cvec_t* v) const { del_cvec(v); }
+};
+struct TempoDeleter {
+  void operator()(aubio_tempo_t* t) const { del_aubio_tempo(t); }
+};
+struct SourceDeleter {
+  void operator()(aubio_source_t* s) const { del_aubio_source(s); }
+};
 
-// Places a hit found near sample `guess` on the waveform: see beats.h, step 1. Returns
-// false when there is no rise there.
-bool refine_onset(const std::vector<float>& s, int rate, int64_t guess, Onset& out) {
-  const int64_t n = static_cast<int64_t>(s.size());
-  const int64_t before = rate * 30 / 1000, after = rate * 30 / 1000;
-  const int64_t peak_lo = std::max<int64_t>(0, guess - rate * 20 / 1000);
-  const int64_t peak_hi = std::min<int64_t>(n, guess + after);
-  if (peak_hi <= peak_lo) return false;
-  int64_t peak = peak_lo;
-  for (int64_t i = peak_lo; i < peak_hi; ++i) {
-    if (std::fabs(s[static_cast<size_t>(i)]) > std::fabs(s[static_cast<size_t>(peak)])) peak = i;
+constexpr uint_t kWindow = 256;    // decimated samples (23 ms at 11 kHz)
+constexpr uint_t kHop = 64;        // decimated samples (5.8 ms)
+constexpr int kFineStep = 8;       // decimated samples per peak-envelope value (0.7 ms)
+constexpr double kPriorBpm = 120.0;
+constexpr double kPriorOctaves = 0.9;
+constexpr double kWindowSeconds = 8.0;
+constexpr double kWindowHopSeconds = 2.0;
+
+// The onset signal of step 1 and the peak envelope of step 5, built as samples arrive.
+struct OnsetSignal {
+  double frame_rate = 0.0;     // frames per second
+  double frame_delay = 0.0;    // seconds from a frame's start time to where a stroke in it shows
+  std::vector<float> flux;     // one per frame: the low band (the drum's body, below 350 Hz)
+  std::vector<float> flux_high;  // and the rest (strokes' attacks, snares, cymbals)
+  double fine_rate = 0.0;      // peak-envelope values per second (0: none)
+  std::vector<float> fine;     // max |x| of each fine step
+  double duration = 0.0;
+  // The time of frame n: the centre of its window.
+  double frame_time(double n) const { return n / frame_rate + frame_delay; }
+};
+
+class OnsetBuilder {
+ public:
+  explicit OnsetBuilder(int sample_rate)
+      : rate_(sample_rate), decimate_(std::max(1, static_cast<int>(std::lround(sample_rate / 11025.0)))) {
+    pvoc_.reset(new_aubio_pvoc(kWindow, kHop));
+    in_.reset(new_fvec(kHop));
+    grain_.reset(new_cvec(kWindow));
+    last_.assign(kWindow / 2 + 1, 0.0f);
+    const double drate = static_cast<double>(sample_rate) / decimate_;
+    signal_.frame_rate = drate / kHop;
+    // Frame n holds decimated samples up to (n + 1) * kHop; its window's centre is half
+    // a window before.
+    signal_.frame_delay = (static_cast<double>(kHop) - 0.5 * kWindow) / drate;
+    signal_.fine_rate = drate / kFineStep;
+    low_bins_ = static_cast<uint_t>(std::ceil(350.0 / (drate / kWindow)));
   }
-  const float peak_level = std::fabs(s[static_cast<size_t>(peak)]);
-  // The quietest point before the peak: the minimum over m of the level (max |x| over the
-  // 5 ms ending at m), for m in the 30 ms before the peak. A sliding-window maximum.
-  const int64_t w = std::max<int64_t>(1, rate * 5 / 1000);
-  const int64_t from = std::max<int64_t>(0, peak - before);
-  std::deque<int64_t> window;  // indices with decreasing |x|
-  float quiet = peak_level;
-  int64_t quiet_at = from;
-  for (int64_t m = std::max<int64_t>(0, from - w); m <= peak; ++m) {
-    const float v = std::fabs(s[static_cast<size_t>(m)]);
-    while (!window.empty() && std::fabs(s[static_cast<size_t>(window.back())]) <= v) window.pop_back();
-    window.push_back(m);
-    while (window.front() <= m - w) window.pop_front();
-    if (m >= from) {
-      const float level = std::fabs(s[static_cast<size_t>(window.front())]);
-      if (level < quiet) {
-        quiet = level;
-        quiet_at = m;
+  bool ok() const { return pvoc_ && in_ && grain_; }
+
+  void feed(std::span<const float> block) {
+    for (float x : block) {
+      sum_ += x;
+      peak_ = std::max(peak_, std::fabs(x));
+      ++total_;
+      if (++count_ < decimate_) continue;
+      in_->data[filled_++] = sum_ / static_cast<float>(decimate_);
+      sum_ = 0.0f;
+      count_ = 0;
+      if (++fine_count_ == kFineStep) {
+        signal_.fine.push_back(peak_);
+        peak_ = 0.0f;
+        fine_count_ = 0;
+      }
+      if (filled_ == kHop) {
+        frame();
+        filled_ = 0;
       }
     }
   }
-  const float rise = peak_level - quiet;
-  if (!(rise > 0.0f)) return false;
-  const float threshold = quiet + 0.25f * rise;
-  for (int64_t i = quiet_at; i <= peak; ++i) {
-    if (std::fabs(s[static_cast<size_t>(i)]) >= threshold) {
-      out.time = static_cast<double>(i) / rate;
-      out.strength = rise;
-      return true;
-    }
+
+  OnsetSignal finish() {
+    signal_.duration = static_cast<double>(total_) / rate_;
+    return std::move(signal_);
   }
-  return false;
+
+ private:
+  void frame() {
+    aubio_pvoc_do(pvoc_.get(), in_.get(), grain_.get());
+    float low = 0.0f, high = 0.0f;
+    for (uint_t k = 0; k <= kWindow / 2; ++k) {
+      const float v = std::log1p(10.0f * grain_->norm[k]);
+      (k < low_bins_ ? low : high) += std::max(0.0f, v - last_[k]);
+      last_[k] = v;
+    }
+    signal_.flux.push_back(low);
+    signal_.flux_high.push_back(high);
+  }
+
+  int rate_;
+  int decimate_;
+  std::unique_ptr<aubio_pvoc_t, PvocDeleter> pvoc_;
+  std::unique_ptr<fvec_t, FvecDeleter> in_;
+  std::unique_ptr<cvec_t, CvecDeleter> grain_;
+  std::vector<float> last_;
+  uint_t low_bins_ = 0;
+  OnsetSignal signal_;
+  float sum_ = 0.0f, peak_ = 0.0f;
+  int count_ = 0, fine_count_ = 0;
+  uint_t filled_ = 0;
+  int64_t total_ = 0;
+};
+
+// Moving average of v over a centred window of 2 * half + 1 (shorter at the ends).
+std::vector<double> moving_mean(const std::vector<double>& v, size_t half) {
+  const size_t n = v.size();
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + v[i];
+  for (size_t i = 0; i < n; ++i) {
+    const size_t a = i > half ? i - half : 0, b = std::min(n, i + half + 1);
+    out[i] = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
+  }
+  return out;
 }
 
-double percentile(std::vector<float> v, double q) {
+double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
 
-struct Grid {
-  double period = 0.0;
-  double phase = 0.0;  // time of beat index 0
-};
+// Step 1's normalisation: (flux - local mean) / local spread, negatives cut.
+std::vector<double> normalise(const std::vector<float>& flux, double frame_rate) {
+  const size_t n = flux.size();
+  std::vector<double> v(flux.begin(), flux.end());
+  const std::vector<double> mean = moving_mean(v, static_cast<size_t>(0.5 * frame_rate));
+  std::vector<double> dev(n), sq(n);
+  for (size_t i = 0; i < n; ++i) {
+    dev[i] = std::max(0.0, v[i] - mean[i]);
+    sq[i] = dev[i] * dev[i];
+  }
+  const std::vector<double> spread2 = moving_mean(sq, static_cast<size_t>(2.0 * frame_rate));
+  std::vector<double> spread(n);
+  for (size_t i = 0; i < n; ++i) spread[i] = std::sqrt(spread2[i]);
+  // The floor: a spread far below the loudest part's is noise, not a quiet drum.
+  const double floor = std::max(1e-9, 0.02 * percentile(spread, 0.95));
+  std::vector<double> out(n);
+  for (size_t i = 0; i < n; ++i) out[i] = dev[i] / std::max(spread[i], floor);
+  return out;
+}
+
+// The onset signal of step 1: the bands normalised each on its own, then added, so a
+// stroke with a body (in both) outweighs a cymbal (in the high band only).
+std::vector<double> onset_strength(const OnsetSignal& s) {
+  std::vector<double> o = normalise(s.flux, s.frame_rate);
+  if (s.flux_high.size() == o.size()) {
+    const std::vector<double> high = normalise(s.flux_high, s.frame_rate);
+    for (size_t i = 0; i < o.size(); ++i) o[i] = (2.0 * o[i] + high[i]) / 3.0;
+  }
+  return o;
+}
+
+// Peaks of the normalised onset signal: local maxima over +-3 frames above 1 (one local
+// spread over the local mean), at least 40 ms apart.
+std::vector<size_t> onset_peaks(const std::vector<double>& o, double frame_rate) {
+  std::vector<size_t> peaks;
+  const size_t gap = static_cast<size_t>(0.04 * frame_rate);
+  for (size_t i = 0; i < o.size(); ++i) {
+    if (o[i] < 1.0) continue;
+    bool top = true;
+    for (size_t j = i > 3 ? i - 3 : 0; top && j < std::min(o.size(), i + 4); ++j) top = o[j] < o[i] || (o[j] == o[i] && j >= i);
+    if (!top) continue;
+    if (!peaks.empty() && i - peaks.back() < gap) {
+      if (o[i] > o[peaks.back()]) peaks.back() = i;
+      continue;
+    }
+    peaks.push_back(i);
+  }
+  return peaks;
+}
+
+// The autocorrelation of v[from, from + len) for lags 0..max_lag, through aubio's FFT,
+// each lag divided by the number of products it sums.
+std::vector<double> autocorrelation(const std::vector<double>& v, size_t from, size_t len, size_t max_lag) {
+  uint_t size = 1;
+  while (size < 2 * len) size <<= 1;
+  std::unique_ptr<aubio_fft_t, FftDeleter> fft(new_aubio_fft(size));
+  std::unique_ptr<fvec_t, FvecDeleter> x(new_fvec(size)), y(new_fvec(size));
+  std::unique_ptr<cvec_t, CvecDeleter> spec(new_cvec(size));
+  std::vector<double> out(max_lag + 1, 0.0);
+  if (!fft || !x || !y || !spec) return out;
+  double mean = 0.0;
+  for (size_t i = 0; i < len; ++i) mean += v[from + i];
+  mean /= static_cast<double>(len);
+  for (uint_t i = 0; i < size; ++i) x->data[i] = i < len ? static_cast<smpl_t>(v[from + i] - mean) : 0.0f;
+  aubio_fft_do(fft.get(), x.get(), spec.get());
+  for (uint_t k = 0; k < spec->length; ++k) {
+    spec->norm[k] = spec->norm[k] * spec->norm[k];
+    spec->phas[k] = 0.0f;
+  }
+  aubio_fft_rdo(fft.get(), spec.get(), y.get());
+  for (size_t l = 0; l <= max_lag && l < len; ++l) out[l] = y->data[l] / static_cast<double>(len - l);
+  return out;
+}
+
+double log_prior(double bpm) {
+  const double octaves = std::log2(bpm / kPriorBpm) / kPriorOctaves;
+  return std::exp(-0.5 * octaves * octaves);
+}
+
+// A lag's score in one window (step 2), linear interpolation between whole lags.
+double at_lag(const std::vector<double>& a, double lag) {
+  if (lag < 0.0 || lag >= static_cast<double>(a.size() - 1)) return 0.0;
+  const size_t i = static_cast<size_t>(lag);
+  const double f = lag - static_cast<double>(i);
+  return a[i] * (1.0 - f) + a[i + 1] * f;
+}
+// A level is reinforced by the levels above it (its multiples), and loses to a faster
+// level (half or two thirds of its period) that is more periodic than itself: a slower
+// pulse is the beat only when its own periodicity is at least the faster one's.
+double salience(const std::vector<double>& a, double lag, double frame_rate) {
+  const double own = at_lag(a, lag);
+  const double reinforced = own + 0.5 * at_lag(a, 2.0 * lag) + 0.25 * at_lag(a, 4.0 * lag);
+  const double faster = std::max(0.0, at_lag(a, 0.5 * lag) - own) + std::max(0.0, at_lag(a, lag * 2.0 / 3.0) - own);
+  return std::max(0.0, reinforced) * std::max(0.0, 1.0 - faster) * log_prior(60.0 * frame_rate / lag);
+}
+
+// Where a beat's stroke starts on the waveform: see beats.h, step 5. A place to the
+// sample (0.7 ms here) of a beat found to the frame; nullopt when no stroke rises there.
+using Refine = std::function<std::optional<double>(double time)>;
+
+Refine fine_refiner(const OnsetSignal& s) {
+  return [&s](double t) -> std::optional<double> {
+    const std::vector<float>& e = s.fine;
+    const double r = s.fine_rate;
+    if (e.size() < 2) return std::nullopt;
+    const int64_t size = static_cast<int64_t>(e.size());
+    const auto index = [&](double u) {
+      return static_cast<int64_t>(std::clamp(std::floor(u * r), 0.0, static_cast<double>(size - 1)));
+    };
+    const int64_t span = std::max<int64_t>(1, static_cast<int64_t>(0.005 * r));    // the level: the peak over 5 ms
+    const int64_t behind = std::max<int64_t>(1, static_cast<int64_t>(0.030 * r));  // the quiet before: over 30 ms
+    const int64_t lo = std::max<int64_t>(0, index(t - 0.025) - behind - span), hi = index(t + 0.025) + span;
+    // level[i]: the peak of e over [i - span + 1, i].
+    std::vector<float> level(static_cast<size_t>(hi - lo + 1));
+    for (int64_t i = lo; i <= hi; ++i) {
+      float m = 0.0f;
+      for (int64_t j = std::max<int64_t>(0, i - span + 1); j <= i; ++j) m = std::max(m, e[static_cast<size_t>(j)]);
+      level[static_cast<size_t>(i - lo)] = m;
+    }
+    auto L = [&](int64_t i) { return level[static_cast<size_t>(std::clamp<int64_t>(i, lo, hi) - lo)]; };
+    // The strongest rise near t: the level 5 ms on minus the least level over the 30 ms before.
+    double best = 0.0;
+    int64_t best_at = -1;
+    float best_quiet = 0.0f, best_peak = 0.0f;
+    for (int64_t i = index(t - 0.025); i <= index(t + 0.025); ++i) {
+      float quiet = std::numeric_limits<float>::max();
+      for (int64_t j = i - behind; j < i; ++j) quiet = std::min(quiet, L(j));
+      const float peak = L(i + span);
+      const double rise = peak - quiet;
+      if (rise > best && peak > 1.5f * quiet) {
+        best = rise;
+        best_at = i;
+        best_quiet = quiet;
+        best_peak = peak;
+      }
+    }
+    if (best_at < 0) return std::nullopt;
+    // The first step after the quiet level that rises a quarter of the way to the peak.
+    const float threshold = best_quiet + 0.25f * (best_peak - best_quiet);
+    for (int64_t i = best_at - span; i <= best_at + span && i < size; ++i) {
+      if (i >= 0 && e[static_cast<size_t>(i)] >= threshold && L(i - 1) < threshold) return static_cast<double>(i) / r;
+    }
+    for (int64_t i = best_at; i <= best_at + span && i < size; ++i) {
+      if (e[static_cast<size_t>(i)] >= threshold) return static_cast<double>(i) / r;
+    }
+    return std::nullopt;
+  };
+}
 
 // Least-squares line t = a + b k through (k, t).
 bool fit_line(const std::vector<std::pair<double, double>>& kt, double& a, double& b) {
@@ -99,69 +313,304 @@ bool fit_line(const std::vector<std::pair<double, double>>& kt, double& a, doubl
   return std::isfinite(a) && std::isfinite(b) && b > 0.0;
 }
 
-// Strong onsets within `tolerance` (fraction of a period) of the grid: (beat index, time).
-std::vector<std::pair<double, double>> matched(const std::vector<Onset>& onsets, float strong, const Grid& g,
-                                               double tolerance) {
-  std::vector<std::pair<double, double>> out;
-  for (const Onset& o : onsets) {
-    if (o.strength < strong) continue;
-    const double k = std::round((o.time - g.phase) / g.period);
-    if (std::fabs(o.time - g.phase - k * g.period) <= tolerance * g.period) {
-      // One onset per beat: keep the one nearest the grid.
-      if (!out.empty() && out.back().first == k) {
-        if (std::fabs(o.time - g.phase - k * g.period) < std::fabs(out.back().second - g.phase - k * g.period)) {
-          out.back().second = o.time;
-        }
-        continue;
-      }
-      out.emplace_back(k, o.time);
+// The value at x = 0 of the least-squares quadratic through (x, y).
+std::optional<double> quadratic_at_zero(const std::vector<std::pair<double, double>>& xy) {
+  if (xy.size() < 4) return std::nullopt;
+  double s[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};
+  for (const auto& [x, y] : xy) {
+    double p = 1.0;
+    for (int k = 0; k < 5; ++k) {
+      s[k] += p;
+      if (k < 3) r[k] += p * y;
+      p *= x;
     }
   }
-  return out;
+  // Solve [s0 s1 s2; s1 s2 s3; s2 s3 s4] c = r by Cramer's rule, c0 wanted.
+  auto det3 = [](double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  };
+  const double d = det3(s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4]);
+  if (std::fabs(d) < 1e-12) return std::nullopt;
+  const double d0 = det3(r[0], s[1], s[2], r[1], s[2], s[3], r[2], s[3], s[4]);
+  return d0 / d;
 }
 
-
-// A beat found by following: its time, whether a strong onset is on it, and how far that
-// onset was from where the beat was expected.
-struct Tracked {
-  double time = 0.0;
-  bool hit = false;
-  double residual = 0.0;
-};
-
-// Follows the beat from `anchor` (a matched onset) in `direction` (+1 later, -1 earlier)
-// until `stop`: each next beat is expected one local period on (the least-squares period
-// of the last 16 hit beats, or `period` while there are fewer than 4) and takes the strong
-// onset nearest to that within 10 % of a period, if there is one. The first element is the
-// anchor.
-std::vector<Tracked> follow(const std::vector<const Onset*>& strong, double anchor, double period, int direction,
-                            double stop) {
-  std::vector<Tracked> out{{anchor, true, 0.0}};
-  std::vector<std::pair<double, double>> recent;  // (index, time) of the hit beats
-  recent.emplace_back(0.0, anchor);
-  for (int i = 1; i < 100000; ++i) {
-    double local = period;
-    if (recent.size() >= 4) {
-      const size_t from = recent.size() > 16 ? recent.size() - 16 : 0;
-      const std::vector<std::pair<double, double>> last(recent.begin() + static_cast<std::ptrdiff_t>(from), recent.end());
-      double a = 0, b = 0;
-      if (fit_line(last, a, b) && std::fabs(b / period - 1.0) < 0.2) local = b;
-    }
-    const double expected = out.back().time + direction * local;
-    if (direction > 0 ? expected > stop : expected < stop) break;
-    const auto it = std::lower_bound(strong.begin(), strong.end(), expected - 0.1 * local,
-                                     [](const Onset* o, double t) { return o->time < t; });
-    const Onset* nearest = nullptr;
-    for (auto j = it; j != strong.end() && (*j)->time <= expected + 0.1 * local; ++j) {
-      if (!nearest || std::fabs((*j)->time - expected) < std::fabs(nearest->time - expected)) nearest = *j;
-    }
-    Tracked t;
-    t.time = nearest ? nearest->time : expected;
-    t.hit = nearest != nullptr;
-    t.residual = nearest ? nearest->time - expected : 0.0;
-    out.push_back(t);
-    if (t.hit) recent.emplace_back(static_cast<double>(i * direction), t.time);
+BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const BeatOptions& options) {
+  BeatTracking out;
+  if (!(options.min_bpm > 0.0) || !(options.max_bpm > options.min_bpm)) {
+    out.error = "the tempo range must satisfy 0 < min_bpm < max_bpm";
+    return out;
   }
+  const double fr = signal.frame_rate;
+  const std::vector<double> o = onset_strength(signal);
+  const std::vector<size_t> peaks = onset_peaks(o, fr);
+  if (peaks.size() < kMinOnsets) {
+    out.error = "found " + std::to_string(peaks.size()) + " onsets, too few for a tempo (at least " +
+                std::to_string(kMinOnsets) + " are needed)";
+    return out;
+  }
+  const size_t n = o.size();
+  const double lag_min = 60.0 * fr / options.max_bpm, lag_max = 60.0 * fr / options.min_bpm;
+
+  // Step 2: the windows' autocorrelations and the global beat level.
+  const size_t win = std::min(n, static_cast<size_t>(kWindowSeconds * fr));
+  const size_t hop = std::max<size_t>(1, static_cast<size_t>(kWindowHopSeconds * fr));
+  const size_t max_lag = std::min(win - 1, static_cast<size_t>(4.0 * lag_max) + 2);
+  std::vector<size_t> starts;
+  for (size_t s = 0; s + win <= n; s += hop) starts.push_back(s);
+  if (starts.empty() || starts.back() + win < n) starts.push_back(n - win);
+  std::vector<std::vector<double>> acf;
+  for (size_t s : starts) {
+    std::vector<double> a = autocorrelation(o, s, win, max_lag);
+    if (a[0] > 0.0) {
+      for (double& v : a) v /= a[0];
+    }
+    acf.push_back(std::move(a));
+  }
+  const double step = 0.25;  // lag resolution of the search, frames
+  std::vector<double> lags;
+  for (double l = lag_min; l <= lag_max + 1e-9; l += step) lags.push_back(l);
+  std::vector<double> total(lags.size(), 0.0);
+  for (const auto& a : acf) {
+    for (size_t i = 0; i < lags.size(); ++i) total[i] += salience(a, lags[i], fr);
+  }
+  size_t best_i = 0;
+  double best_value = 0.0;
+  for (size_t i = 0; i < total.size(); ++i) {
+    if (total[i] > best_value) {
+      best_value = total[i];
+      best_i = i;
+    }
+  }
+  const double best_lag = lags.empty() ? lag_min : lags[best_i];
+  // Step 3: the local period, a Viterbi path over the windows.
+  std::vector<double> local;  // one per window
+  {
+    std::vector<double> cand;
+    for (double l = best_lag / 1.3; l <= best_lag * 1.3; l += step) {
+      if (l >= lag_min * 0.95 && l <= lag_max * 1.05) cand.push_back(l);
+    }
+    if (cand.empty()) cand.push_back(best_lag);
+    const size_t W = acf.size(), C = cand.size();
+    std::vector<double> score(C), next(C);
+    std::vector<std::vector<uint16_t>> back(W, std::vector<uint16_t>(C, 0));
+    auto emission = [&](size_t w) {
+      std::vector<double> e(C);
+      double m = 1e-12;
+      for (size_t c = 0; c < C; ++c) {
+        e[c] = std::max(0.0, at_lag(acf[w], cand[c]) + 0.5 * at_lag(acf[w], 2.0 * cand[c]));
+        m = std::max(m, e[c]);
+      }
+      for (double& v : e) v /= m;
+      return e;
+    };
+    constexpr double kChangeCost = 400.0;  // per squared log of the ratio of the periods
+    score = emission(0);
+    for (size_t w = 1; w < W; ++w) {
+      const std::vector<double> e = emission(w);
+      for (size_t c = 0; c < C; ++c) {
+        double best = -1e300;
+        uint16_t arg = 0;
+        // Changes beyond 8 % between windows are not considered.
+        const double lo = cand[c] / 1.08, hi = cand[c] * 1.08;
+        for (size_t p = 0; p < C; ++p) {
+          if (cand[p] < lo || cand[p] > hi) continue;
+          const double r = std::log(cand[c] / cand[p]);
+          const double v = score[p] - kChangeCost * r * r;
+          if (v > best) {
+            best = v;
+            arg = static_cast<uint16_t>(p);
+          }
+        }
+        next[c] = best + e[c];
+        back[w][c] = arg;
+      }
+      score.swap(next);
+    }
+    std::vector<size_t> path(W);
+    path[W - 1] = static_cast<size_t>(std::max_element(score.begin(), score.end()) - score.begin());
+    for (size_t w = W - 1; w > 0; --w) path[w - 1] = back[w][path[w]];
+    for (size_t w = 0; w < W; ++w) local.push_back(cand[path[w]]);
+  }
+  // The rival levels, window by window at its own period: half and double the tempo and
+  // the ternary neighbours, each at its best within 3 % (a level is a peak, not a point),
+  // against the window's own level.
+  double half = 0.0, twice = 0.0, rival = 0.0;
+  {
+    double own = 0.0, h = 0.0, d = 0.0, worst = 0.0;
+    for (size_t w = 0; w < acf.size(); ++w) {
+      auto level = [&](double factor) {
+        double m = 0.0;
+        for (double f = 0.97; f <= 1.03 + 1e-9; f += 0.005) m = std::max(m, salience(acf[w], local[w] * factor * f, fr));
+        return m;
+      };
+      const double o1 = level(1.0), h1 = level(2.0), d1 = level(0.5);
+      own += o1;
+      h += h1;
+      d += d1;
+      worst += std::max({h1, d1, level(1.5), level(2.0 / 3.0)});
+    }
+    own = std::max(own, 1e-12);
+    half = h / own;
+    twice = d / own;
+    rival = worst / own;
+  }
+  // The period at every frame: between the windows' centres, linearly.
+  std::vector<double> period(n);
+  {
+    std::vector<double> centre;
+    for (size_t s : starts) centre.push_back(static_cast<double>(s) + 0.5 * static_cast<double>(win));
+    for (size_t i = 0, w = 0; i < n; ++i) {
+      const double x = static_cast<double>(i);
+      while (w + 1 < centre.size() && centre[w + 1] < x) ++w;
+      if (x <= centre.front()) {
+        period[i] = local.front();
+      } else if (w + 1 >= centre.size()) {
+        period[i] = local.back();
+      } else {
+        const double f = (x - centre[w]) / (centre[w + 1] - centre[w]);
+        period[i] = local[w] + f * (local[w + 1] - local[w]);
+      }
+    }
+  }
+
+  // Step 4: dynamic programming (Ellis 2007) with the local period.
+  std::vector<double> cumulative(n, 0.0);
+  std::vector<int64_t> previous(n, -1);
+  constexpr double kTightness = 100.0;
+  double mean_o = 0.0;
+  for (double v : o) mean_o += v;
+  mean_o /= static_cast<double>(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double p = period[i];
+    const int64_t from = static_cast<int64_t>(i) - static_cast<int64_t>(std::round(2.0 * p));
+    const int64_t to = static_cast<int64_t>(i) - static_cast<int64_t>(std::round(0.5 * p));
+    double best = 0.0;
+    int64_t arg = -1;
+    for (int64_t j = std::max<int64_t>(0, from); j <= to; ++j) {
+      const double r = std::log(static_cast<double>(static_cast<int64_t>(i) - j) / p);
+      const double v = cumulative[static_cast<size_t>(j)] - kTightness * r * r;
+      if (arg < 0 || v > best) {
+        best = v;
+        arg = j;
+      }
+    }
+    // Onsets over the mean add, the quiet between them costs a little.
+    cumulative[i] = (o[i] - 0.5 * mean_o) + (arg >= 0 ? std::max(0.0, best) : 0.0);
+    previous[i] = arg >= 0 && best > 0.0 ? arg : -1;
+  }
+  // The last beat: the best cumulative score in the last period that is a local maximum.
+  int64_t last = -1;
+  {
+    const size_t p = static_cast<size_t>(std::round(period.back()));
+    double best = -1e300;
+    for (size_t i = n > p ? n - p : 0; i < n; ++i) {
+      if (cumulative[i] > best) {
+        best = cumulative[i];
+        last = static_cast<int64_t>(i);
+      }
+    }
+  }
+  std::vector<size_t> frames;
+  for (int64_t i = last; i >= 0; i = previous[static_cast<size_t>(i)]) frames.push_back(static_cast<size_t>(i));
+  std::reverse(frames.begin(), frames.end());
+
+  // Step 5: on the onsets, then trimmed and smoothed.
+  std::vector<double> onset_level;
+  for (size_t pk : peaks) onset_level.push_back(o[pk]);
+  const double hit_level = 0.5;  // a beat is on an onset when the signal near it passes this
+  auto hit_at = [&](size_t f) {
+    double m = 0.0;
+    for (size_t j = f > 2 ? f - 2 : 0; j < std::min(n, f + 3); ++j) m = std::max(m, o[j]);
+    return m >= hit_level;
+  };
+  // Beats from the first onset to the last one.
+  const double first_onset = signal.frame_time(static_cast<double>(peaks.front()));
+  const double last_onset = signal.frame_time(static_cast<double>(peaks.back()));
+  struct Beat {
+    double frame_time;
+    std::optional<double> refined;
+    bool hit;
+  };
+  std::vector<Beat> beats;
+  for (size_t f : frames) {
+    const double t = signal.frame_time(static_cast<double>(f));
+    if (t < first_onset - 0.06 || t > last_onset + 0.06) continue;
+    beats.push_back({t, std::nullopt, hit_at(f)});
+  }
+  while (!beats.empty() && !beats.front().hit) beats.erase(beats.begin());
+  while (!beats.empty() && !beats.back().hit) beats.pop_back();
+  if (beats.size() < 2) {
+    out.error = "no regular beat: the onsets do not follow a pulse";
+    return out;
+  }
+  std::vector<double> shifts;
+  for (Beat& b : beats) {
+    b.refined = refine(b.frame_time);
+    if (b.refined) shifts.push_back(*b.refined - b.frame_time);
+  }
+  const double shift = shifts.empty() ? 0.0 : percentile(shifts, 0.5);
+  std::vector<double> raw;
+  for (const Beat& b : beats) raw.push_back(b.refined ? *b.refined : b.frame_time + shift);
+  // Smoothing: the local quadratic over +-4 beats, without the points more than 30 ms off
+  // a first fit; a beat keeps its own time when the fit is not possible.
+  std::vector<double> smooth(raw.size());
+  for (size_t i = 0; i < raw.size(); ++i) {
+    std::vector<std::pair<double, double>> xy;
+    const size_t a = i >= 4 ? i - 4 : 0, b = std::min(raw.size(), i + 5);
+    for (size_t j = a; j < b; ++j) xy.emplace_back(static_cast<double>(j) - static_cast<double>(i), raw[j] - raw[i]);
+    std::optional<double> fit = quadratic_at_zero(xy);
+    if (fit) {
+      // Refit without the outliers of the first fit (judged by their distance to a line
+      // through the neighbours).
+      std::vector<std::pair<double, double>> kept;
+      double la = 0.0, lb = 0.0;
+      if (fit_line(xy, la, lb)) {
+        for (const auto& [x, y] : xy) {
+          if (std::fabs(la + lb * x - y) <= 0.030) kept.emplace_back(x, y);
+        }
+        if (auto refit = quadratic_at_zero(kept)) fit = refit;
+      }
+    }
+    smooth[i] = raw[i] + (fit && std::fabs(*fit) <= 0.030 ? *fit : 0.0);
+  }
+  for (size_t i = 1; i < smooth.size(); ++i) {
+    if (!(smooth[i] > smooth[i - 1])) smooth[i] = raw[i] > smooth[i - 1] ? raw[i] : smooth[i - 1] + 1e-3;
+  }
+
+  BeatResult r;
+  r.onset_count = peaks.size();
+  for (double t : smooth) {
+    if (t >= 0.0 && t <= signal.duration) r.beats.push_back(t);
+  }
+  if (r.beats.size() < 2) {
+    out.error = "no beat inside the audio";
+    return out;
+  }
+  std::vector<std::pair<double, double>> line;
+  for (size_t i = 0; i < r.beats.size(); ++i) line.emplace_back(static_cast<double>(i), r.beats[i]);
+  double a = 0.0, b = best_lag / fr;
+  if (!fit_line(line, a, b)) b = best_lag / fr;
+  r.bpm = 60.0 / b;
+  r.offset = r.beats.front();
+  // Regularity: beats on an onset whose distance to the neighbours is within 10 % of the
+  // local period.
+  size_t regular = 0;
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const size_t f = static_cast<size_t>(std::clamp(std::round((beats[i].frame_time - signal.frame_delay) * fr), 0.0,
+                                                    static_cast<double>(n - 1)));
+    const double p = period[f] / fr;
+    bool ok = beats[i].hit;
+    if (i > 0) ok = ok && std::fabs(raw[i] - raw[i - 1] - p) <= 0.1 * p;
+    if (i + 1 < beats.size()) ok = ok && std::fabs(raw[i + 1] - raw[i] - p) <= 0.1 * p;
+    if (ok) ++regular;
+  }
+  const double regularity = static_cast<double>(regular) / static_cast<double>(beats.size());
+  const double level_margin = std::clamp((1.0 - rival) / 0.3, 0.0, 1.0);
+  r.confidence = std::clamp(level_margin * regularity, 0.0, 1.0);
+  r.half_tempo_strength = half;
+  r.double_tempo_strength = twice;
+  out.result = std::move(r);
   return out;
 }
 
@@ -170,33 +619,57 @@ std::vector<Tracked> follow(const std::vector<const Onset*>& strong, double anch
 std::vector<Onset> detect_onsets(const DecodedAudio& audio) {
   std::vector<Onset> onsets;
   if (audio.sample_rate <= 0 || audio.samples.empty()) return onsets;
-  const uint_t hop = 256, window = 1024;
-  std::unique_ptr<aubio_onset_t, AubioOnsetDeleter> detector(
-      new_aubio_onset("specflux", window, hop, static_cast<uint_t>(audio.sample_rate)));
-  std::unique_ptr<fvec_t, FvecDeleter> in(new_fvec(hop)), out(new_fvec(1));
-  if (!detector || !in || !out) return onsets;
-  aubio_onset_set_threshold(detector.get(), 0.2f);
-  aubio_onset_set_minioi_ms(detector.get(), 40.0f);
-  aubio_onset_set_silence(detector.get(), -60.0f);
-  const std::vector<float>& s = audio.samples;
-  std::vector<int64_t> guesses;
-  for (size_t pos = 0; pos < s.size(); pos += hop) {
-    for (uint_t i = 0; i < hop; ++i) in->data[i] = pos + i < s.size() ? s[pos + i] : 0.0f;
-    aubio_onset_do(detector.get(), in.get(), out.get());
-    if (out->data[0] != 0.0f) guesses.push_back(static_cast<int64_t>(aubio_onset_get_last(detector.get())));
-  }
-  for (int64_t g : guesses) {
-    Onset o;
-    if (!refine_onset(s, audio.sample_rate, g, o)) continue;
-    // Two guesses that land on one hit: keep one.
-    if (!onsets.empty() && o.time - onsets.back().time < 0.02) {
-      if (o.strength > onsets.back().strength) onsets.back() = o;
-      continue;
-    }
-    if (!onsets.empty() && o.time < onsets.back().time) continue;
-    onsets.push_back(o);
+  OnsetBuilder builder(audio.sample_rate);
+  if (!builder.ok()) return onsets;
+  builder.feed(audio.samples);
+  const OnsetSignal s = builder.finish();
+  const std::vector<double> o = onset_strength(s);
+  const Refine refine = fine_refiner(s);
+  for (size_t p : onset_peaks(o, s.frame_rate)) {
+    const double t = s.frame_time(static_cast<double>(p));
+    onsets.push_back({refine(t).value_or(t), static_cast<float>(o[p])});
   }
   return onsets;
+}
+
+BeatTracking track_beats(const DecodedAudio& audio, const BeatOptions& options) {
+  BeatTracking out;
+  if (audio.sample_rate <= 0 || audio.samples.empty()) {
+    out.error = "found 0 onsets, too few for a tempo (at least " + std::to_string(kMinOnsets) + " are needed)";
+    return out;
+  }
+  OnsetBuilder builder(audio.sample_rate);
+  if (!builder.ok()) {
+    out.error = "aubio could not set up its phase vocoder";
+    return out;
+  }
+  builder.feed(audio.samples);
+  const OnsetSignal s = builder.finish();
+  return track_signal(s, fine_refiner(s), options);
+}
+
+BeatTracking track_beats_file(const std::string& path, const BeatOptions& options, AudioInfo* info, double* duration) {
+  BeatTracking out;
+  std::unique_ptr<OnsetBuilder> builder;
+  const std::optional<Error> e = stream_audio_file(
+      path,
+      [&](const AudioInfo& i) {
+        if (info) *info = i;
+        builder = std::make_unique<OnsetBuilder>(i.sample_rate);
+      },
+      [&](std::span<const float> block) { builder->feed(block); });
+  if (e) {
+    out.error = e;
+    return out;
+  }
+  if (!builder || !builder->ok()) {
+    out.error = path + ": aubio could not set up its phase vocoder";
+    return out;
+  }
+  const OnsetSignal s = builder->finish();
+  if (duration) *duration = s.duration;
+  out = track_signal(s, fine_refiner(s), options);
+  return out;
 }
 
 BeatTracking track_beats_from_onsets(const std::vector<Onset>& onsets, double duration, const BeatOptions& options) {
@@ -206,116 +679,92 @@ BeatTracking track_beats_from_onsets(const std::vector<Onset>& onsets, double du
                 std::to_string(kMinOnsets) + " are needed)";
     return out;
   }
-  if (!(options.min_bpm > 0.0) || !(options.max_bpm > options.min_bpm)) {
-    out.error = "the tempo range must satisfy 0 < min_bpm < max_bpm";
-    return out;
+  OnsetSignal s;
+  s.frame_rate = 11025.0 / kHop;
+  s.frame_delay = 0.0;
+  s.duration = duration;
+  const double end = std::max(duration, onsets.back().time + 0.1);
+  s.flux.assign(static_cast<size_t>(end * s.frame_rate) + 2, 0.0f);
+  for (const Onset& o : onsets) {
+    const double f = o.time * s.frame_rate;
+    if (!(f >= 0.0) || f >= static_cast<double>(s.flux.size() - 1)) continue;
+    const size_t i = static_cast<size_t>(std::round(f));
+    s.flux[i] = std::max(s.flux[i], o.strength);
   }
-  std::vector<float> strengths;
-  for (const Onset& o : onsets) strengths.push_back(o.strength);
-  const float strong = static_cast<float>(0.5 * percentile(strengths, 0.9));
-  const double t_first = onsets.front().time, t_last = onsets.back().time;
-
-  // Step 2: score every tempo.
-  Grid best;
-  double best_score = -1e300;
-  std::vector<float> hit;
-  for (double bpm = options.min_bpm; bpm <= options.max_bpm + 1e-9; bpm += 0.05) {
-    const double period = 60.0 / bpm;
-    std::complex<double> sum = 0.0;
-    for (const Onset& o : onsets) sum += static_cast<double>(o.strength) * std::polar(1.0, kTwoPi * o.time / period);
-    const double phase = std::arg(sum) / kTwoPi * period;  // grid times: phase + k period
-    const double k0 = std::floor((t_first - phase) / period - 0.5);
-    const double k1 = std::ceil((t_last - phase) / period + 0.5);
-    hit.assign(static_cast<size_t>(k1 - k0) + 1, 0.0f);
-    for (const Onset& o : onsets) {
-      const double k = std::round((o.time - phase) / period);
-      if (std::fabs(o.time - phase - k * period) <= 0.1 * period) {
-        float& h = hit[static_cast<size_t>(k - k0)];
-        h = std::max(h, o.strength);
+  std::vector<double> times;
+  for (const Onset& o : onsets) times.push_back(o.time);
+  std::sort(times.begin(), times.end());
+  const Refine refine = [&times](double t) -> std::optional<double> {
+    const auto it = std::lower_bound(times.begin(), times.end(), t);
+    double best = 1e300;
+    std::optional<double> nearest;
+    for (auto j : {it, it == times.begin() ? it : it - 1}) {
+      if (j == times.end()) continue;
+      if (std::fabs(*j - t) < best && std::fabs(*j - t) <= 0.025) {
+        best = std::fabs(*j - t);
+        nearest = *j;
       }
     }
-    // Only the grid points within the onsets' span count.
-    double score = 0.0;
-    for (size_t i = 0; i < hit.size(); ++i) {
-      const double t = phase + (k0 + static_cast<double>(i)) * period;
-      if (t < t_first - 0.1 * period || t > t_last + 0.1 * period) continue;
-      score += hit[i] - strong;
-    }
-    if (score > best_score) {
-      best_score = score;
-      best = {period, phase};
-    }
-  }
+    return nearest;
+  };
+  return track_signal(s, refine, options);
+}
 
-  // Step 3: least squares, twice, tightening the match.
-  for (double tolerance : {0.1, 0.05}) {
-    const auto kt = matched(onsets, strong, best, tolerance);
-    double a = 0, b = 0;
-    if (!fit_line(kt, a, b)) break;
-    best = {b, a};
-  }
-  const auto kt = matched(onsets, strong, best, 0.05);
-  if (kt.size() < kMinOnsets / 2) {
-    out.error = "no regular beat: only " + std::to_string(kt.size()) + " strong onsets fall on a grid";
+namespace {
+
+BeatTracking aubio_result(const std::vector<double>& beats, double bpm, double confidence) {
+  BeatTracking out;
+  if (beats.size() < 2) {
+    out.error = "aubio found " + std::to_string(beats.size()) + " beats";
     return out;
   }
-
-  // Step 4: follow the beat from the middle of the grid's matches outwards.
-  std::vector<const Onset*> strong_onsets;
-  for (const Onset& o : onsets) {
-    if (o.strength >= strong) strong_onsets.push_back(&o);
-  }
-  const double end_time = t_last + 0.1 * best.period, start_time = t_first - 0.1 * best.period;
-  std::vector<Tracked> forward = follow(strong_onsets, kt[kt.size() / 2].second, best.period, +1, end_time);
-  std::vector<Tracked> backward = follow(strong_onsets, kt[kt.size() / 2].second, best.period, -1, start_time);
-  std::vector<Tracked> beats(backward.rbegin(), backward.rend());
-  beats.insert(beats.end(), forward.begin() + 1, forward.end());  // both start at the anchor
-  // Drop unmatched beats at the two ends (before the first and after the last hit).
-  while (!beats.empty() && !beats.front().hit) beats.erase(beats.begin());
-  while (!beats.empty() && !beats.back().hit) beats.pop_back();
-  // Unmatched beats in between: on the line between their matched neighbours.
-  for (size_t i = 0; i < beats.size(); ++i) {
-    if (beats[i].hit) continue;
-    size_t j = i;
-    while (!beats[j].hit) ++j;
-    const Tracked& a = beats[i - 1];
-    const Tracked& b = beats[j];
-    for (size_t m = i; m < j; ++m) {
-      beats[m].time = a.time + (b.time - a.time) * static_cast<double>(m - (i - 1)) / static_cast<double>(j - (i - 1));
-    }
-    i = j;
-  }
-  std::vector<std::pair<double, double>> line;
-  double rss = 0.0;
-  size_t hits = 0;
-  for (size_t i = 0; i < beats.size(); ++i) {
-    if (!beats[i].hit) continue;
-    line.emplace_back(static_cast<double>(i), beats[i].time);
-    rss += beats[i].residual * beats[i].residual;
-    ++hits;
-  }
-  double a = 0.0, b = best.period;
-  if (!fit_line(line, a, b)) b = best.period;
   BeatResult r;
-  r.bpm = 60.0 / b;
-  r.onset_count = onsets.size();
-  for (const Tracked& t : beats) {
-    if (t.time >= 0.0 && t.time <= duration) r.beats.push_back(t.time);
-  }
-  if (r.beats.empty()) {
-    out.error = "no beat inside the audio";
-    return out;
-  }
-  r.offset = r.beats.front();
-  const double rms = hits ? std::sqrt(rss / static_cast<double>(hits)) : best.period;
-  const double coverage = static_cast<double>(hits) / static_cast<double>(beats.size());
-  r.confidence = std::clamp(coverage * (1.0 - rms / (0.05 * b)), 0.0, 1.0);
+  r.beats = beats;
+  r.bpm = bpm;
+  r.confidence = confidence;
+  r.offset = beats.front();
   out.result = std::move(r);
   return out;
 }
 
-BeatTracking track_beats(const DecodedAudio& audio, const BeatOptions& options) {
-  return track_beats_from_onsets(detect_onsets(audio), audio.duration(), options);
+}  // namespace
+
+BeatTracking track_beats_aubio(const DecodedAudio& audio) {
+  const uint_t win = 1024, hop = 512;
+  std::unique_ptr<aubio_tempo_t, TempoDeleter> tempo(
+      new_aubio_tempo("default", win, hop, static_cast<uint_t>(audio.sample_rate)));
+  std::unique_ptr<fvec_t, FvecDeleter> in(new_fvec(hop)), out(new_fvec(1));
+  if (!tempo || !in || !out) return aubio_result({}, 0.0, 0.0);
+  std::vector<double> beats;
+  const std::vector<float>& s = audio.samples;
+  for (size_t pos = 0; pos < s.size(); pos += hop) {
+    for (uint_t i = 0; i < hop; ++i) in->data[i] = pos + i < s.size() ? s[pos + i] : 0.0f;
+    aubio_tempo_do(tempo.get(), in.get(), out.get());
+    if (out->data[0] != 0.0f) beats.push_back(aubio_tempo_get_last_s(tempo.get()));
+  }
+  return aubio_result(beats, aubio_tempo_get_bpm(tempo.get()), aubio_tempo_get_confidence(tempo.get()));
+}
+
+BeatTracking track_beats_aubio_file(const std::string& path) {
+  const uint_t win = 1024, hop = 512;
+  std::unique_ptr<aubio_source_t, SourceDeleter> source(new_aubio_source(path.c_str(), 0, hop));
+  if (!source) {
+    BeatTracking out;
+    out.error = path + ": aubio cannot read it";
+    return out;
+  }
+  std::unique_ptr<aubio_tempo_t, TempoDeleter> tempo(
+      new_aubio_tempo("default", win, hop, aubio_source_get_samplerate(source.get())));
+  std::unique_ptr<fvec_t, FvecDeleter> in(new_fvec(hop)), out(new_fvec(1));
+  if (!tempo || !in || !out) return aubio_result({}, 0.0, 0.0);
+  std::vector<double> beats;
+  uint_t read = 0;
+  do {
+    aubio_source_do(source.get(), in.get(), &read);
+    aubio_tempo_do(tempo.get(), in.get(), out.get());
+    if (out->data[0] != 0.0f) beats.push_back(aubio_tempo_get_last_s(tempo.get()));
+  } while (read == hop);
+  return aubio_result(beats, aubio_tempo_get_bpm(tempo.get()), aubio_tempo_get_confidence(tempo.get()));
 }
 
 }  // namespace meihua::audio

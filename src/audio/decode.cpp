@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 
 namespace meihua::audio {
@@ -34,14 +35,15 @@ std::string minutes(double seconds) {
   return buf;
 }
 
-// Reads every frame of an opened file into mono samples. `name` labels errors.
-AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name) {
-  AudioResult result;
+// Checks an opened file's header, then reads every frame into mono samples, handing
+// them to `on_block` kChunkFrames at a time. `name` labels errors. Closes `file`.
+std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name,
+                                      const std::function<void(const AudioInfo&)>& on_open,
+                                      const std::function<void(std::span<const float>)>& on_block) {
   const std::string n(name);
-  auto fail = [&](std::string message) {
+  auto fail = [&](std::string message) -> std::optional<Error> {
     sf_close(file);
-    result.error = n + ": " + std::move(message);
-    return result;
+    return n + ": " + std::move(message);
   };
   const std::string format = format_name(info.format);
   if (format.empty()) {
@@ -65,37 +67,57 @@ AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view 
                 std::to_string(info.samplerate) + " Hz is longer than the " + std::to_string(kMaxAudioFrames) +
                 " sample frames (10 min at 48 kHz) meihua reads");
   }
-  DecodedAudio audio;
-  audio.sample_rate = info.samplerate;
-  audio.channels = info.channels;
-  audio.format = format;
-  audio.samples.reserve(static_cast<size_t>(info.frames));
+  on_open(AudioInfo{info.samplerate, info.channels, format, static_cast<int64_t>(info.frames)});
   std::vector<float> chunk(static_cast<size_t>(kChunkFrames) * static_cast<size_t>(info.channels));
+  std::vector<float> mono(static_cast<size_t>(kChunkFrames));
   const float scale = 1.0f / static_cast<float>(info.channels);
+  int64_t total = 0;
   while (true) {
     const sf_count_t got = sf_readf_float(file, chunk.data(), kChunkFrames);
     if (got <= 0) break;
-    if (static_cast<int64_t>(audio.samples.size()) + got > kMaxAudioFrames) {
+    if (total + got > kMaxAudioFrames) {
       return fail("the audio data is longer than the " + std::to_string(kMaxAudioFrames) +
                   " sample frames (10 min at 48 kHz) meihua reads");
     }
-    // Grow by doubling but never past the limit (the header's length may be short).
-    const size_t need = audio.samples.size() + static_cast<size_t>(got);
-    if (need > audio.samples.capacity()) {
-      audio.samples.reserve(std::min(static_cast<size_t>(kMaxAudioFrames), std::max(need, 2 * audio.samples.capacity())));
-    }
+    total += got;
     for (sf_count_t f = 0; f < got; ++f) {
       float sum = 0.0f;
       const float* frame = chunk.data() + f * info.channels;
       for (int c = 0; c < info.channels; ++c) sum += std::isfinite(frame[c]) ? frame[c] : 0.0f;
       const float v = sum * scale;
-      audio.samples.push_back(std::isfinite(v) ? v : 0.0f);
+      mono[static_cast<size_t>(f)] = std::isfinite(v) ? v : 0.0f;
     }
+    on_block(std::span<const float>(mono.data(), static_cast<size_t>(got)));
   }
   const int err = sf_error(file);
   if (err != SF_ERR_NO_ERROR) return fail(std::string("malformed audio data: ") + sf_error_number(err));
-  if (audio.samples.empty()) return fail("holds no audio samples");
+  if (total == 0) return fail("holds no audio samples");
   sf_close(file);
+  return std::nullopt;
+}
+
+// Reads every frame of an opened file into mono samples. Closes `file`.
+AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name) {
+  AudioResult result;
+  DecodedAudio audio;
+  auto on_open = [&](const AudioInfo& i) {
+    audio.sample_rate = i.sample_rate;
+    audio.channels = i.channels;
+    audio.format = i.format;
+    audio.samples.reserve(static_cast<size_t>(i.frames));
+  };
+  auto on_block = [&](std::span<const float> block) {
+    // Grow by doubling but never past the limit (the header's length may be short).
+    const size_t need = audio.samples.size() + block.size();
+    if (need > audio.samples.capacity()) {
+      audio.samples.reserve(std::min(static_cast<size_t>(kMaxAudioFrames), std::max(need, 2 * audio.samples.capacity())));
+    }
+    audio.samples.insert(audio.samples.end(), block.begin(), block.end());
+  };
+  if (auto e = stream_open_file(file, info, name, on_open, on_block)) {
+    result.error = std::move(e);
+    return result;
+  }
   result.audio = std::move(audio);
   return result;
 }
@@ -137,29 +159,29 @@ sf_count_t mem_tell(void* user) { return static_cast<MemoryFile*>(user)->pos; }
 
 }  // namespace
 
-AudioResult decode_audio_file(const std::string& path) {
-  AudioResult result;
-  auto fail = [&](std::string message) {
-    result.error = path + ": " + std::move(message);
-    return result;
-  };
+namespace {
+
+// Opens `path` as an audio file with the checks decode_audio_file documents, then hands
+// the open file to `read` (which closes it).
+template <typename Read>
+auto with_open_file(const std::string& path, Read&& read) -> std::optional<Error> {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below anyway.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return fail(std::string("cannot open: ") + std::strerror(errno));
+  if (fd < 0) return path + ": " + std::string("cannot open: ") + std::strerror(errno);
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int e = errno;
     ::close(fd);
-    return fail(std::string("cannot stat: ") + std::strerror(e));
+    return path + ": " + std::string("cannot stat: ") + std::strerror(e);
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return fail(S_ISDIR(st.st_mode) ? "is a directory, not an audio file" : "is not a regular file");
+    return path + ": " + (S_ISDIR(st.st_mode) ? "is a directory, not an audio file" : "is not a regular file");
   }
   if (static_cast<uint64_t>(st.st_size) > kMaxAudioFileBytes) {
     ::close(fd);
-    return fail("the file is " + std::to_string(static_cast<uint64_t>(st.st_size) >> 20) + " MiB, more than the " +
-                std::to_string(kMaxAudioFileBytes >> 20) + " MiB an audio file may hold");
+    return path + ": the file is " + std::to_string(static_cast<uint64_t>(st.st_size) >> 20) + " MiB, more than the " +
+           std::to_string(kMaxAudioFileBytes >> 20) + " MiB an audio file may hold";
   }
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
@@ -168,12 +190,29 @@ AudioResult decode_audio_file(const std::string& path) {
   SNDFILE* file = sf_open_fd(fd, SFM_READ, &info, SF_FALSE);
   if (!file) {
     ::close(fd);
-    result.error = open_error(path);
-    return result;
+    return open_error(path);
   }
-  result = read_open_file(file, info, path);  // closes `file`
+  std::optional<Error> e = read(file, info);  // closes `file`
   ::close(fd);
+  return e;
+}
+
+}  // namespace
+
+AudioResult decode_audio_file(const std::string& path) {
+  AudioResult result;
+  result.error = with_open_file(path, [&](SNDFILE* file, const SF_INFO& info) -> std::optional<Error> {
+    result = read_open_file(file, info, path);
+    return result.error;
+  });
   return result;
+}
+
+std::optional<Error> stream_audio_file(const std::string& path, const std::function<void(const AudioInfo&)>& on_open,
+                                       const std::function<void(std::span<const float>)>& on_block) {
+  return with_open_file(path, [&](SNDFILE* file, const SF_INFO& info) {
+    return stream_open_file(file, info, path, on_open, on_block);
+  });
 }
 
 AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view name) {

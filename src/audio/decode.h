@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,6 +48,19 @@ struct AudioResult {
 
 // Reads a file (the format is taken from its content, not its name).
 AudioResult decode_audio_file(const std::string& path);
+// What a file holds, known once its header is read.
+struct AudioInfo {
+  int sample_rate = 0;
+  int channels = 0;
+  std::string format;
+  int64_t frames = 0;  // as the header says
+};
+// Reads a file block by block without keeping it: the same checks and errors as
+// decode_audio_file; `on_open` is called once the header has passed them, then
+// `on_block` with each block of mono samples (at most 4096), in order. Memory: two
+// blocks, whatever the file's length.
+std::optional<Error> stream_audio_file(const std::string& path, const std::function<void(const AudioInfo&)>& on_open,
+                                       const std::function<void(std::span<const float>)>& on_block);
 // Decodes an in-memory file through libsndfile's virtual I/O; `name` labels errors.
 AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view name = "<memory>");
 

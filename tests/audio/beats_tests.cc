@@ -1,5 +1,6 @@
 // The beat tracker on generated tracks with known beats: click tracks and a drum pattern
-// with accents, soft off-beats and rolls, at 80-160 BPM; through WAV, FLAC and OGG files.
+// with accents, soft off-beats and rolls, at 80-160 BPM; through WAV, FLAC and OGG files,
+// decoded whole and streamed; and aubio's own tracker on the same tracks.
 #include "audio/beats.h"
 #include "audio/decode.h"
 #include "audio/synth.h"
@@ -65,7 +66,17 @@ void check(const SynthTrack& track, double bpm, const char* what) {
   EXPECT_EQ(a.missing, 0u) << "every true beat has a detected beat within 10 ms";
   EXPECT_EQ(bt.result->beats.size(), track.beats.size());
   EXPECT_DOUBLE_EQ(bt.result->offset, bt.result->beats.front());
-  EXPECT_GT(bt.result->confidence, 0.8);
+  // The confidence says whether the beat level is in doubt: high unless half or double
+  // the tempo is nearly as strong (as on isochronous clicks at 160 BPM, where 80 is as
+  // good a reading).
+  const double rival = std::max(bt.result->half_tempo_strength, bt.result->double_tempo_strength);
+  if (rival < 0.75) {
+    EXPECT_GT(bt.result->confidence, 0.8) << "half " << bt.result->half_tempo_strength << ", double "
+                                          << bt.result->double_tempo_strength;
+  } else {
+    EXPECT_LT(bt.result->confidence, 0.8) << "half " << bt.result->half_tempo_strength << ", double "
+                                          << bt.result->double_tempo_strength;
+  }
 }
 
 TEST_P(BeatsAtTempo, ClickTrack) {
@@ -125,6 +136,35 @@ TEST(Beats, EveryFormatDecodesAndTracks) {
     EXPECT_LT(a.bpm_error, 0.5) << ext;
     EXPECT_LT(a.worst_beat_ms, 10.0) << ext;
   }
+}
+
+TEST(Beats, AStreamedFileGivesTheBeatsOfTheDecodedOne) {
+  const SynthTrack track = drum_track([] {
+    DrumSpec s;
+    s.style = DrumStyle::lion_dance;
+    s.beats = steady_beats(126.0, 0.33, 20.0);
+    s.seconds = 20.0;
+    return s;
+  }());
+  const std::string path = temp_path("stream.flac");
+  ASSERT_FALSE(write_audio_file(path, track.samples, track.sample_rate, AudioFileFormat::flac_pcm16));
+  AudioInfo info;
+  double duration = 0.0;
+  const BeatTracking streamed = track_beats_file(path, {}, &info, &duration);
+  const AudioResult decoded = decode_audio_file(path);
+  ASSERT_TRUE(decoded.ok());
+  const BeatTracking whole = track_beats(*decoded.audio);
+  const BeatTracking missing = track_beats_file(temp_path("absent.wav"));
+  ::unlink(path.c_str());
+  ASSERT_TRUE(streamed.result) << message_of(streamed.error);
+  ASSERT_TRUE(whole.result);
+  EXPECT_EQ(info.format, "FLAC");
+  EXPECT_EQ(info.sample_rate, 44100);
+  EXPECT_NEAR(duration, 20.0, 1e-3);
+  EXPECT_EQ(streamed.result->beats, whole.result->beats);
+  EXPECT_EQ(streamed.result->bpm, whole.result->bpm);
+  ASSERT_FALSE(missing.result);
+  EXPECT_NE(message_of(missing.error).find("absent.wav: cannot open"), std::string::npos) << message_of(missing.error);
 }
 
 TEST(Beats, SilenceAndTooFewHitsAreAnErrorNotABeat) {
