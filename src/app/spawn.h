@@ -18,4 +18,14 @@ bool find_program(const std::string& name);
 // `error` then says why.
 int run_program(const std::vector<std::string>& argv, std::string* error);
 
+// The resources a finished program used (its own, from wait4).
+struct ProgramUsage {
+  double cpu_seconds = 0.0;  // user + system
+  double peak_mb = 0.0;      // largest resident set, MiB
+};
+// run_program, also reporting what the program used when `usage` is given (then argv[0]
+// must be a path: the program is forked and exec'd, not looked up); its standard output
+// goes to /dev/null when `quiet`.
+int run_program(const std::vector<std::string>& argv, std::string* error, ProgramUsage* usage, bool quiet);
+
 }  // namespace meihua::app

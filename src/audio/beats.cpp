@@ -47,7 +47,7 @@ struct OnsetSignal {
   std::vector<float> flux;     // one per frame: the low band (the drum's body, below 350 Hz)
   std::vector<float> flux_high;  // and the rest (strokes' attacks, snares, cymbals)
   double fine_rate = 0.0;      // peak-envelope values per second (0: none)
-  std::vector<float> fine;     // max |x| of each fine step
+  std::vector<uint16_t> fine;  // max |x| of each fine step, 0..1 as 0..65535
   double duration = 0.0;
   // The time of frame n: the centre of its window.
   double frame_time(double n) const { return n / frame_rate + frame_delay; }
@@ -81,7 +81,7 @@ class OnsetBuilder {
       sum_ = 0.0f;
       count_ = 0;
       if (++fine_count_ == kFineStep) {
-        signal_.fine.push_back(peak_);
+        signal_.fine.push_back(static_cast<uint16_t>(std::lround(std::min(1.0f, peak_) * 65535.0f)));
         peak_ = 0.0f;
         fine_count_ = 0;
       }
@@ -124,19 +124,23 @@ class OnsetBuilder {
   int64_t total_ = 0;
 };
 
-// Moving average of v over a centred window of 2 * half + 1 (shorter at the ends).
-std::vector<double> moving_mean(const std::vector<double>& v, size_t half) {
+// Moving average of v over a centred window of 2 * half + 1 (shorter at the ends), from
+// a running sum.
+void moving_mean(const std::vector<float>& v, size_t half, std::vector<float>& out) {
   const size_t n = v.size();
-  std::vector<double> prefix(n + 1, 0.0), out(n);
-  for (size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + v[i];
+  out.resize(n);
+  double sum = 0.0;
+  size_t a = 0, b = 0;  // the window [a, b)
   for (size_t i = 0; i < n; ++i) {
-    const size_t a = i > half ? i - half : 0, b = std::min(n, i + half + 1);
-    out[i] = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
+    const size_t want_a = i > half ? i - half : 0, want_b = std::min(n, i + half + 1);
+    while (b < want_b) sum += v[b++];
+    while (a < want_a) sum -= v[a++];
+    out[i] = static_cast<float>(sum / static_cast<double>(b - a));
   }
-  return out;
 }
 
-double percentile(std::vector<double> v, double q) {
+template <typename T>
+double percentile(std::vector<T> v, double q) {
   if (v.empty()) return 0.0;
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
@@ -144,39 +148,36 @@ double percentile(std::vector<double> v, double q) {
 }
 
 // Step 1's normalisation: (flux - local mean) / local spread, negatives cut.
-std::vector<double> normalise(const std::vector<float>& flux, double frame_rate) {
+std::vector<float> normalise(const std::vector<float>& flux, double frame_rate) {
   const size_t n = flux.size();
-  std::vector<double> v(flux.begin(), flux.end());
-  const std::vector<double> mean = moving_mean(v, static_cast<size_t>(0.5 * frame_rate));
-  std::vector<double> dev(n), sq(n);
-  for (size_t i = 0; i < n; ++i) {
-    dev[i] = std::max(0.0, v[i] - mean[i]);
-    sq[i] = dev[i] * dev[i];
-  }
-  const std::vector<double> spread2 = moving_mean(sq, static_cast<size_t>(2.0 * frame_rate));
-  std::vector<double> spread(n);
-  for (size_t i = 0; i < n; ++i) spread[i] = std::sqrt(spread2[i]);
+  std::vector<float> dev, spread;
+  moving_mean(flux, static_cast<size_t>(0.5 * frame_rate), dev);
+  for (size_t i = 0; i < n; ++i) dev[i] = std::max(0.0f, flux[i] - dev[i]);
+  std::vector<float> sq(n);
+  for (size_t i = 0; i < n; ++i) sq[i] = dev[i] * dev[i];
+  moving_mean(sq, static_cast<size_t>(2.0 * frame_rate), spread);
+  sq = {};
+  for (float& v : spread) v = std::sqrt(std::max(0.0f, v));
   // The floor: a spread far below the loudest part's is noise, not a quiet drum.
-  const double floor = std::max(1e-9, 0.02 * percentile(spread, 0.95));
-  std::vector<double> out(n);
-  for (size_t i = 0; i < n; ++i) out[i] = dev[i] / std::max(spread[i], floor);
-  return out;
+  const float floor = static_cast<float>(std::max(1e-9, 0.02 * percentile(spread, 0.95)));
+  for (size_t i = 0; i < n; ++i) dev[i] /= std::max(spread[i], floor);
+  return dev;
 }
 
 // The onset signal of step 1: the bands normalised each on its own, then added, so a
 // stroke with a body (in both) outweighs a cymbal (in the high band only).
-std::vector<double> onset_strength(const OnsetSignal& s) {
-  std::vector<double> o = normalise(s.flux, s.frame_rate);
+std::vector<float> onset_strength(const OnsetSignal& s) {
+  std::vector<float> o = normalise(s.flux, s.frame_rate);
   if (s.flux_high.size() == o.size()) {
-    const std::vector<double> high = normalise(s.flux_high, s.frame_rate);
-    for (size_t i = 0; i < o.size(); ++i) o[i] = (2.0 * o[i] + high[i]) / 3.0;
+    const std::vector<float> high = normalise(s.flux_high, s.frame_rate);
+    for (size_t i = 0; i < o.size(); ++i) o[i] = (2.0f * o[i] + high[i]) / 3.0f;
   }
   return o;
 }
 
 // Peaks of the normalised onset signal: local maxima over +-3 frames above 1 (one local
 // spread over the local mean), at least 40 ms apart.
-std::vector<size_t> onset_peaks(const std::vector<double>& o, double frame_rate) {
+std::vector<size_t> onset_peaks(const std::vector<float>& o, double frame_rate) {
   std::vector<size_t> peaks;
   const size_t gap = static_cast<size_t>(0.04 * frame_rate);
   for (size_t i = 0; i < o.size(); ++i) {
@@ -195,13 +196,13 @@ std::vector<size_t> onset_peaks(const std::vector<double>& o, double frame_rate)
 
 // The autocorrelation of v[from, from + len) for lags 0..max_lag, through aubio's FFT,
 // each lag divided by the number of products it sums.
-std::vector<double> autocorrelation(const std::vector<double>& v, size_t from, size_t len, size_t max_lag) {
+std::vector<float> autocorrelation(const std::vector<float>& v, size_t from, size_t len, size_t max_lag) {
   uint_t size = 1;
   while (size < 2 * len) size <<= 1;
   std::unique_ptr<aubio_fft_t, FftDeleter> fft(new_aubio_fft(size));
   std::unique_ptr<fvec_t, FvecDeleter> x(new_fvec(size)), y(new_fvec(size));
   std::unique_ptr<cvec_t, CvecDeleter> spec(new_cvec(size));
-  std::vector<double> out(max_lag + 1, 0.0);
+  std::vector<float> out(max_lag + 1, 0.0f);
   if (!fft || !x || !y || !spec) return out;
   double mean = 0.0;
   for (size_t i = 0; i < len; ++i) mean += v[from + i];
@@ -213,7 +214,7 @@ std::vector<double> autocorrelation(const std::vector<double>& v, size_t from, s
     spec->phas[k] = 0.0f;
   }
   aubio_fft_rdo(fft.get(), spec.get(), y.get());
-  for (size_t l = 0; l <= max_lag && l < len; ++l) out[l] = y->data[l] / static_cast<double>(len - l);
+  for (size_t l = 0; l <= max_lag && l < len; ++l) out[l] = static_cast<float>(y->data[l] / static_cast<double>(len - l));
   return out;
 }
 
@@ -223,7 +224,7 @@ double log_prior(double bpm) {
 }
 
 // A lag's score in one window (step 2), linear interpolation between whole lags.
-double at_lag(const std::vector<double>& a, double lag) {
+double at_lag(const std::vector<float>& a, double lag) {
   if (lag < 0.0 || lag >= static_cast<double>(a.size() - 1)) return 0.0;
   const size_t i = static_cast<size_t>(lag);
   const double f = lag - static_cast<double>(i);
@@ -232,7 +233,7 @@ double at_lag(const std::vector<double>& a, double lag) {
 // A level is reinforced by the levels above it (its multiples), and loses to a faster
 // level (half or two thirds of its period) that is more periodic than itself: a slower
 // pulse is the beat only when its own periodicity is at least the faster one's.
-double salience(const std::vector<double>& a, double lag, double frame_rate) {
+double salience(const std::vector<float>& a, double lag, double frame_rate) {
   const double own = at_lag(a, lag);
   const double reinforced = own + 0.5 * at_lag(a, 2.0 * lag) + 0.25 * at_lag(a, 4.0 * lag);
   const double faster = std::max(0.0, at_lag(a, 0.5 * lag) - own) + std::max(0.0, at_lag(a, lag * 2.0 / 3.0) - own);
@@ -245,7 +246,7 @@ using Refine = std::function<std::optional<double>(double time)>;
 
 Refine fine_refiner(const OnsetSignal& s) {
   return [&s](double t) -> std::optional<double> {
-    const std::vector<float>& e = s.fine;
+    const std::vector<uint16_t>& e = s.fine;
     const double r = s.fine_rate;
     if (e.size() < 2) return std::nullopt;
     const int64_t size = static_cast<int64_t>(e.size());
@@ -259,7 +260,7 @@ Refine fine_refiner(const OnsetSignal& s) {
     std::vector<float> level(static_cast<size_t>(hi - lo + 1));
     for (int64_t i = lo; i <= hi; ++i) {
       float m = 0.0f;
-      for (int64_t j = std::max<int64_t>(0, i - span + 1); j <= i; ++j) m = std::max(m, e[static_cast<size_t>(j)]);
+      for (int64_t j = std::max<int64_t>(0, i - span + 1); j <= i; ++j) m = std::max(m, static_cast<float>(e[static_cast<size_t>(j)]));
       level[static_cast<size_t>(i - lo)] = m;
     }
     auto L = [&](int64_t i) { return level[static_cast<size_t>(std::clamp<int64_t>(i, lo, hi) - lo)]; };
@@ -283,10 +284,10 @@ Refine fine_refiner(const OnsetSignal& s) {
     // The first step after the quiet level that rises a quarter of the way to the peak.
     const float threshold = best_quiet + 0.25f * (best_peak - best_quiet);
     for (int64_t i = best_at - span; i <= best_at + span && i < size; ++i) {
-      if (i >= 0 && e[static_cast<size_t>(i)] >= threshold && L(i - 1) < threshold) return static_cast<double>(i) / r;
+      if (i >= 0 && e[static_cast<size_t>(i)] >= threshold && L(i - 1) < threshold) return (static_cast<double>(i) + 0.5) / r;  // the middle of the step it crosses in
     }
     for (int64_t i = best_at; i <= best_at + span && i < size; ++i) {
-      if (e[static_cast<size_t>(i)] >= threshold) return static_cast<double>(i) / r;
+      if (e[static_cast<size_t>(i)] >= threshold) return (static_cast<double>(i) + 0.5) / r;  // the middle of the step it crosses in
     }
     return std::nullopt;
   };
@@ -342,7 +343,7 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
     return out;
   }
   const double fr = signal.frame_rate;
-  const std::vector<double> o = onset_strength(signal);
+  const std::vector<float> o = onset_strength(signal);
   const std::vector<size_t> peaks = onset_peaks(o, fr);
   if (peaks.size() < kMinOnsets) {
     out.error = "found " + std::to_string(peaks.size()) + " onsets, too few for a tempo (at least " +
@@ -359,11 +360,12 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   std::vector<size_t> starts;
   for (size_t s = 0; s + win <= n; s += hop) starts.push_back(s);
   if (starts.empty() || starts.back() + win < n) starts.push_back(n - win);
-  std::vector<std::vector<double>> acf;
+  std::vector<std::vector<float>> acf;
   for (size_t s : starts) {
-    std::vector<double> a = autocorrelation(o, s, win, max_lag);
-    if (a[0] > 0.0) {
-      for (double& v : a) v /= a[0];
+    std::vector<float> a = autocorrelation(o, s, win, max_lag);
+    if (a[0] > 0.0f) {
+      const float a0 = a[0];
+      for (float& v : a) v /= a0;
     }
     acf.push_back(std::move(a));
   }
@@ -456,7 +458,7 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
     rival = worst / own;
   }
   // The period at every frame: between the windows' centres, linearly.
-  std::vector<double> period(n);
+  std::vector<float> period(n);
   {
     std::vector<double> centre;
     for (size_t s : starts) centre.push_back(static_cast<double>(s) + 0.5 * static_cast<double>(win));
@@ -464,22 +466,22 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
       const double x = static_cast<double>(i);
       while (w + 1 < centre.size() && centre[w + 1] < x) ++w;
       if (x <= centre.front()) {
-        period[i] = local.front();
+        period[i] = static_cast<float>(local.front());
       } else if (w + 1 >= centre.size()) {
-        period[i] = local.back();
+        period[i] = static_cast<float>(local.back());
       } else {
         const double f = (x - centre[w]) / (centre[w + 1] - centre[w]);
-        period[i] = local[w] + f * (local[w + 1] - local[w]);
+        period[i] = static_cast<float>(local[w] + f * (local[w + 1] - local[w]));
       }
     }
   }
 
   // Step 4: dynamic programming (Ellis 2007) with the local period.
-  std::vector<double> cumulative(n, 0.0);
-  std::vector<int64_t> previous(n, -1);
+  std::vector<float> cumulative(n, 0.0f);
+  std::vector<int32_t> previous(n, -1);
   constexpr double kTightness = 100.0;
   double mean_o = 0.0;
-  for (double v : o) mean_o += v;
+  for (float v : o) mean_o += v;
   mean_o /= static_cast<double>(n);
   for (size_t i = 0; i < n; ++i) {
     const double p = period[i];
@@ -496,8 +498,8 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
       }
     }
     // Onsets over the mean add, the quiet between them costs a little.
-    cumulative[i] = (o[i] - 0.5 * mean_o) + (arg >= 0 ? std::max(0.0, best) : 0.0);
-    previous[i] = arg >= 0 && best > 0.0 ? arg : -1;
+    cumulative[i] = static_cast<float>((o[i] - 0.5 * mean_o) + (arg >= 0 ? std::max(0.0, best) : 0.0));
+    previous[i] = arg >= 0 && best > 0.0 ? static_cast<int32_t>(arg) : -1;
   }
   // The last beat: the best cumulative score in the last period that is a local maximum.
   int64_t last = -1;
@@ -521,7 +523,7 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   const double hit_level = 0.5;  // a beat is on an onset when the signal near it passes this
   auto hit_at = [&](size_t f) {
     double m = 0.0;
-    for (size_t j = f > 2 ? f - 2 : 0; j < std::min(n, f + 3); ++j) m = std::max(m, o[j]);
+    for (size_t j = f > 2 ? f - 2 : 0; j < std::min(n, f + 3); ++j) m = std::max(m, static_cast<double>(o[j]));
     return m >= hit_level;
   };
   // Beats from the first onset to the last one.
@@ -623,7 +625,7 @@ std::vector<Onset> detect_onsets(const DecodedAudio& audio) {
   if (!builder.ok()) return onsets;
   builder.feed(audio.samples);
   const OnsetSignal s = builder.finish();
-  const std::vector<double> o = onset_strength(s);
+  const std::vector<float> o = onset_strength(s);
   const Refine refine = fine_refiner(s);
   for (size_t p : onset_peaks(o, s.frame_rate)) {
     const double t = s.frame_time(static_cast<double>(p));

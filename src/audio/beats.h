@@ -19,10 +19,11 @@
 //  4. The beats: dynamic programming over the onset signal (Ellis 2007) with that
 //     time-varying period: the best chain of beats, each on strong onsets and about one
 //     local period after the one before (a cost of the squared log of the ratio).
-//  5. Each beat is placed to the sample where the waveform's stroke starts (the rise of
-//     the peak envelope near it), then the beat times are smoothed by a local quadratic
-//     fit over 9 beats, so a live drummer's jitter leaves the intended beat. Beats before
-//     the first and after the last onset are not reported.
+//  5. Each beat is placed where the waveform's stroke starts: the steepest rise of the
+//     peak envelope (0.7 ms steps) within 25 ms, at the step where it first passes a
+//     quarter of the rise; then the beat times are smoothed by a local quadratic fit over
+//     9 beats, so a live drummer's jitter leaves the intended beat. Beats before the first
+//     and after the last onset are not reported.
 //  Confidence = (how far the best beat level is ahead of its half, double, 2/3 and 3/2)
 //  * (the share of beats on an onset and one local period from their neighbours).
 #pragma once

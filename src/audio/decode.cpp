@@ -234,7 +234,7 @@ AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view 
 }
 
 std::optional<Error> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
-                                            AudioFileFormat format) {
+                                            AudioFileFormat format, int repeat) {
   SF_INFO info{};
   info.samplerate = sample_rate;
   info.channels = 1;
@@ -254,8 +254,11 @@ std::optional<Error> write_audio_file(const std::string& path, std::span<const f
     sf_command(file, SFC_SET_VBR_ENCODING_QUALITY, &quality, sizeof quality);
   }
   const sf_count_t n = static_cast<sf_count_t>(samples.size());
-  const sf_count_t written = sf_writef_float(file, samples.data(), n);
-  std::string error = written == n ? std::string() : path + ": cannot write: " + sf_strerror(file);
+  std::string error;
+  for (int r = 0; r < repeat && error.empty(); ++r) {
+    const sf_count_t written = sf_writef_float(file, samples.data(), n);
+    if (written != n) error = path + ": cannot write: " + sf_strerror(file);
+  }
   if (sf_close(file) != 0 && error.empty()) error = path + ": cannot finish writing";
   if (!error.empty()) return error;
   return std::nullopt;

@@ -65,9 +65,10 @@ std::optional<Error> stream_audio_file(const std::string& path, const std::funct
 AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view name = "<memory>");
 
 enum class AudioFileFormat { wav_pcm16, wav_float, flac_pcm16, ogg_vorbis };
-// Writes mono `samples` at `sample_rate`; returns an error message, or nullopt.
+// Writes mono `samples` at `sample_rate`, `repeat` times over (a long test file without
+// holding it); returns an error message, or nullopt.
 std::optional<Error> write_audio_file(const std::string& path, std::span<const float> samples, int sample_rate,
-                                            AudioFileFormat format);
+                                            AudioFileFormat format, int repeat = 1);
 
 // min/max of the samples in one slice of time.
 struct WaveformBucket {

@@ -21,7 +21,11 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
   meihua_beats_cli(json_flac json FILE=drum140.flac BPM=140 KIND=drum)
   meihua_beats_cli(json_ogg json FILE=click120.ogg BPM=120 KIND=click)
   meihua_beats_cli(text output FILE=text.wav BPM=90 KIND=drum RC=0
-    "REGEX=^[^\n]*text\\.wav: 90\\.00 BPM, confidence [01]\\.[0-9]+, first beat at 0\\.410 s, [0-9]+ beats \\(WAV, 44100 Hz, 1 channel, 12\\.0 s, [0-9]+ onsets\\)\nbeats: 0\\.41 1\\.077 ")
+    "REGEX=^[^\n]*text\\.wav: 90\\.00 BPM, confidence [01]\\.[0-9]+, first beat at 0\\.410 s, [0-9]+ beats \\(WAV, 44100 Hz, 1 channel, 12\\.0 s, [0-9]+ onsets\\)\nbeats: 0\\.41 1\\.07[67] ")
+  meihua_beats_cli(text_aubio output FILE=text_aubio.wav BPM=90 KIND=drum RC=0 ARGS=--tracker=aubio
+    "REGEX=^[^\n]*text_aubio\\.wav: [0-9.]+ BPM, confidence [0-9.]+, first beat at [0-9.]+ s, [0-9]+ beats \\(aubio's tracker\\)\nbeats: ")
+  meihua_beats_cli(bad_tracker output FILE=bad_tracker.wav BPM=90 KIND=drum RC=2 ARGS=--tracker=madmom
+    "REGEX=--tracker: madmom not in")
   meihua_beats_cli(silence output FILE=silence.wav BPM=120 KIND=silence RC=2
     "REGEX=^meihua: [^\n]*silence\\.wav: found 0 onsets, too few for a tempo[^\n]*\n$")
   meihua_beats_cli(missing output FILE=absent.wav RC=2
@@ -47,10 +51,12 @@ if(MODE STREQUAL "bench")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "meihua bench exited ${rc}: ${err}")
   endif()
-  string(JSON ms ERROR_VARIABLE missing GET "${out}" beats_60s_ms)
-  if(missing OR NOT ms GREATER 0)
-    message(FATAL_ERROR "no positive beats_60s_ms in ${out}\n${err}")
-  endif()
+  foreach(key beats_60s_ms beats_10min_s beats_10min_peak_mb beats_10min_aubio_s beats_10min_aubio_peak_mb)
+    string(JSON v ERROR_VARIABLE missing GET "${out}" ${key})
+    if(missing OR NOT v GREATER 0)
+      message(FATAL_ERROR "no positive ${key} in ${out}\n${err}")
+    endif()
+  endforeach()
   return()
 endif()
 if(MODE STREQUAL "validate")
@@ -124,8 +130,8 @@ if(MODE STREQUAL "json")
   return()
 endif()
 
-# MODE output: exit code RC and stdout+stderr matching REGEX.
-execute_process(COMMAND ${EXE} beats ${path} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+# MODE output: exit code RC and stdout+stderr matching REGEX (ARGS: one more argument).
+execute_process(COMMAND ${EXE} beats ${path} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc STREQUAL RC)
   message(FATAL_ERROR "exit code ${rc}, expected ${RC}\nstdout:\n${out}\nstderr:\n${err}")
 endif()
