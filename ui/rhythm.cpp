@@ -250,11 +250,11 @@ Result fit_to_drum(EditorModel& model, const std::vector<double>& beats) {
     return keep_hand_edits(doc, fitted, "fit to the drum");
   });
   if (r) {
-    model.status = fmt::format("fitted {} item{} to the drum: every contact within {:.1f} ms of a beat", report.items,
+    model.status = fmt::format("fitted {} item{} to the drum: every contact in the recording within {:.1f} ms of a beat", report.items,
                                report.items == 1 ? "" : "s", report.worst * 1e3);
-    if (report.outlasts > 0.0) {
-      model.status += fmt::format(" (the routine outlasts the recording by {:.1f} s: its last contacts are on the drum's tempo, continued)",
-                                  report.outlasts);
+    if (report.overrun_beats > 0.0) {
+      model.status += fmt::format(" (even at its shortest the routine outlasts the recording by {:g} beats, {:.1f} s: its last {} contacts are on the drum's tempo, continued)",
+                                  report.overrun_beats, report.outlasts, report.contacts_after);
     }
   }
   return r;

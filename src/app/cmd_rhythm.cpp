@@ -11,7 +11,9 @@
 //   --exaggerate X  the whole routine's exaggeration, 0..2 (1 = as designed)
 //   --fit-to-drum   retime the routine so every foot contact and landing falls on a beat:
 //                   the drum's beats (--audio, or the audio the file names), else the
-//                   tempo map's
+//                   tempo map's; the items give beats so the routine ends by the drum's
+//                   last beat when they can, else the line says by how many beats it
+//                   overruns
 //
 // Changing the tempo keeps every item's length in beats (defaults are first converted
 // at the tempo the file had). Prints one line of what it wrote, then one line per item
@@ -130,12 +132,14 @@ int run_rhythm(const RhythmOptions& o) {
     }
     const FitReport fit = fit_to_beats(perf, skeleton, beats);
     if (fit.error) throw CommandError(kExitUsage, "rhythm: --fit-to-drum: " + fit.error->message);
-    char buf[160];
+    char buf[256];
     std::snprintf(buf, sizeof buf, "; fitted %zu items to %zu %s beats, worst contact %.4f s from a beat", fit.items,
                   beats.size(), drum ? "drum" : "tempo", fit.worst);
     fitted = buf;
-    if (fit.outlasts > 0.0) {
-      std::snprintf(buf, sizeof buf, " (the routine outlasts the drum by %.1f s: its last tempo continued)", fit.outlasts);
+    if (fit.overrun_beats > 0.0) {
+      std::snprintf(buf, sizeof buf,
+                    " (even at its shortest the routine overruns the drum by %g beats, %.1f s at its last tempo; %zu contacts after the recording are not counted)",
+                    fit.overrun_beats, fit.outlasts, fit.contacts_after);
       fitted += buf;
     }
   }

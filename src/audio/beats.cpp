@@ -561,7 +561,15 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
     std::vector<std::pair<double, double>> xy;
     const size_t a = i >= 4 ? i - 4 : 0, b = std::min(raw.size(), i + 5);
     for (size_t j = a; j < b; ++j) xy.emplace_back(static_cast<double>(j) - static_cast<double>(i), raw[j] - raw[i]);
-    std::optional<double> fit = quadratic_at_zero(xy);
+    // Near the ends, where the window is one-sided, a quadratic would extrapolate: a line.
+    const bool inner = i >= 4 && i + 4 < raw.size();
+    auto local_fit = [&](const std::vector<std::pair<double, double>>& pts) -> std::optional<double> {
+      if (inner) return quadratic_at_zero(pts);
+      double la = 0.0, lb = 0.0;
+      if (pts.size() >= 3 && fit_line(pts, la, lb)) return la;
+      return std::nullopt;
+    };
+    std::optional<double> fit = local_fit(xy);
     if (fit) {
       // Refit without the outliers of the first fit (judged by their distance to a line
       // through the neighbours).
@@ -571,7 +579,7 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
         for (const auto& [x, y] : xy) {
           if (std::fabs(la + lb * x - y) <= 0.030) kept.emplace_back(x, y);
         }
-        if (auto refit = quadratic_at_zero(kept)) fit = refit;
+        if (auto refit = local_fit(kept)) fit = refit;
       }
     }
     smooth[i] = raw[i] + (fit && std::fabs(*fit) <= 0.030 ? *fit : 0.0);

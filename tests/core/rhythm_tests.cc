@@ -346,8 +346,9 @@ TEST(Rhythm, AfterFitToTheDrumEveryContactIsWithinHalfAFrameOfABeat) {
 }
 
 // A steady drum whose beats jitter inside the tolerance is one tempo, not a change every
-// few beats; a drum shorter than the routine goes on at its last tempo.
-TEST(Rhythm, FitToASteadyShortDrumIsOneTempoThatGoesOnAfterIt) {
+// few beats; a drum shorter than the routine says by how many beats the routine
+// overruns it, and its worst contact counts only the contacts inside the recording.
+TEST(Rhythm, FitToASteadyShortDrumIsOneTempoAndSaysHowFarTheRoutineOverruns) {
   std::vector<double> beats;
   for (int k = 0; k < 24; ++k) beats.push_back(0.41 + 0.6 * k + 0.0003 * std::sin(1.7 * k));  // 100 BPM, 14 s
   Performance p = make_demo_routine();
@@ -355,13 +356,28 @@ TEST(Rhythm, FitToASteadyShortDrumIsOneTempoThatGoesOnAfterIt) {
   ASSERT_FALSE(fit.error) << fit.error->message;
   ASSERT_TRUE(p.tempo);
   EXPECT_TRUE(p.tempo->settings().changes.empty()) << p.tempo->settings().changes.size() << " tempo changes";
+  EXPECT_EQ(fit.tempo_changes, 0u);
   EXPECT_NEAR(p.tempo->settings().bpm, 100.0, 0.01);
-  for (size_t k = 0; k < beats.size(); ++k) EXPECT_NEAR(p.tempo->time_at(static_cast<double>(k)), beats[k], 0.5e-3);
-  EXPECT_GT(fit.outlasts, 10.0);  // the demo routine lasts well over 24 s
-  std::vector<double> continued = beats;
-  while (continued.back() < beats.back() + fit.outlasts + 5.0) continued.push_back(continued.back() + 0.6);
-  EXPECT_LE(worst_contact_offset(p, continued), 0.5 / p.fps);
+  for (size_t k = 0; k < beats.size(); ++k) EXPECT_NEAR(p.tempo->time_at(static_cast<double>(k)), beats[k], 5e-3);
+  EXPECT_GT(fit.outlasts, 10.0);  // the demo routine cannot be made as short as 14 s
+  EXPECT_GT(fit.overrun_beats, 10.0);
+  EXPECT_GT(fit.contacts_after, 0u);
+  // The contacts inside the recording are on its beats; the worst counts only those.
+  double worst = 0.0;
+  size_t inside = 0;
+  for (const ItemReport& r : p.reports) {
+    for (double c : r.contacts) {
+      if (c > beats.back() + 0.3) continue;
+      double d = 1e300;
+      for (double b : beats) d = std::min(d, std::fabs(b - c));
+      worst = std::max(worst, d);
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 3u);
+  EXPECT_LE(worst, 0.5 / p.fps);
   EXPECT_LE(fit.worst, 0.5 / p.fps);
+  EXPECT_NEAR(fit.worst, worst, 1e-9);
 }
 
 // ---- the file ------------------------------------------------------------------------

@@ -345,23 +345,48 @@ double worst_contact_offset(const Performance& performance, std::span<const doub
   return worst;
 }
 
+TempoSettings tempo_through_beats(std::span<const double> beats, int beats_per_bar, double tolerance) {
+  TempoSettings s;
+  s.beats_per_bar = std::clamp(beats_per_bar, 1, kMaxBeatsPerBar);
+  if (beats.size() < 2) return s;
+  s.first_beat = beats[0];
+  // Each segment runs from a beat (at the map's time for it) at a period that fits the
+  // most beats after it, all within the tolerance (the intersection of each beat's
+  // interval of periods).
+  size_t seg = 0;
+  double seg_time = beats[0];
+  while (seg + 1 < beats.size()) {
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    size_t j = seg + 1;
+    for (; j < beats.size(); ++j) {
+      const double n = static_cast<double>(j - seg);
+      const double jlo = std::max(lo, (beats[j] - tolerance - seg_time) / n);
+      const double jhi = std::min(hi, (beats[j] + tolerance - seg_time) / n);
+      if (jlo > jhi) break;
+      lo = jlo, hi = jhi;
+    }
+    const size_t last = j - 1;  // beats seg..last fit one period
+    // Of those periods, the one that ends the segment nearest the drum's beat there, so
+    // the next segment starts with the whole tolerance.
+    const double period = std::clamp((beats[last] - seg_time) / static_cast<double>(last - seg), lo, hi);
+    const double bpm = std::clamp(60.0 / period, kMinBpm, kMaxBpm);
+    if (seg == 0) {
+      s.bpm = bpm;
+    } else if (bpm != (s.changes.empty() ? s.bpm : s.changes.back().bpm)) {
+      s.changes.push_back({static_cast<double>(seg), bpm});
+    }
+    seg_time += static_cast<double>(last - seg) * 60.0 / bpm;
+    seg = last;
+  }
+  return s;
+}
+
 FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats) {
   FitReport out;
   if (beats.size() < 2) {
     out.error = "fit to the drum needs at least two beats, got " + std::to_string(beats.size());
     return out;
   }
-  // The tempo map through every beat: beat k of the map is beats[k].
-  TempoSettings s;
-  s.first_beat = beats[0];
-  s.beats_per_bar = performance.tempo ? performance.tempo->settings().beats_per_bar : 4;
-  // A new tempo only where no one tempo keeps the next beat within kBeatTolerance of the
-  // drum's: each segment of the map runs from a beat (at the map's time for it) at the
-  // one period that fits the most beats after it, all within the tolerance (the
-  // intersection of each beat's interval of periods). So a steady drum gives one tempo,
-  // however its beats jitter inside the tolerance, and every beat of the map lies within
-  // the tolerance of the drum's (far inside half a frame).
-  constexpr double kBeatTolerance = 0.5e-3;
   for (size_t k = 0; k + 1 < beats.size(); ++k) {
     const double gap = beats[k + 1] - beats[k];
     if (!(gap > 0.0) || !std::isfinite(gap)) {
@@ -373,38 +398,23 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
       return out;
     }
   }
-  size_t seg = 0;           // the segment's first beat
-  double seg_time = beats[0];  // the map's time of it
-  while (seg + 1 < beats.size()) {
-    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
-    size_t j = seg + 1;
-    for (; j < beats.size(); ++j) {
-      const double n = static_cast<double>(j - seg);
-      const double jlo = std::max(lo, (beats[j] - kBeatTolerance - seg_time) / n);
-      const double jhi = std::min(hi, (beats[j] + kBeatTolerance - seg_time) / n);
-      if (jlo > jhi) break;
-      lo = jlo, hi = jhi;
-    }
-    const size_t last = j - 1;  // beats seg..last fit one period
-    const double period = 0.5 * (lo + hi);
-    const double bpm = 60.0 / period;
-    if (!(bpm >= kMinBpm && bpm <= kMaxBpm)) {
-      out.error = fmt::format("beats {} to {} need a tempo outside 20 to 400 BPM", seg, last);
-      return out;
-    }
-    if (seg == 0) {
-      s.bpm = bpm;
-    } else {
-      s.changes.push_back({static_cast<double>(seg), bpm});
-    }
-    seg_time += static_cast<double>(last - seg) * period;
-    seg = last;
-  }
+  // The tempo map through the beats: beat k of the map within kBeatTolerance of beats[k],
+  // a new tempo only where no one tempo keeps the next beat within it. So a steady drum
+  // is one tempo and a ramp a run of tempo changes where it ramps; the map's beats stay
+  // far inside half a frame of the drum's.
+  constexpr double kBeatTolerance = 5e-3;
+  const TempoSettings s = tempo_through_beats(
+      beats, performance.tempo ? performance.tempo->settings().beats_per_bar : 4, kBeatTolerance);
   if (s.changes.size() > kMaxTempoChanges) {
     out.error = "fit to the drum: more than " + std::to_string(kMaxTempoChanges) + " tempo changes";
     return out;
   }
+  if (auto bad = check_tempo(s)) {
+    out.error = "fit to the drum: " + bad->message;
+    return out;
+  }
   const TempoMap tempo(s);
+  out.tempo_changes = s.changes.size();
 
   // The design's phases at that tempo: each item at its default length and timing.
   Performance design = performance;
@@ -417,48 +427,150 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
     out.error = e->message;
     return out;
   }
-  Performance next = performance;
-  next.tempo = tempo;
-  // Body items follow each other; a fitted one ends on a whole beat, so the next starts there.
-  double start_beat = tempo.beat_at(design.reports.empty() ? 0.0 : design.reports[0].start);
-  for (size_t i = 0; i < next.routine.size(); ++i) {
-    RoutineItem& item = next.routine[i];
+  // Each body item's plan in whole beats: the beats before its accent and after it (a
+  // stand: its whole length), as designed and at the least the posers allow (phases at
+  // most twice as fast, a jump's flight and 0.15 s before its landing, a beat after).
+  struct Plan {
+    size_t index;
+    bool stand;
+    double pre, post;          // as designed, whole beats
+    double least_pre, least_post;
+  };
+  std::vector<Plan> plans;
+  const double first_start = tempo.beat_at(design.reports.empty() ? 0.0 : design.reports[0].start);
+  const double start_beat = first_start;
+  for (size_t i = 0; i < performance.routine.size(); ++i) {
+    if (performance.routine[i].kind == RoutineItem::Kind::gesture) continue;  // the hands run alongside
     const ItemReport& d = design.reports[i];
-    if (item.kind == RoutineItem::Kind::gesture) continue;  // the hands run alongside
-    const double spb = 60.0 / tempo.bpm_at_beat(std::max(start_beat, 0.0));
+    const double spb = 60.0 / tempo.bpm_at_time(std::max(d.start, tempo.time_at(0.0)));
     const double length_b = (d.end - d.start) / spb;
-    if (d.accent < 0.0) {
-      // No contact (a stand): keep its length, ending on a whole beat.
-      const double end = std::max(std::ceil(start_beat + 0.5 * length_b), std::round(start_beat + length_b));
-      item.beats = end - start_beat;
-      item.timing = ItemTiming{};
-      start_beat = end;
+    Plan p{i, d.accent < 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (p.stand) {
+      p.pre = std::max(1.0, std::round(length_b));
+      p.least_pre = std::max(1.0, std::ceil(0.5 * length_b));
+    } else {
+      const double pre_b = (d.accent - d.start) / spb, post_b = (d.end - d.accent) / spb;
+      const double least = std::max(0.5 * pre_b, (d.flight + 0.15) / spb);
+      p.pre = std::max(std::ceil(least - 1e-9), std::round(pre_b));
+      p.least_pre = std::max(1.0, std::ceil(least - 1e-9));
+      p.post = std::max(1.0, std::round(post_b));
+      p.least_post = 1.0;
+    }
+    plans.push_back(p);
+  }
+  // The first accent on a beat of the drum (beat 0 or later).
+  auto total_beats = [&] {
+    double start = start_beat, end = start;
+    for (size_t k = 0; k < plans.size(); ++k) {
+      const Plan& p = plans[k];
+      if (p.stand) {
+        end = std::max(std::round(start + p.pre), std::ceil(start + p.least_pre - 1e-9));
+        if (k == 0 && end < 0.0) end = 0.0;
+      } else {
+        double accent = std::max(0.0, std::round(start + p.pre));
+        while (accent - start < p.least_pre - 1e-9) accent += 1.0;
+        end = accent + p.post;
+      }
+      start = end;
+    }
+    return end;
+  };
+  // Keep the routine inside the recording: while it would end after the drum's last
+  // beat, take a beat from the item furthest above its least length (relative to its
+  // design), until it fits or none can give one.
+  const double last_beat = static_cast<double>(beats.size() - 1);
+  double end_beat = total_beats();
+  while (end_beat > last_beat + 1e-9) {
+    Plan* give = nullptr;
+    bool from_pre = true;
+    double most = 0.0;
+    for (Plan& p : plans) {
+      const double designed = p.pre + p.post;
+      if (p.pre - 1.0 >= p.least_pre - 1e-9 && (p.pre - p.least_pre) / designed > most) {
+        most = (p.pre - p.least_pre) / designed;
+        give = &p;
+        from_pre = true;
+      }
+      if (!p.stand && p.post - 1.0 >= p.least_post - 1e-9 && (p.post - p.least_post) / designed > most) {
+        most = (p.post - p.least_post) / designed;
+        give = &p;
+        from_pre = false;
+      }
+    }
+    if (!give) break;
+    (from_pre ? give->pre : give->post) -= 1.0;
+    const double shorter = total_beats();
+    if (shorter >= end_beat) {
+      // Rounding kept the length: make that beat unavailable and look again.
+      (from_pre ? give->least_pre : give->least_post) = (from_pre ? give->pre : give->post) + 1.0;
+      (from_pre ? give->pre : give->post) += 1.0;
       continue;
     }
-    const double pre_b = (d.accent - d.start) / spb, post_b = (d.end - d.accent) / spb;
-    const double least_pre = std::max(0.5 * pre_b, (d.flight + 0.15) / spb);
-    double accent = std::max(0.0, std::round(start_beat + pre_b));
-    while (accent - start_beat < least_pre) accent += 1.0;
-    const double post = std::max(1.0, std::round(post_b));
+    end_beat = shorter;
+  }
+  out.overrun_beats = std::max(0.0, end_beat - last_beat);
+  Performance next = performance;
+  next.tempo = tempo;
+  double start = start_beat;
+  size_t gesture_from = 0;  // the gestures before plans[k] start with it
+  // A gesture runs alongside the body item it starts with: whole beats, its designed
+  // length, but ending by the drum's last beat when at least half of it fits there.
+  auto fit_gestures = [&](size_t until, double at) {
+    for (; gesture_from < until; ++gesture_from) {
+      RoutineItem& g = next.routine[gesture_from];
+      if (g.kind != RoutineItem::Kind::gesture) continue;
+      const ItemReport& d = design.reports[gesture_from];
+      const double length_b = (d.end - d.start) * tempo.bpm_at_beat(std::max(at, 0.0)) / 60.0;
+      double beats_g = std::max(1.0, std::round(length_b));
+      if (at + beats_g > last_beat + 1e-9 && last_beat - at >= std::max(1.0, std::ceil(0.5 * length_b))) {
+        beats_g = std::floor(last_beat - at + 1e-9);
+      }
+      g.beats = beats_g;
+      g.timing = ItemTiming{};
+      out.overrun_beats = std::max(out.overrun_beats, at + beats_g - last_beat);
+    }
+  };
+  for (size_t k = 0; k < plans.size(); ++k) {
+    const Plan& p = plans[k];
+    RoutineItem& item = next.routine[p.index];
+    fit_gestures(p.index, start);
     item.timing = ItemTiming{};
-    item.timing.accent = accent - start_beat;
-    item.beats = accent + post - start_beat;
-    start_beat = accent + post;
+    if (p.stand) {
+      double end = std::max(std::round(start + p.pre), std::ceil(start + p.least_pre - 1e-9));
+      if (k == 0 && end < 0.0) end = 0.0;
+      item.beats = end - start;
+      start = end;
+      continue;
+    }
+    double accent = std::max(0.0, std::round(start + p.pre));
+    while (accent - start < p.least_pre - 1e-9) accent += 1.0;
+    item.timing.accent = accent - start;
+    item.beats = accent + p.post - start;
+    start = accent + p.post;
     ++out.items;
   }
+  fit_gestures(next.routine.size(), start);
   if (auto e = generate_timeline(next, skeleton)) {
     out.error = e->message;
     out.items = 0;
     return out;
   }
-  // After the drum's last beat the map goes on at its last tempo: the contacts there are
-  // on those beats.
-  std::vector<double> grid(beats.begin(), beats.end());
-  const double end = next.timeline.duration() + 60.0 / kMinBpm;
-  for (double k = static_cast<double>(beats.size()); grid.back() < end && grid.size() < 1000000; k += 1.0) {
-    grid.push_back(tempo.time_at(k));
+  // The worst contact counts the drum's beats only: contacts after its last beat (half a
+  // beat of slack) are counted apart, not measured against invented beats.
+  const double slack = 0.5 * (beats[beats.size() - 1] - beats[beats.size() - 2]);
+  for (const ItemReport& r : next.reports) {
+    for (double c : r.contacts) {
+      if (c > beats.back() + slack) {
+        ++out.contacts_after;
+        continue;
+      }
+      const auto it = std::lower_bound(beats.begin(), beats.end(), c);
+      double d = 1e300;
+      if (it != beats.end()) d = std::min(d, *it - c);
+      if (it != beats.begin()) d = std::min(d, c - *(it - 1));
+      out.worst = std::max(out.worst, d);
+    }
   }
-  out.worst = worst_contact_offset(next, grid);
   out.outlasts = std::max(0.0, next.timeline.duration() - beats.back());
   next.edits.clear();
   performance = std::move(next);

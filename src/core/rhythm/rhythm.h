@@ -88,16 +88,28 @@ BeatLanding apply_land_on_beat(Performance& performance, const Skeleton& skeleto
 
 struct FitReport {
   size_t items = 0;       // items with a contact that were fitted
-  double worst = 0.0;     // largest |contact - nearest beat| after the fit, seconds
-  double outlasts = 0.0;  // seconds the fitted routine lasts past the last beat given (0: none)
+  double worst = 0.0;     // largest |contact - nearest drum beat| over the contacts inside the recording, seconds
+  double outlasts = 0.0;  // seconds the fitted routine lasts past the drum's last beat (0: none)
+  double overrun_beats = 0.0;  // beats the routine needs past the drum's last beat, at its shortest (0: it fits)
+  size_t contacts_after = 0;   // contacts later than half a beat after the drum's last beat (not in `worst`)
+  size_t tempo_changes = 0;    // in the fitted tempo map
   std::optional<Error> error;  // set on failure (the performance unchanged)
 };
+// The tempo map through `beats` (seconds, increasing, at least two): beat k of the map
+// within `tolerance` of beats[k], with the fewest tempo changes a left-to-right pass
+// needs (each segment at the one tempo that keeps the most beats after it within the
+// tolerance). A steady drum gives one tempo; a ramp, changes where it ramps.
+TempoSettings tempo_through_beats(std::span<const double> beats, int beats_per_bar, double tolerance);
 // Retimes the routine so that every foot contact and landing falls on a beat of `beats`
-// (seconds, increasing; at least two): the tempo map becomes one whose every beat lies
-// within 0.5 ms of the drum's (a tempo change wherever the drum drifts further), and each item's length and accent are set to
-// whole beats so its accent falls on the first beat it can reach. Regenerates. A routine
-// longer than the recording goes on at the tempo map's last tempo (the drum's last):
-// its later contacts fall on those beats, and `worst` counts them.
+// (seconds, increasing; at least two): the tempo map becomes tempo_through_beats(beats)
+// with a 5 ms tolerance, and each body item's length and accent are set to whole beats
+// so its accent falls on the first beat it can reach (the first accent on the drum's
+// first beat or later). The routine is kept inside the recording: while it would end
+// after the drum's last beat, items give up beats (the one furthest above its least
+// length first; at the least a phase runs twice as fast as designed, a jump keeps its
+// flight and 0.15 s, a beat follows each accent). When even that is too long,
+// `overrun_beats` says by how many beats; the contacts past the recording are counted in
+// `contacts_after` and left out of `worst`. Regenerates.
 FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats);
 // The largest distance of any contact of a generated performance from its nearest beat.
 double worst_contact_offset(const Performance& performance, std::span<const double> beats);
