@@ -2,7 +2,7 @@
 // (render/scene.h follow_camera_at, docs/design.md §8.4): the camera at a frame's time is
 // the Gaussian-weighted mean of the performer framed at 91 instants around it, so it costs
 // 91 pose samples a frame instead of one filter step.
-#include "bench/lib/fixtures.h"
+#include "perf/fixtures.h"
 #include "render/performance_scene.h"
 
 #include <benchmark/benchmark.h>
