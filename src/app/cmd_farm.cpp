@@ -322,11 +322,39 @@ std::string shown(const std::vector<std::string>& argv) {
   return s;
 }
 
+nlohmann::json job_status(const std::string& id, const std::string& kind);
+
+// Two submissions writing the same frames at once would race: while a job of the last
+// submission to DIR is still queued or running, a new one is refused.
+void refuse_while_queued(const std::string& dir) {
+  const std::optional<nlohmann::json> old = read_manifest(dir, "farm submit");
+  if (!old || !old->contains("submissions") || !(*old)["submissions"].is_array() || (*old)["submissions"].empty() ||
+      !find_program("scontrol")) {
+    return;
+  }
+  static const char* const kEnded[] = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "OUT_OF_MEMORY",
+                                       "BOOT_FAIL", "DEADLINE", "PREEMPTED"};
+  const nlohmann::json& last = (*old)["submissions"].back();
+  for (const char* key : {"render_job", "video_job"}) {
+    if (!last.contains(key) || !last[key].is_string()) continue;
+    const nlohmann::json st = job_status(last[key].get<std::string>(), key);
+    if (!st.value("known", false)) continue;
+    for (const nlohmann::json& t : st["tasks"]) {
+      const std::string state = t.value("state", "");
+      if (std::find(std::begin(kEnded), std::end(kEnded), state) == std::end(kEnded)) {
+        throw CommandError(kExitUsage, "farm submit: job " + last[key].get<std::string>() + " of the last submission to " +
+                                           dir + " is still " + state + " (wait for it, or scancel it)");
+      }
+    }
+  }
+}
+
 int run_submit(const SubmitOptions& o) {
   SubmitPlan p = plan_submit(o);
   if (!o.dry_run && !find_program("sbatch")) {
     throw CommandError(kExitNoDevice, "farm submit: no Slurm here (sbatch is not on PATH); --dry-run prints the scripts");
   }
+  if (!o.dry_run) refuse_while_queued(p.dir);
   p.tasks = chunks_to_render(p);
   std::vector<std::string> render_argv = {p.exe, "render", (fs::path(p.dir) / kCopy).string(), "--out", p.dir};
   render_argv.insert(render_argv.end(), p.forwarded.begin(), p.forwarded.end());

@@ -145,6 +145,12 @@ wait_for() {  # wait_for SECONDS COMMAND...: until the command succeeds
   done
 }
 
+# While those jobs are queued, another submission to the same folder is refused.
+if again=$("$MEIHUA" farm submit "$T/perf.json" --out "$T/out" --frames 0:8 --chunk 3 --size 160x90 2>&1); then
+  fail "a second submission while the first is queued was accepted: $again"
+fi
+grep -q "is still PENDING (wait for it, or scancel it)" <<<"$again" || fail "unexpected refusal: $again"
+
 # Kill chunk 1's render while it runs (as the OOM killer would): the task requeues itself
 # through Slurm. Slurm holds a requeued task back for two minutes (BeginTime); the test
 # lets it start at once.
