@@ -112,7 +112,7 @@ void check_sbatch_args(const std::vector<std::string>& args) {
   for (const std::string& a : args) {
     if (a.size() < 2 || a[0] != '-' || a.find('\n') != std::string::npos) {
       throw CommandError(kExitUsage, "farm submit: --sbatch-arg '" + a +
-                                         "' is not one sbatch option (write it as --sbatch-arg=--partition=NAME)");
+                                         "' is not one sbatch option (write it as --sbatch-arg --partition=NAME)");
     }
     for (const char* own : {"--array", "-a", "--dependency", "-d", "--parsable", "--wrap", "--output", "-o", "--chdir", "-D"}) {
       const std::string o = own;
@@ -599,7 +599,7 @@ const bool registered = register_command({"farm", "Render on a Slurm farm: a job
       submit->add_option("--video", o->video, "Also encode this MP4 (with the drum) in a job after the frames")
           ->check(non_empty("--video FILE"));
       submit->add_option("--sbatch-arg", o->sbatch_args,
-                         "One more sbatch option for both jobs, repeatable; write it with '=': --sbatch-arg=--partition=render")
+                         "One more sbatch option for both jobs, repeatable, its value after '=': --sbatch-arg --partition=render")
           ->allow_extra_args(false);
       submit->add_flag("--dry-run", o->dry_run, "Print the sbatch commands and scripts; write and submit nothing");
       submit->callback([which] { *which = "submit"; });

@@ -40,8 +40,8 @@ meihua_farm_cli(mux_no_manifest 2 "^meihua: farm mux: [^\n]* has no farm\\.json"
 # The dry run prints both scripts and writes nothing: a 3-chunk array with --requeue, the
 # render command of each task, and the video job after it.
 meihua_farm_cli(dry_run 0
-  "--array=0-2\n#SBATCH --requeue\n.*'render' '[^']*/dry/performance\\.json' '--out' '[^']*/dry' '--size' '160x90' '--quality' 'draft' '--skinning' 'lbs' --frames \"\\$first:\\$last\".*'--dependency=afterok:RENDER_JOB'.*'--partition=render'.*farm mux '[^']*/dry'"
-  farm submit --out ${farm_dir}/dry --frames 0:8 --chunk 3 --size 160x90 --video ${farm_dir}/dry.mp4 --sbatch-arg=--partition=render --dry-run)
+  "--array=0-2\n#SBATCH --requeue\n.*'render' '[^']*/dry/performance\\.json' '--out' '[^']*/dry' '--size' '160x90' '--quality' 'draft' '--skinning' 'lbs' --frames \"\\$first:\\$last\".*'--dependency=afterok:RENDER_JOB'.*'--partition=render' '--time=5'.*farm mux '[^']*/dry'"
+  farm submit --out ${farm_dir}/dry --frames 0:8 --chunk 3 --size 160x90 --video ${farm_dir}/dry.mp4 --sbatch-arg --partition=render --sbatch-arg=--time=5 --dry-run)
 add_test(NAME cli.farm.dry_run_writes_nothing COMMAND sh -c "test ! -e '${farm_dir}/dry'")
 set_tests_properties(cli.farm.dry_run_writes_nothing PROPERTIES DEPENDS cli.farm.dry_run)
 # A folder name with a quote, a space and $(...) stays one word of the script.
