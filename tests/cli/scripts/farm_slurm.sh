@@ -13,6 +13,8 @@
 set -euo pipefail
 MEIHUA=$1
 SKIP=77
+# The daemons live in sbin, which a user's PATH may lack.
+PATH=$PATH:/usr/sbin:/sbin
 
 fail() { echo "farm_slurm: FAIL: $*" >&2; exit 1; }
 note() { echo "farm_slurm: $*" >&2; }
