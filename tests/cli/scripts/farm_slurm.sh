@@ -68,13 +68,13 @@ CTL_PORT=$(free_port) || fail "no free port"
 D_PORT=$(free_port) || fail "no free port"
 ME=$(id -un)
 
-# munge: its own key, socket, pid, log and seed files.
+# munge: its own key, socket, pid and log files (it seeds its PRNG from getrandom).
 mkdir -p "$T/munge" "$T/state" "$T/spool"
 chmod 700 "$T/munge"
 dd if=/dev/urandom of="$T/munge/munge.key" bs=1024 count=1 status=none
 chmod 400 "$T/munge/munge.key"
 munged -F --force --key-file="$T/munge/munge.key" --socket="$T/munge/socket" --pid-file="$T/munge/munged.pid" \
-  --log-file="$T/munge/munged.log" --seed-file="$T/munge/seed" >"$T/munge/munged.out" 2>&1 &
+  --log-file="$T/munge/munged.log" >"$T/munge/munged.out" 2>&1 &
 PIDS+=($!)
 for _ in $(seq 50); do [ -S "$T/munge/socket" ] && break; sleep 0.1; done
 [ -S "$T/munge/socket" ] || fail "munged did not start: $(cat "$T/munge/munged.log" 2>/dev/null)"
