@@ -71,3 +71,10 @@ if(TARGET meihua_render)
   set_tests_properties(cli.farm.slurm PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" SKIP_RETURN_CODE 77 TIMEOUT 900
     RUN_SERIAL TRUE)
 endif()
+
+if(TARGET meihua_render)
+  # Without a cluster: a stand-in sbatch, the array script run once per task as Slurm
+  # would, then the video script: frames equal a local render, the MP4 has 9 frames and audio.
+  add_test(NAME cli.farm.scripts_run COMMAND ${CMAKE_CURRENT_LIST_DIR}/scripts/farm_local.sh $<TARGET_FILE:meihua>)
+  set_tests_properties(cli.farm.scripts_run PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+endif()
