@@ -13,6 +13,8 @@
 set -euo pipefail
 MEIHUA=$1
 SKIP=77
+# The daemons live in sbin, which a user's PATH may lack.
+PATH=$PATH:/usr/sbin:/sbin
 
 fail() { echo "farm_slurm: FAIL: $*" >&2; exit 1; }
 note() { echo "farm_slurm: $*" >&2; }
@@ -66,13 +68,13 @@ CTL_PORT=$(free_port) || fail "no free port"
 D_PORT=$(free_port) || fail "no free port"
 ME=$(id -un)
 
-# munge: its own key, socket, pid, log and seed files.
+# munge: its own key, socket, pid and log files (it seeds its PRNG from getrandom).
 mkdir -p "$T/munge" "$T/state" "$T/spool"
 chmod 700 "$T/munge"
 dd if=/dev/urandom of="$T/munge/munge.key" bs=1024 count=1 status=none
 chmod 400 "$T/munge/munge.key"
 munged -F --force --key-file="$T/munge/munge.key" --socket="$T/munge/socket" --pid-file="$T/munge/munged.pid" \
-  --log-file="$T/munge/munged.log" --seed-file="$T/munge/seed" >"$T/munge/munged.out" 2>&1 &
+  --log-file="$T/munge/munged.log" >"$T/munge/munged.out" 2>&1 &
 PIDS+=($!)
 for _ in $(seq 50); do [ -S "$T/munge/socket" ] && break; sleep 0.1; done
 [ -S "$T/munge/socket" ] || fail "munged did not start: $(cat "$T/munge/munged.log" 2>/dev/null)"
@@ -144,6 +146,12 @@ wait_for() {  # wait_for SECONDS COMMAND...: until the command succeeds
     sleep 0.1
   done
 }
+
+# While those jobs are queued, another submission to the same folder is refused.
+if again=$("$MEIHUA" farm submit "$T/perf.json" --out "$T/out" --frames 0:8 --chunk 3 --size 160x90 2>&1); then
+  fail "a second submission while the first is queued was accepted: $again"
+fi
+grep -q "is still PENDING (wait for it, or scancel it)" <<<"$again" || fail "unexpected refusal: $again"
 
 # Kill chunk 1's render while it runs (as the OOM killer would): the task requeues itself
 # through Slurm. Slurm holds a requeued task back for two minutes (BeginTime); the test
