@@ -92,10 +92,10 @@ void bench_beats(nlohmann::json& report, const BenchOptions& options) {
   // Ten minutes first, while this process is small (a measured child starts as a copy
   // of it): 30 s of the lion-dance drum (15 whole bars at 120 BPM) written twenty times.
   {
-    audio::DrumSpec spec;
-    spec.style = audio::DrumStyle::lion_dance;
-    spec.beats = audio::steady_beats(120.0, 0.25, 30.0);
-    spec.seconds = 30.0;
+    audio::DrumOptions opts;
+    opts.style = audio::DrumStyle::lion_dance;
+    opts.beats = audio::steady_beats(120.0, 0.25, 30.0);
+    opts.seconds = 30.0;
     char long_path[] = "/tmp/meihua_bench_beats10_XXXXXX";
     const int lfd = ::mkstemp(long_path);
     if (lfd < 0) {
@@ -105,7 +105,7 @@ void bench_beats(nlohmann::json& report, const BenchOptions& options) {
     ::close(lfd);
     std::optional<Error> error;
     {
-      const audio::SynthTrack part = audio::drum_track(spec);
+      const audio::SynthTrack part = audio::drum_track(opts);
       error = audio::write_audio_file(long_path, part.samples, part.sample_rate, audio::AudioFileFormat::wav_pcm16, 20);
     }
     if (error) {

@@ -4,11 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
-#include <numeric>
 
 namespace meihua::audio {
 namespace {
@@ -201,19 +199,19 @@ std::vector<float> autocorrelation(const std::vector<float>& v, size_t from, siz
   while (size < 2 * len) size <<= 1;
   std::unique_ptr<aubio_fft_t, FftDeleter> fft(new_aubio_fft(size));
   std::unique_ptr<fvec_t, FvecDeleter> x(new_fvec(size)), y(new_fvec(size));
-  std::unique_ptr<cvec_t, CvecDeleter> spec(new_cvec(size));
+  std::unique_ptr<cvec_t, CvecDeleter> spectrum(new_cvec(size));
   std::vector<float> out(max_lag + 1, 0.0f);
-  if (!fft || !x || !y || !spec) return out;
+  if (!fft || !x || !y || !spectrum) return out;
   double mean = 0.0;
   for (size_t i = 0; i < len; ++i) mean += v[from + i];
   mean /= static_cast<double>(len);
   for (uint_t i = 0; i < size; ++i) x->data[i] = i < len ? static_cast<smpl_t>(v[from + i] - mean) : 0.0f;
-  aubio_fft_do(fft.get(), x.get(), spec.get());
-  for (uint_t k = 0; k < spec->length; ++k) {
-    spec->norm[k] = spec->norm[k] * spec->norm[k];
-    spec->phas[k] = 0.0f;
+  aubio_fft_do(fft.get(), x.get(), spectrum.get());
+  for (uint_t k = 0; k < spectrum->length; ++k) {
+    spectrum->norm[k] = spectrum->norm[k] * spectrum->norm[k];
+    spectrum->phas[k] = 0.0f;
   }
-  aubio_fft_rdo(fft.get(), spec.get(), y.get());
+  aubio_fft_rdo(fft.get(), spectrum.get(), y.get());
   for (size_t l = 0; l <= max_lag && l < len; ++l) out[l] = static_cast<float>(y->data[l] / static_cast<double>(len - l));
   return out;
 }
@@ -518,8 +516,6 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   std::reverse(frames.begin(), frames.end());
 
   // Step 5: on the onsets, then trimmed and smoothed.
-  std::vector<double> onset_level;
-  for (size_t pk : peaks) onset_level.push_back(o[pk]);
   const double hit_level = 0.5;  // a beat is on an onset when the signal near it passes this
   auto hit_at = [&](size_t f) {
     double m = 0.0;

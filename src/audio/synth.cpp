@@ -164,20 +164,20 @@ std::vector<double> drifting_beats(double bpm, double drift, double period, doub
   return beats;
 }
 
-SynthTrack drum_track(const DrumSpec& spec) {
+SynthTrack drum_track(const DrumOptions& opts) {
   SynthTrack out;
-  out.sample_rate = spec.sample_rate;
-  out.samples.assign(static_cast<size_t>(spec.seconds * spec.sample_rate), 0.0f);
-  const int rate = spec.sample_rate;
+  out.sample_rate = opts.sample_rate;
+  out.samples.assign(static_cast<size_t>(opts.seconds * opts.sample_rate), 0.0f);
+  const int rate = opts.sample_rate;
   std::vector<float>& s = out.samples;
-  Noise hiss{spec.seed * 2654435761u + 17u};
-  Noise jitter{spec.seed * 40503u + 99u};
+  Noise hiss{opts.seed * 2654435761u + 17u};
+  Noise jitter{opts.seed * 40503u + 99u};
   // A normal deviate (Box-Muller on the uniform source).
   auto normal = [&] {
     const double u1 = 0.5 * (jitter.next() + 1.0f) * 0.999 + 0.0005, u2 = 0.5 * (jitter.next() + 1.0f);
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
   };
-  auto gain_at = [&](double t) { return t < spec.intro_until ? spec.intro_gain : 1.0; };
+  auto gain_at = [&](double t) { return t < opts.intro_until ? opts.intro_gain : 1.0; };
   // Instruments: f(u) for u seconds after the stroke.
   auto big_drum = [&](double amp) {
     return [amp, &hiss](double u) {
@@ -210,18 +210,18 @@ SynthTrack drum_track(const DrumSpec& spec) {
       return amp * (0.6 * hiss.next() + 0.08 * ring) * std::exp(-u / decay) * (1.0 - std::exp(-u / 0.0007));
     };
   };
-  const std::vector<double>& beats = spec.beats;
-  const int bpb = std::max(1, spec.beats_per_bar);
+  const std::vector<double>& beats = opts.beats;
+  const int bpb = std::max(1, opts.beats_per_bar);
   for (size_t i = 0; i < beats.size(); ++i) {
     const double intended = beats[i];
-    if (intended < spec.silence) continue;
+    if (intended < opts.silence) continue;
     out.beats.push_back(intended);
-    const double t = intended + (spec.jitter_ms > 0.0 ? spec.jitter_ms * 1e-3 * normal() : 0.0);
+    const double t = intended + (opts.jitter_ms > 0.0 ? opts.jitter_ms * 1e-3 * normal() : 0.0);
     const double period = i + 1 < beats.size() ? beats[i + 1] - beats[i] : (i > 0 ? beats[i] - beats[i - 1] : 0.5);
     const int in_bar = static_cast<int>(i % static_cast<size_t>(bpb));
     const size_t bar = i / static_cast<size_t>(bpb);
     const double g = gain_at(t);
-    if (spec.style == DrumStyle::lion_dance) {
+    if (opts.style == DrumStyle::lion_dance) {
       const bool accent = in_bar == 0 || in_bar == 2;
       add_hit(s, rate, t, 0.8, big_drum(g * (accent ? 1.0 : 0.45)));
       add_hit(s, rate, t + period / 2, 0.5, cymbal(g * 0.3, 0.12));
@@ -237,15 +237,15 @@ SynthTrack drum_track(const DrumSpec& spec) {
       add_hit(s, rate, t + period / 2, 0.1, hat(g * 0.18));
     }
   }
-  if (spec.pad && !out.beats.empty()) {
+  if (opts.pad && !out.beats.empty()) {
     // Chords (A minor, F, C, G) two bars each, every note with a 0.3 s attack and release.
     const double chords[4][3] = {{220.0, 261.63, 329.63}, {174.61, 220.0, 261.63}, {261.63, 329.63, 392.0},
                                  {196.0, 246.94, 293.66}};
     const size_t step = static_cast<size_t>(2 * bpb);
     for (size_t i = 0, c = 0; i < beats.size(); i += step, ++c) {
-      if (beats[i] < spec.silence) continue;
+      if (beats[i] < opts.silence) continue;
       const double t0 = beats[i];
-      const double t1 = i + step < beats.size() ? beats[i + step] : spec.seconds;
+      const double t1 = i + step < beats.size() ? beats[i + step] : opts.seconds;
       const double len = t1 - t0 + 0.3, g = gain_at(t0) * 0.12;
       for (double f : chords[c % 4]) {
         add_hit(s, rate, t0, len, [=](double u) {
@@ -255,7 +255,7 @@ SynthTrack drum_track(const DrumSpec& spec) {
       }
     }
   }
-  add_noise(s, 0.0005f, spec.seed + 4243u);
+  add_noise(s, 0.0005f, opts.seed + 4243u);
   float peak = 0.0f;
   for (float v : s) peak = std::max(peak, std::fabs(v));
   if (peak > 0.99f) {

@@ -49,7 +49,7 @@ enum class DrumStyle {
   rock,
 };
 
-struct DrumSpec {
+struct DrumOptions {
   DrumStyle style = DrumStyle::rock;
   std::vector<double> beats;    // the intended beats (the track's true beats)
   double seconds = 30.0;
@@ -63,6 +63,6 @@ struct DrumSpec {
   uint32_t seed = 1;
 };
 // The track; its `beats` are the intended beats from `silence` on (the ones with strokes).
-SynthTrack drum_track(const DrumSpec& spec);
+SynthTrack drum_track(const DrumOptions& opts);
 
 }  // namespace meihua::audio

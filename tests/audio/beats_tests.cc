@@ -140,7 +140,7 @@ TEST(Beats, EveryFormatDecodesAndTracks) {
 
 TEST(Beats, AStreamedFileGivesTheBeatsOfTheDecodedOne) {
   const SynthTrack track = drum_track([] {
-    DrumSpec s;
+    DrumOptions s;
     s.style = DrumStyle::lion_dance;
     s.beats = steady_beats(126.0, 0.33, 20.0);
     s.seconds = 20.0;

@@ -33,8 +33,8 @@ DecodedAudio as_audio(const SynthTrack& t) {
   return a;
 }
 
-DrumSpec spec(DrumStyle style, std::vector<double> beats, double seconds) {
-  DrumSpec s;
+DrumOptions drum_options(DrumStyle style, std::vector<double> beats, double seconds) {
+  DrumOptions s;
   s.style = style;
   s.beats = std::move(beats);
   s.seconds = seconds;
@@ -90,7 +90,7 @@ void expect_on_true_beats(const Fitted& f, const SynthTrack& track, const char* 
 TEST(DrumFit, LionDanceSteadyIsOneTempoAndTheRoutineEndsWithTheDrum) {
   // The demo routine at its designed lengths takes about 103 beats at 140 BPM (44 s):
   // on this 32 s drum its items have to give beats.
-  const SynthTrack track = drum_track(spec(DrumStyle::lion_dance, steady_beats(140.0, 0.53, 32.0), 32.0));
+  const SynthTrack track = drum_track(drum_options(DrumStyle::lion_dance, steady_beats(140.0, 0.53, 32.0), 32.0));
   const Fitted f = fit(track);
   expect_on_true_beats(f, track, "lion 140");
   EXPECT_EQ(f.report.tempo_changes, 0u) << "a steady drum is one tempo";
@@ -99,7 +99,7 @@ TEST(DrumFit, LionDanceSteadyIsOneTempoAndTheRoutineEndsWithTheDrum) {
 
 TEST(DrumFit, ARampChangesTempoWhereItRamps) {
   // 100 BPM to 20 s, a ramp to 130 BPM at 40 s, then 130 BPM to 60 s.
-  const SynthTrack track = drum_track(spec(DrumStyle::lion_dance, ramp_beats(100.0, 130.0, 0.4, 20.0, 40.0, 60.0), 60.0));
+  const SynthTrack track = drum_track(drum_options(DrumStyle::lion_dance, ramp_beats(100.0, 130.0, 0.4, 20.0, 40.0, 60.0), 60.0));
   const Fitted f = fit(track);
   expect_on_true_beats(f, track, "ramp");
   ASSERT_TRUE(f.perf.tempo);
@@ -133,7 +133,7 @@ TEST(DrumFit, ARampChangesTempoWhereItRamps) {
 }
 
 TEST(DrumFit, ALiveDrummerIsFittedToTheIntendedBeats) {
-  DrumSpec s = spec(DrumStyle::lion_dance, drifting_beats(118.0, 0.03, 24.0, 0.45, 48.0), 48.0);
+  DrumOptions s = drum_options(DrumStyle::lion_dance, drifting_beats(118.0, 0.03, 24.0, 0.45, 48.0), 48.0);
   s.jitter_ms = 12.0;
   s.seed = 7;
   const SynthTrack track = drum_track(s);
@@ -142,7 +142,7 @@ TEST(DrumFit, ALiveDrummerIsFittedToTheIntendedBeats) {
 }
 
 TEST(DrumFit, AQuietIntroDoesNotStretchTheFirstStep) {
-  DrumSpec s = spec(DrumStyle::lion_dance, steady_beats(104.0, 0.2, 52.0), 52.0);
+  DrumOptions s = drum_options(DrumStyle::lion_dance, steady_beats(104.0, 0.2, 52.0), 52.0);
   s.silence = 2.0;
   s.intro_until = 10.0;
   s.intro_gain = 0.06;
@@ -158,7 +158,7 @@ TEST(DrumFit, AQuietIntroDoesNotStretchTheFirstStep) {
 }
 
 TEST(DrumFit, ADrumTooShortForTheRoutineSaysByHowManyBeats) {
-  const SynthTrack track = drum_track(spec(DrumStyle::rock, steady_beats(100.0, 0.41, 12.0), 12.0));
+  const SynthTrack track = drum_track(drum_options(DrumStyle::rock, steady_beats(100.0, 0.41, 12.0), 12.0));
   const Fitted f = fit(track);
   std::printf("short drum: overrun %g beats, %zu contacts after the recording, worst inside %.2f ms, outlasts %.2f s\n",
               f.report.overrun_beats, f.report.contacts_after, f.report.worst * 1e3, f.report.outlasts);

@@ -23,13 +23,13 @@ namespace {
 
 struct Case {
   std::string name;
-  DrumSpec spec;
+  DrumOptions opts;
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-DrumSpec spec(DrumStyle style, std::vector<double> beats, double seconds) {
-  DrumSpec s;
+DrumOptions drum_options(DrumStyle style, std::vector<double> beats, double seconds) {
+  DrumOptions s;
   s.style = style;
   s.beats = std::move(beats);
   s.seconds = seconds;
@@ -38,34 +38,34 @@ DrumSpec spec(DrumStyle style, std::vector<double> beats, double seconds) {
 
 std::vector<Case> test_set() {
   std::vector<Case> out;
-  out.push_back({"lion_dance_110", spec(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0)});
-  out.push_back({"lion_dance_140", spec(DrumStyle::lion_dance, steady_beats(140.0, 0.31, 30.0), 30.0)});
-  out.push_back({"ramp_100_130", spec(DrumStyle::lion_dance, ramp_beats(100.0, 130.0, 0.4, 0.4, 40.4, 42.0), 42.0)});
+  out.push_back({"lion_dance_110", drum_options(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0)});
+  out.push_back({"lion_dance_140", drum_options(DrumStyle::lion_dance, steady_beats(140.0, 0.31, 30.0), 30.0)});
+  out.push_back({"ramp_100_130", drum_options(DrumStyle::lion_dance, ramp_beats(100.0, 130.0, 0.4, 0.4, 40.4, 42.0), 42.0)});
   {
-    DrumSpec s = spec(DrumStyle::lion_dance, drifting_beats(118.0, 0.03, 24.0, 0.45, 48.0), 48.0);
+    DrumOptions s = drum_options(DrumStyle::lion_dance, drifting_beats(118.0, 0.03, 24.0, 0.45, 48.0), 48.0);
     s.jitter_ms = 12.0;
     s.seed = 7;
     out.push_back({"live_drummer", s});
   }
   {
-    DrumSpec s = spec(DrumStyle::lion_dance, steady_beats(104.0, 0.2, 30.0), 30.0);
+    DrumOptions s = drum_options(DrumStyle::lion_dance, steady_beats(104.0, 0.2, 30.0), 30.0);
     s.silence = 2.0;
     s.intro_until = 10.0;
     s.intro_gain = 0.06;
     out.push_back({"quiet_intro", s});
   }
   {
-    DrumSpec s = spec(DrumStyle::lion_dance, steady_beats(112.0, 0.6, 30.0), 30.0);
+    DrumOptions s = drum_options(DrumStyle::lion_dance, steady_beats(112.0, 0.6, 30.0), 30.0);
     s.pad = true;
     out.push_back({"lion_dance_pad", s});
   }
   {
-    DrumSpec s = spec(DrumStyle::rock, steady_beats(120.0, 0.35, 30.0), 30.0);
+    DrumOptions s = drum_options(DrumStyle::rock, steady_beats(120.0, 0.35, 30.0), 30.0);
     s.pad = true;
     out.push_back({"rock_pad_120", s});
   }
   for (double bpm : {84.0, 100.0, 128.0, 160.0}) {
-    out.push_back({"rock_" + std::to_string(static_cast<int>(bpm)), spec(DrumStyle::rock, steady_beats(bpm, 0.27, 30.0), 30.0)});
+    out.push_back({"rock_" + std::to_string(static_cast<int>(bpm)), drum_options(DrumStyle::rock, steady_beats(bpm, 0.27, 30.0), 30.0)});
   }
   return out;
 }
@@ -99,7 +99,7 @@ class DrumSet : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DrumSet, TempoAndBeatsMatchTheTrueBeats) {
   const Case& c = GetParam();
-  const SynthTrack track = drum_track(c.spec);
+  const SynthTrack track = drum_track(c.opts);
   ASSERT_GE(track.beats.size(), 20u);
   const BeatTracking bt = track_beats(as_audio(track));
   ASSERT_TRUE(bt.result) << message_of(bt.error);
@@ -130,7 +130,7 @@ TEST_P(DrumSet, TempoAndBeatsMatchTheTrueBeats) {
 // at least as many true beats within 15 ms.
 TEST_P(DrumSet, AtLeastAsGoodAsAubiosTracker) {
   const Case& c = GetParam();
-  const SynthTrack track = drum_track(c.spec);
+  const SynthTrack track = drum_track(c.opts);
   const BeatTracking ours = track_beats(as_audio(track));
   const BeatTracking theirs = track_beats_aubio(as_audio(track));
   ASSERT_TRUE(ours.result);
@@ -160,7 +160,7 @@ TEST(DrumSetConfidence, LowWhenHalfOrDoubleIsNearlyAsStrong) {
   ASSERT_TRUE(clicks.result);
   EXPECT_GT(std::max(clicks.result->half_tempo_strength, clicks.result->double_tempo_strength), 0.85);
   EXPECT_LT(clicks.result->confidence, 0.5);
-  const BeatTracking lion = track_beats(as_audio(drum_track(spec(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0))));
+  const BeatTracking lion = track_beats(as_audio(drum_track(drum_options(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0))));
   ASSERT_TRUE(lion.result);
   EXPECT_LT(lion.result->half_tempo_strength, 0.7);
   EXPECT_GT(lion.result->confidence, 0.8);
