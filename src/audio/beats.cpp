@@ -753,6 +753,13 @@ BeatTracking track_beats_aubio(const DecodedAudio& audio) {
 
 BeatTracking track_beats_aubio_file(const std::string& path) {
   const uint_t win = 1024, hop = 512;
+  // meihua's own checks first: one located line for a file aubio would refuse (aubio
+  // prints its own errors).
+  if (auto e = probe_audio_file(path)) {
+    BeatTracking out;
+    out.error = std::move(e);
+    return out;
+  }
   std::unique_ptr<aubio_source_t, SourceDeleter> source(new_aubio_source(path.c_str(), 0, hop));
   if (!source) {
     BeatTracking out;

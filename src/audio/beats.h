@@ -75,8 +75,9 @@ BeatTracking track_beats_from_onsets(const std::vector<Onset>& onsets, double du
 std::vector<Onset> detect_onsets(const DecodedAudio& audio);
 
 // aubio's own tempo tracker ("default" method, 1024-sample windows, 512-sample hops), for
-// comparison: its beats, its last BPM and confidence. `track_beats_aubio_file` reads the
-// file through aubio's own source, block by block.
+// comparison: its beats, its last BPM and confidence. `track_beats_aubio_file` checks the
+// file as decode_audio_file does, then reads it through aubio's own source, block by
+// block.
 BeatTracking track_beats_aubio(const DecodedAudio& audio);
 BeatTracking track_beats_aubio_file(const std::string& path);
 

@@ -68,6 +68,10 @@ std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::s
                 " sample frames (10 min at 48 kHz) meihua reads");
   }
   on_open(AudioInfo{info.samplerate, info.channels, format, static_cast<int64_t>(info.frames)});
+  if (!on_block) {  // the header only
+    sf_close(file);
+    return std::nullopt;
+  }
   std::vector<float> chunk(static_cast<size_t>(kChunkFrames) * static_cast<size_t>(info.channels));
   std::vector<float> mono(static_cast<size_t>(kChunkFrames));
   const float scale = 1.0f / static_cast<float>(info.channels);
@@ -206,6 +210,12 @@ AudioResult decode_audio_file(const std::string& path) {
     return result.error;
   });
   return result;
+}
+
+std::optional<Error> probe_audio_file(const std::string& path, AudioInfo* info) {
+  return with_open_file(path, [&](SNDFILE* file, const SF_INFO& sf) {
+    return stream_open_file(file, sf, path, [&](const AudioInfo& i) { if (info) *info = i; }, nullptr);
+  });
 }
 
 std::optional<Error> stream_audio_file(const std::string& path, const std::function<void(const AudioInfo&)>& on_open,

@@ -61,6 +61,8 @@ struct AudioInfo {
 // blocks, whatever the file's length.
 std::optional<Error> stream_audio_file(const std::string& path, const std::function<void(const AudioInfo&)>& on_open,
                                        const std::function<void(std::span<const float>)>& on_block);
+// The same checks on the file and its header, without decoding any sample.
+std::optional<Error> probe_audio_file(const std::string& path, AudioInfo* info = nullptr);
 // Decodes an in-memory file through libsndfile's virtual I/O; `name` labels errors.
 AudioResult decode_audio_memory(std::span<const uint8_t> data, std::string_view name = "<memory>");
 

@@ -24,6 +24,8 @@ if(NOT CMAKE_SCRIPT_MODE_FILE)
     "REGEX=^[^\n]*text\\.wav: 90\\.00 BPM, confidence [01]\\.[0-9]+, first beat at 0\\.410 s, [0-9]+ beats \\(WAV, 44100 Hz, 1 channel, 12\\.0 s, [0-9]+ onsets\\)\nbeats: 0\\.41 1\\.07[67] ")
   meihua_beats_cli(text_aubio output FILE=text_aubio.wav BPM=90 KIND=drum RC=0 ARGS=--tracker=aubio
     "REGEX=^[^\n]*text_aubio\\.wav: [0-9.]+ BPM, confidence [0-9.]+, first beat at [0-9.]+ s, [0-9]+ beats \\(aubio's tracker\\)\nbeats: ")
+  meihua_beats_cli(missing_aubio output FILE=absent.wav RC=2 ARGS=--tracker=aubio
+    "REGEX=^meihua: [^\n]*absent\\.wav: cannot open: No such file or directory\n$")
   meihua_beats_cli(bad_tracker output FILE=bad_tracker.wav BPM=90 KIND=drum RC=2 ARGS=--tracker=madmom
     "REGEX=--tracker: madmom not in")
   meihua_beats_cli(silence output FILE=silence.wav BPM=120 KIND=silence RC=2
