@@ -4,6 +4,7 @@
 
 #if MEIHUA_HAS_UI
 #include "core/choreography/demo_performance.h"
+#include "core/io/file_io.h"
 #include "ui/commands.h"
 #include "ui/editor_app.h"
 
@@ -13,6 +14,9 @@
 
 namespace meihua::app {
 namespace {
+
+constexpr int kMaxEditWindowSide = 8192;
+constexpr int kMaxEditFrames = 1000000;
 
 struct EditArgs {
   std::string file;
@@ -32,9 +36,31 @@ void print_medians(const char* label, const std::array<const char*, N>& names, c
 }
 
 int run_edit(const EditArgs& a) {
-  if (a.options.after_frames < 1) throw CommandError(kExitUsage, "edit: --after-frames must be >= 1");
-  if (a.options.bench_frames < 0) throw CommandError(kExitUsage, "edit: --bench-frames must be >= 0");
-  if (!(a.options.autosave_interval > 0.0)) throw CommandError(kExitUsage, "edit: --autosave must be > 0 seconds");
+  // Every number has a range: a window larger than any screen or swapchain aborts in the
+  // driver, a frame count of billions never ends.
+  if (a.options.width < 320 || a.options.width > kMaxEditWindowSide || a.options.height < 240 ||
+      a.options.height > kMaxEditWindowSide) {
+    throw CommandError(kExitUsage, "edit: --width " + std::to_string(a.options.width) + " --height " +
+                                       std::to_string(a.options.height) + " is out of range (320.." +
+                                       std::to_string(kMaxEditWindowSide) + " by 240.." + std::to_string(kMaxEditWindowSide) + ")");
+  }
+  if (a.options.after_frames < 1 || a.options.after_frames > kMaxEditFrames) {
+    throw CommandError(kExitUsage, "edit: --after-frames must be in [1, " + std::to_string(kMaxEditFrames) + "]");
+  }
+  if (a.options.bench_frames < 0 || a.options.bench_frames > kMaxEditFrames) {
+    throw CommandError(kExitUsage, "edit: --bench-frames must be in [0, " + std::to_string(kMaxEditFrames) + "]");
+  }
+  if (!(a.options.autosave_interval > 0.0 && a.options.autosave_interval <= 86400.0)) {
+    throw CommandError(kExitUsage, "edit: --autosave must be in (0, 86400] seconds");
+  }
+  if (!(a.options.viewport_scale > 0.0 && a.options.viewport_scale <= 1.0)) {
+    throw CommandError(kExitUsage, "edit: --viewport-scale must be in (0, 1]");
+  }
+  // The screenshot's path is checked before the window opens (a FIFO, a device, a
+  // dangling link: core/io/file_io.h).
+  if (!a.options.screenshot.empty()) {
+    if (auto why = check_save_target(a.options.screenshot)) throw CommandError(kExitUsage, "edit: --screenshot: " + why->message);
+  }
   ui::EditorModel model;
   if (a.file.empty()) {
     model.reset(make_demo_performance(), "");
@@ -65,10 +91,10 @@ const bool registered = register_command({"edit", "Open the editor window (timel
       auto a = std::make_shared<EditArgs>();
       sub.add_option("file", a->file, "Performance file to edit (default: the built-in demo)");
       sub.add_option("--screenshot", a->options.screenshot, "Write the window to this PNG after --after-frames frames, then exit");
-      sub.add_option("--after-frames", a->options.after_frames, "Frames before the screenshot (default 5)");
-      sub.add_option("--bench-frames", a->options.bench_frames, "Time this many frames (playing, no vsync) and print median/p95");
-      sub.add_option("--width", a->options.width, "Window width (default 1280)");
-      sub.add_option("--height", a->options.height, "Window height (default 720)");
+      sub.add_option("--after-frames", a->options.after_frames, "Frames before the screenshot, 1..1000000 (default 5)");
+      sub.add_option("--bench-frames", a->options.bench_frames, "Time this many frames (playing, no vsync; up to 1000000) and print median/p95");
+      sub.add_option("--width", a->options.width, "Window width, 320..8192 (default 1280)");
+      sub.add_option("--height", a->options.height, "Window height, 240..8192 (default 720)");
       sub.add_option("--autosave", a->options.autosave_interval, "Seconds of edits between autosaves to FILE.autosave (default 30)");
       sub.add_flag("--no-recover", a->no_recover, "Do not offer to recover a newer FILE.autosave");
       sub.add_option("--viewport-scale", a->options.viewport_scale, "Render the 3D view at this fraction of its size and scale it up (default 1)");

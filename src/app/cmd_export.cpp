@@ -183,11 +183,13 @@ int run_export(const ExportOptions& o) {
     }
   }
 
-  std::optional<Performance> loaded = load_performance_or_demo(o.file);
+  std::string text;  // the file, read once
+  std::optional<Performance> loaded = load_performance_or_demo(o.file, &text);
   if (!loaded) return kExitUsage;
   Performance perf = std::move(*loaded);
   if (!o.file.empty()) {
-    const std::vector<PerformanceError> jumps = check_routine_jumps_of_file(perf, o.file);
+    const std::vector<PerformanceError> jumps = check_routine_jumps(perf, o.file, text);
+    text = std::string();
     if (!jumps.empty()) {
       for (const PerformanceError& e : jumps) std::fprintf(stderr, "%s\n", e.to_string().c_str());
       return kExitUsage;

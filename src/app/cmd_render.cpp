@@ -6,6 +6,7 @@
 #include "app/render_command.h"
 #include "app/spawn.h"
 #include "app/video_audio.h"
+#include "app/video_output.h"
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
@@ -76,7 +77,7 @@ class PngWriter {
       std::string error;
       bool written = false;
       try {
-        const render::Status s = render::write_png(job.path, job.w, job.h, job.rgba);
+        const render::Status s = render::write_png(job.path, job.w, job.h, job.rgba, false);
         written = static_cast<bool>(s);
         error = s.message;
       } catch (const std::bad_alloc&) {
@@ -169,6 +170,10 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   if (ec || !std::filesystem::is_directory(o.out_dir)) {
     throw CommandError(kExitFailure, "render: cannot create output directory " + o.out_dir + " (" + ec.message() + ")");
   }
+
+  // The video's path is checked, and its temporary made, before any frame is rendered.
+  VideoOutput video;
+  if (!o.video.empty()) video.prepare(o.video);
 
   render::Instance instance;
   render::InstanceOptions instance_options;
@@ -269,13 +274,7 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
     }
     for (const std::string& a : audio_out) argv.push_back(a);
     for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"}) argv.push_back(a);
-    argv.push_back("file:" + o.video);
-    std::string spawn_error;
-    const int status = run_program(argv, &spawn_error);
-    if (status != 0) {
-      throw CommandError(kExitFailure, "render: ffmpeg failed to write " + o.video +
-                                           (status < 0 ? " (" + spawn_error + ")" : " (exit status " + std::to_string(status) + ")"));
-    }
+    video.encode(std::move(argv));
   }
   return kExitOk;
 }

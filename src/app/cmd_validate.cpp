@@ -12,9 +12,11 @@ namespace meihua::app {
 namespace {
 
 int run_validate(const std::string& path) {
-  const PerformanceLoadResult r = load_performance(path);
+  // The file is read once: the checks below locate their errors in the same text.
+  std::string text;
+  const PerformanceLoadResult r = load_performance(path, &text);
   // A routine jump its v0 cannot make (found by planning the routine) is an error too.
-  const std::vector<PerformanceError> jumps = r.ok() ? check_routine_jumps_of_file(*r.performance, path)
+  const std::vector<PerformanceError> jumps = r.ok() ? check_routine_jumps(*r.performance, path, text)
                                                      : std::vector<PerformanceError>{};
   for (const PerformanceError& e : jumps) std::fprintf(stderr, "%s\n", e.to_string().c_str());
   if (!jumps.empty()) return kExitUsage;

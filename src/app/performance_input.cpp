@@ -7,9 +7,9 @@
 
 namespace meihua::app {
 
-std::optional<Performance> load_performance_or_demo(const std::string& file) {
+std::optional<Performance> load_performance_or_demo(const std::string& file, std::string* text) {
   if (file.empty()) return make_demo_performance();
-  PerformanceLoadResult r = load_performance(file);
+  PerformanceLoadResult r = load_performance(file, text);
   if (!r.ok()) {
     for (const PerformanceError& e : r.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
     return std::nullopt;

@@ -10,7 +10,8 @@
 namespace meihua::app {
 
 // The performance in `file` (every located error printed to stderr, one a line, and
-// nullopt when it does not load), or the demo performance for "".
-std::optional<Performance> load_performance_or_demo(const std::string& file);
+// nullopt when it does not load), or the demo performance for "". `text` (optional): the
+// file's text, as read (empty for the demo).
+std::optional<Performance> load_performance_or_demo(const std::string& file, std::string* text = nullptr);
 
 }  // namespace meihua::app

@@ -1,7 +1,11 @@
 // meihua app: starting external programs (ffmpeg) without a shell.
 //
-// The program gets an argument vector (posix_spawnp), so no character of a file name is
-// ever interpreted: a path with an apostrophe, a space or "$(...)" is passed as it is.
+// The program gets an argument vector (fork + execv of the path found in $PATH), so no
+// character of a file name is ever interpreted: a path with an apostrophe, a space or
+// "$(...)" is passed as it is. The child ends with meihua on every path out: it is started
+// with PR_SET_PDEATHSIG (SIGKILL when meihua dies, by any signal or exit, even SIGKILL),
+// and a SIGINT, SIGTERM or SIGHUP that reaches meihua while it waits is passed on to the
+// child, whatever `remove_on_signal` names is removed, and meihua then dies of that signal.
 #pragma once
 
 #include <string>
@@ -9,13 +13,20 @@
 
 namespace meihua::app {
 
-// Whether `name` is an executable file in one of the folders of $PATH (or, when it
-// contains a '/', at that path).
+// The executable file `name` is found as in $PATH (or, when it contains a '/', `name`
+// itself when executable); "" when there is none.
+std::string program_path(const std::string& name);
+// Whether program_path(name) finds one.
 bool find_program(const std::string& name);
 
 // Runs argv[0] (looked up in $PATH) with `argv`, waits for it and returns its exit status
 // (128 + signal number when a signal ended it). -1 when it could not be started;
-// `error` then says why.
-int run_program(const std::vector<std::string>& argv, std::string* error);
+// `error` then says why. `remove_on_signal` (may be ""): a file removed should a signal
+// end meihua while the program runs (the temporary the program writes).
+// `first_error_line` (may be null): the program's standard error is read through a pipe
+// instead of shown, and its first non-empty line (ffmpeg's first error is the cause; what
+// follows are consequences) is kept here, for a one-line message.
+int run_program(const std::vector<std::string>& argv, std::string* error, const std::string& remove_on_signal = "",
+                std::string* first_error_line = nullptr);
 
 }  // namespace meihua::app

@@ -1,5 +1,7 @@
 #include "audio/decode.h"
 
+#include "core/io/file_io.h"
+
 #include <sndfile.h>
 
 #include <fcntl.h>
@@ -143,26 +145,23 @@ AudioResult decode_audio_file(const std::string& path) {
     result.error = path + ": " + std::move(message);
     return result;
   };
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below anyway.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return fail(std::string("cannot open: ") + std::strerror(errno));
+  // Its type is checked before it is opened (a device can act on being opened), then
+  // opened without blocking and checked again (core/io/file_io.h).
+  int fd = -1;
+  if (auto why = open_regular_file(path, fd)) {
+    return fail(why->message == "is a directory, not a regular file" ? "is a directory, not an audio file" : why->message);
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int e = errno;
     ::close(fd);
     return fail(std::string("cannot stat: ") + std::strerror(e));
   }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return fail(S_ISDIR(st.st_mode) ? "is a directory, not an audio file" : "is not a regular file");
-  }
   if (static_cast<uint64_t>(st.st_size) > kMaxAudioFileBytes) {
     ::close(fd);
     return fail("the file is " + std::to_string(static_cast<uint64_t>(st.st_size) >> 20) + " MiB, more than the " +
                 std::to_string(kMaxAudioFileBytes >> 20) + " MiB an audio file may hold");
   }
-  const int flags = ::fcntl(fd, F_GETFL);
-  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   SF_INFO info{};
   // SF_FALSE: libsndfile leaves the descriptor to us, on success and on failure alike.
   SNDFILE* file = sf_open_fd(fd, SFM_READ, &info, SF_FALSE);

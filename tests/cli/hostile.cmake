@@ -80,3 +80,33 @@ add_test(NAME cli.hostile.sample_streams COMMAND bash -c "
   echo \"$ends\"
   [ \"$ends\" = '{\"poles\":[{\"]}' ]")
 set_tests_properties(cli.hostile.sample_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+
+# Every output on a full file system (a 300 KiB tmpfs mounted as root): exit 1, one
+# line, the good file it would have replaced intact, no temporary. Skipped only when it
+# cannot mount outside CI.
+set(_hostile_xvfb "")
+if(TARGET meihua_ui)
+  find_program(MEIHUA_XVFB_RUN xvfb-run)
+  if(MEIHUA_XVFB_RUN)
+    set(_hostile_xvfb ${MEIHUA_XVFB_RUN})
+  endif()
+endif()
+add_test(NAME cli.hostile.full_disk COMMAND bash ${_hostile_scripts}/hostile_full_disk.sh $<TARGET_FILE:meihua>
+         ${_hostile_scratch}/full_disk ${_hostile_xvfb})
+set_tests_properties(cli.hostile.full_disk PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
+                     TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^skipped: ")
+
+# FIFOs and devices as outputs: refused at once with one line; ffmpeg ends with meihua.
+add_test(NAME cli.hostile.fifo_outputs COMMAND bash ${_hostile_scripts}/hostile_fifo_outputs.sh $<TARGET_FILE:meihua>
+         ${_hostile_scratch}/fifo_outputs ${_hostile_xvfb})
+set_tests_properties(cli.hostile.fifo_outputs PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
+                     TIMEOUT 600)
+
+# validate and export read their file once (an inotify watch counts the opens).
+add_executable(hostile_read_once ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_read_once.cpp)
+target_link_libraries(hostile_read_once PRIVATE meihua_warnings)
+add_test(NAME cli.hostile.read_once COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/read_once'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/perf.json\" >/dev/null
+  $<TARGET_FILE:hostile_read_once> $<TARGET_FILE:meihua> \"$d/perf.json\" \"$d\"")
+set_tests_properties(cli.hostile.read_once PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)

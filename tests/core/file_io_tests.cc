@@ -7,11 +7,14 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -151,11 +154,153 @@ TEST(SaveFile, WritesThroughASymlinkToItsTarget) {
   EXPECT_EQ(st.st_mode & 07777, 0600u);
   EXPECT_TRUE(temporaries(dir).empty());
   EXPECT_TRUE(temporaries(dir + "/real").empty());
-  // A dangling link: the save creates its target.
-  fs::create_symlink("real/later.json", dir + "/later.json");
-  ASSERT_EQ(write_file_atomically(dir + "/later.json", "x\n"), std::nullopt);
-  EXPECT_EQ(read_text(dir + "/real/later.json"), "x\n");
-  EXPECT_TRUE(fs::is_symlink(dir + "/later.json"));
+  // A chain of two links ends at the same file.
+  fs::create_symlink("perf.json", dir + "/again.json");
+  ASSERT_EQ(write_file_atomically(dir + "/again.json", "newer\n"), std::nullopt);
+  EXPECT_EQ(read_text(real), "newer\n");
+  EXPECT_TRUE(fs::is_symlink(dir + "/again.json"));
+}
+
+// The link rule: through a link only to an existing regular file; a dangling link, a
+// loop and a link to a FIFO are refused with one line, and nothing is created or changed.
+TEST(SaveFile, RefusesDanglingLinksLoopsAndLinksToNonFiles) {
+  const std::string dir = scratch_dir("badlinks");
+  const std::string dangling = dir + "/later.json";
+  fs::create_symlink("real/later.json", dangling);
+  auto e = write_file_atomically(dangling, "x\n");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->message, "cannot save " + dangling + ": it is a symlink to a file that does not exist");
+  EXPECT_FALSE(fs::exists(dir + "/real"));
+  EXPECT_TRUE(fs::is_symlink(dangling));
+
+  const std::string loop = dir + "/loop.json";
+  fs::create_symlink("loop2.json", loop);
+  fs::create_symlink("loop.json", dir + "/loop2.json");
+  e = write_file_atomically(loop, "x\n");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->message, "cannot save " + loop + ": it is a loop of symlinks (or a chain of more than 40)");
+  EXPECT_TRUE(fs::is_symlink(loop));
+  EXPECT_EQ(fs::read_symlink(loop), "loop2.json");
+
+  const std::string fifo = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const std::string to_fifo = dir + "/to_fifo.json";
+  fs::create_symlink("pipe", to_fifo);
+  e = within_seconds([&] { return write_file_atomically(to_fifo, "x\n"); });
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->message, "cannot save over " + to_fifo + ": it is a symlink to something that is a FIFO (named pipe), not a regular file");
+  EXPECT_TRUE(fs::is_symlink(to_fifo));
+
+  const std::string to_dir = dir + "/to_dir.json";
+  fs::create_symlink(".", to_dir);
+  e = write_file_atomically(to_dir, "x\n");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->message, "cannot save over " + to_dir + ": it is a symlink to something that is a directory, not a regular file");
+  e = write_file_atomically(dir, "x\n");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->message, "cannot save over " + dir + ": is a directory, not a regular file");
+  EXPECT_TRUE(temporaries(dir).empty());
+  EXPECT_EQ(e->message.find('\n'), std::string::npos);
+}
+
+// Names up to the longest a folder takes (255 bytes) are saved: the temporary's name is
+// shortened (a prefix and a hash) where ".NAME.XXXXXX.meihua-tmp" would be too long.
+TEST(SaveFile, SavesNamesOfEveryLegalLength) {
+  const std::string dir = scratch_dir("longnames");
+  for (size_t length : {200u, 236u, 237u, 240u, 250u, 255u}) {
+    const std::string name = std::string(length - 5, 'n') + ".json";
+    const std::string path = dir + "/" + name;
+    ASSERT_EQ(write_file_atomically(path, "one\n"), std::nullopt) << length;
+    ASSERT_EQ(write_file_atomically(path, "two\n"), std::nullopt) << length;
+    EXPECT_EQ(read_text(path), "two\n") << length;
+  }
+  EXPECT_TRUE(temporaries(dir).empty());
+  // The shortened temporaries are still recognised (as stale ones must be) and not
+  // confused with those of another long name that shares the prefix.
+  const std::string a(250, 'a'), b = std::string(249, 'a') + "b";
+  bool seen = false;
+  AtomicFile f;
+  ASSERT_EQ(f.open(dir + "/" + a), std::nullopt);
+  const std::string tmp = fs::path(f.temporary_path()).filename().string();
+  EXPECT_LE(tmp.size(), 255u);
+  EXPECT_TRUE(is_save_temporary_name(tmp, a));
+  EXPECT_FALSE(is_save_temporary_name(tmp, b));
+  seen = fs::exists(f.temporary_path());
+  EXPECT_TRUE(seen);
+  f.abandon();
+  EXPECT_FALSE(fs::exists(dir + "/" + a));
+  EXPECT_TRUE(temporaries(dir).empty());
+}
+
+// Four writers saving one file at once: every save succeeds (no save removes another's
+// temporary as stale: a temporary is locked before it has a name), the file is always
+// one complete version, and nothing is left.
+TEST(SaveFile, ConcurrentSavesOfOneFileAllSucceed) {
+  const std::string dir = scratch_dir("concurrent");
+  const std::string path = dir + "/perf.json";
+  write_text(path, "start\n");
+  std::atomic<int> failures{0};
+  std::string first_failure;
+  std::mutex m;
+  std::vector<std::thread> writers;
+  for (int w = 0; w < 4; ++w) {
+    writers.emplace_back([&, w] {
+      const std::string text = "writer " + std::to_string(w) + std::string(2000, 'x') + "\n";
+      for (int i = 0; i < 400; ++i) {
+        if (auto e = write_file_atomically(path, text, false)) {
+          ++failures;
+          std::lock_guard lock(m);
+          if (first_failure.empty()) first_failure = e->message;
+        }
+      }
+    });
+  }
+  for (auto& t : writers) t.join();
+  EXPECT_EQ(failures.load(), 0) << first_failure;
+  const std::string end = read_text(path);
+  EXPECT_EQ(end.size(), 2009u);
+  EXPECT_TRUE(temporaries(dir).empty());
+}
+
+// An AtomicFile never committed leaves the target as it was and no temporary.
+TEST(SaveFile, AnAbandonedSaveChangesNothing) {
+  const std::string dir = scratch_dir("abandon");
+  const std::string path = dir + "/perf.json";
+  write_text(path, "old\n");
+  {
+    AtomicFile f;
+    ASSERT_EQ(f.open(path), std::nullopt);
+    ASSERT_EQ(f.write("half a n"), std::nullopt);
+    EXPECT_EQ(temporaries(dir).size(), 1u);
+  }
+  EXPECT_EQ(read_text(path), "old\n");
+  EXPECT_TRUE(temporaries(dir).empty());
+}
+
+// Opening for reading looks first: a FIFO (or a device) is refused without being opened
+// at all (inotify sees no open), and the descriptor of a regular file is returned.
+TEST(ReadRegularFile, ChecksTheTypeBeforeOpening) {
+  const std::string dir = scratch_dir("nopen");
+  const std::string fifo = dir + "/drum.wav";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  ASSERT_GE(in, 0);
+  ASSERT_GE(::inotify_add_watch(in, fifo.c_str(), IN_OPEN), 0);
+  int fd = -1;
+  const auto why = within_seconds([&] { return open_regular_file(fifo, fd); });
+  ASSERT_TRUE(why.has_value());
+  EXPECT_EQ(why->message, "is a FIFO (named pipe), not a regular file");
+  EXPECT_EQ(fd, -1);
+  char buf[4096];
+  EXPECT_LT(::read(in, buf, sizeof buf), 0) << "the FIFO was opened";
+  ::close(in);
+  const std::string file = dir + "/ok.txt";
+  write_text(file, "abc");
+  ASSERT_EQ(open_regular_file(file, fd), std::nullopt);
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(::read(fd, buf, sizeof buf), 3);
+  EXPECT_EQ(::fcntl(fd, F_GETFL) & O_NONBLOCK, 0);
+  ::close(fd);
 }
 
 TEST(SaveFile, RemovesStaleTemporariesButNotLiveOnes) {

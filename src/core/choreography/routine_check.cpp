@@ -2,7 +2,8 @@
 
 #include "core/choreography/choreography.h"
 
-#include <cstdio>
+#include "core/io/file_io.h"
+#include "core/io/performance_io.h"
 
 namespace meihua {
 
@@ -31,12 +32,9 @@ std::vector<PerformanceError> check_routine_jumps(const Performance& performance
 std::vector<PerformanceError> check_routine_jumps_of_file(const Performance& performance, const std::string& path) {
   if (performance.routine.empty()) return {};
   std::string text;
-  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-    char buf[1 << 16];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() < kMaxPerformanceFileBytes) text.append(buf, n);
-    std::fclose(f);
-  }
+  // Read like the loader reads (a regular file only, never blocking on a FIFO); without
+  // the text the error has no position.
+  if (read_regular_file(path, kMaxPerformanceFileBytes, text)) text.clear();
   return check_routine_jumps(performance, path, text);
 }
 

@@ -8,6 +8,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <cstdio>
+#include <ctime>
 #include <random>
 
 namespace meihua {
@@ -62,23 +64,128 @@ std::string join(const std::string& folder, const std::string& name) {
   return folder == "/" ? "/" + name : folder + "/" + name;
 }
 
+// The longest file name a folder takes (NAME_MAX on Linux file systems).
+constexpr size_t kMaxNameBytes = 255;
+
+// What a temporary's name for target `base` starts with: ".BASE." or, when that would
+// make the name too long for the folder, ".PREFIX~HASH." (a prefix of BASE and a hash
+// of all of it), so a target of any legal name length can be saved.
+std::string temporary_stem(std::string_view base) {
+  const size_t fixed = 1 + 1 + kTempRandomChars + std::string_view(kTempSuffix).size();
+  std::string stem = ".";
+  if (base.size() + fixed <= kMaxNameBytes) {
+    stem.append(base);
+    stem.push_back('.');
+    return stem;
+  }
+  uint32_t h = 2166136261u;  // FNV-1a
+  for (const char c : base) h = (h ^ static_cast<uint8_t>(c)) * 16777619u;
+  char hash[9];
+  std::snprintf(hash, sizeof hash, "%08x", h);
+  const size_t keep = kMaxNameBytes - fixed - 1 - 8;
+  stem.append(base.substr(0, keep));
+  stem.push_back('~');
+  stem.append(hash);
+  stem.push_back('.');
+  return stem;
+}
+
+// Whether the file system of `folder` has O_TMPFILE, so that its saves lock their
+// temporaries before naming them (see create_locked_temporary).
+bool names_temporaries_locked(const std::string& folder) {
+  const int fd = ::open(folder.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd < 0) return false;
+  ::close(fd);
+  return true;
+}
+
+// Where names come before locks (no O_TMPFILE): an unlocked temporary so young and empty
+// that it may be a save that has just created it and not yet locked it.
+bool may_be_a_starting_save(const struct stat& st) {
+  if (st.st_size != 0) return false;
+  struct timespec now {};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  return now.tv_sec - st.st_ctim.tv_sec < 5;
+}
+
 // Removes temporaries of ours for `base` in `folder` whose writer is gone: a live save
-// holds an exclusive flock on its temporary, a killed one's lock went with it.
+// holds an exclusive flock on its temporary from before the temporary has a name, a
+// killed one's lock went with it.
 void remove_stale_temporaries(const std::string& folder, const std::string& base) {
   DIR* d = ::opendir(folder.c_str());
   if (!d) return;
+  int locked_first = -1;  // names_temporaries_locked(folder), asked once when needed
   while (const dirent* e = ::readdir(d)) {
     if (!is_save_temporary_name(e->d_name, base)) continue;
     const std::string path = join(folder, e->d_name);
     const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) continue;  // a link of that name (O_NOFOLLOW) or gone: not ours to touch
     struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-      ::unlink(path.c_str());
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_EX | LOCK_NB) == 0 &&
+        !(may_be_a_starting_save(st) && !(locked_first < 0 ? (locked_first = names_temporaries_locked(folder)) : locked_first))) {
+      // Still the file we locked? (A save may have renamed it over its target meanwhile
+      // and another temporary taken the name.)
+      struct stat now {};
+      if (::lstat(path.c_str(), &now) == 0 && now.st_dev == st.st_dev && now.st_ino == st.st_ino) ::unlink(path.c_str());
     }
     ::close(fd);
   }
   ::closedir(d);
+}
+
+// The path of the file behind `fd`, as the kernel resolved it.
+std::optional<std::string> path_of_descriptor(int fd) {
+  const std::string proc = "/proc/self/fd/" + std::to_string(fd);
+  std::string out(4096, '\0');
+  const ssize_t n = ::readlink(proc.c_str(), out.data(), out.size());
+  if (n <= 0 || static_cast<size_t>(n) >= out.size() || out[0] != '/') return std::nullopt;
+  out.resize(static_cast<size_t>(n));
+  return out;
+}
+
+// Creates a temporary in `folder` for target `base`, locked before it has a name: an
+// O_TMPFILE file is locked, then linked in under a fresh unique name. Where the file
+// system has no O_TMPFILE, a name is created exclusively (O_EXCL, so never through a
+// link) and locked right after. Returns the descriptor and sets `tmp`, or -1 and `err`.
+int create_locked_temporary(const std::string& folder, const std::string& base, std::string& tmp, int& err) {
+  static const char kChars[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::random_device seed;
+  std::mt19937_64 rng((static_cast<uint64_t>(seed()) << 32) ^ seed() ^ static_cast<uint64_t>(::getpid()));
+  const std::string stem = temporary_stem(base);
+  auto fresh_name = [&] {
+    std::string name = stem;
+    for (size_t i = 0; i < kTempRandomChars; ++i) name += kChars[rng() % (sizeof kChars - 1)];
+    return join(folder, name + kTempSuffix);
+  };
+  int fd = ::open(folder.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0666);
+  if (fd >= 0) {
+    ::flock(fd, LOCK_EX);
+    const std::string proc = "/proc/self/fd/" + std::to_string(fd);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      tmp = fresh_name();
+      if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) == 0) return fd;
+      err = errno;
+      if (err != EEXIST) break;
+    }
+    ::close(fd);
+    // No /proc, or linking refused: the exclusive name below.
+    if (err != ENOENT && err != EPERM && err != EXDEV && err != EOPNOTSUPP) return -1;
+  } else {
+    err = errno;
+    // EOPNOTSUPP/EISDIR/EINVAL: no O_TMPFILE on this file system; anything else (no such
+    // folder, no permission, no space) fails the same way below and is reported there.
+  }
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    tmp = fresh_name();
+    fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::flock(fd, LOCK_EX);
+      return fd;
+    }
+    err = errno;
+    if (err != EEXIST) break;
+  }
+  return -1;
 }
 
 }  // namespace
@@ -90,8 +197,8 @@ std::optional<Error> check_regular_file(const std::string& path) {
   return std::nullopt;
 }
 
-std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes, std::string& out) {
-  out.clear();
+std::optional<Error> open_regular_file(const std::string& path, int& fd) {
+  fd = -1;
   if (path.empty()) return std::string("cannot open: the file name is empty");
   // Look before opening: opening a FIFO for reading blocks until a writer comes, and
   // opening a device can have effects of its own.
@@ -102,6 +209,20 @@ std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) return "cannot stat: " + errno_text(errno);
   if (std::string why = not_regular_reason(st.st_mode); !why.empty()) return why;
+  const int flags = ::fcntl(f.fd, F_GETFL);
+  if (flags >= 0) ::fcntl(f.fd, F_SETFL, flags & ~O_NONBLOCK);
+  fd = f.fd;
+  f.fd = -1;
+  return std::nullopt;
+}
+
+std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes, std::string& out) {
+  out.clear();
+  int raw = -1;
+  if (auto why = open_regular_file(path, raw)) return why;
+  Fd f(raw);
+  struct stat st {};
+  if (::fstat(f.fd, &st) != 0) return "cannot stat: " + errno_text(errno);
   if (static_cast<uint64_t>(st.st_size) > max_bytes) return size_reason(static_cast<uint64_t>(st.st_size), max_bytes);
   out.resize(static_cast<size_t>(st.st_size));
   size_t got = 0;
@@ -131,18 +252,43 @@ std::optional<Error> read_regular_file(const std::string& path, size_t max_bytes
   return std::nullopt;
 }
 
-std::string resolve_save_target(const std::string& path) {
-  std::string p = path;
-  for (int hops = 0; hops < 40; ++hops) {
-    struct stat st {};
-    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
-    std::string link(static_cast<size_t>(st.st_size > 0 ? st.st_size : 255) + 1, '\0');
-    const ssize_t n = ::readlink(p.c_str(), link.data(), link.size());
-    if (n <= 0) return p;
-    link.resize(static_cast<size_t>(n));
-    p = link[0] == '/' ? link : join(folder_of(p), link);
+std::optional<Error> check_save_target(const std::string& path, std::string* target) {
+  if (path.empty()) return std::string("cannot save: the file name is empty");
+  if (target) *target = path;
+  const std::string base = name_of(path);
+  if (base.empty() || base == "." || base == "..") return "cannot save " + path + ": not a file name";
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return std::nullopt;  // a new file (its folder is checked on creation)
+    return "cannot save " + path + ": " + errno_text(errno);
   }
-  return p;  // a loop of links: the save fails on it with the system's message
+  if (S_ISREG(st.st_mode)) return std::nullopt;
+  if (!S_ISLNK(st.st_mode)) return "cannot save over " + path + ": " + not_regular_reason(st.st_mode);
+  // A link: the kernel follows it (O_PATH opens nothing, so no FIFO or device is touched),
+  // with its own rules (fs.protected_symlinks in sticky folders).
+  Fd f(::open(path.c_str(), O_PATH | O_CLOEXEC));
+  if (f.fd < 0) {
+    const int e = errno;
+    if (e == ENOENT) return "cannot save " + path + ": it is a symlink to a file that does not exist";
+    if (e == ELOOP) return "cannot save " + path + ": it is a loop of symlinks (or a chain of more than 40)";
+    return "cannot save " + path + ": cannot follow its symlink: " + errno_text(e);
+  }
+  struct stat end {};
+  if (::fstat(f.fd, &end) != 0) return "cannot save " + path + ": " + errno_text(errno);
+  if (!S_ISREG(end.st_mode)) return "cannot save over " + path + ": it is a symlink to something that " + not_regular_reason(end.st_mode);
+  std::optional<std::string> real = path_of_descriptor(f.fd);
+  struct stat check {};
+  if (!real || ::lstat(real->c_str(), &check) != 0 || check.st_dev != end.st_dev || check.st_ino != end.st_ino) {
+    return "cannot save " + path + ": cannot tell where its symlink ends";
+  }
+  if (target) *target = *real;
+  return std::nullopt;
+}
+
+std::string resolve_save_target(const std::string& path) {
+  std::string target;
+  if (check_save_target(path, &target)) return path;
+  return target;
 }
 
 void remove_stale_save_temporaries(const std::string& path) {
@@ -154,86 +300,102 @@ void remove_stale_save_temporaries(const std::string& path) {
 }
 
 bool is_save_temporary_name(std::string_view name, std::string_view base) {
-  // .BASE.XXXXXX.meihua-tmp
+  // STEM + XXXXXX + .meihua-tmp, STEM = ".BASE." or, for long names, ".PREFIX~HASH."
   const std::string_view suffix = kTempSuffix;
-  if (name.size() != 1 + base.size() + 1 + kTempRandomChars + suffix.size()) return false;
-  if (name[0] != '.' || name.substr(1, base.size()) != base || name[1 + base.size()] != '.') return false;
+  const std::string stem = temporary_stem(base);
+  if (name.size() != stem.size() + kTempRandomChars + suffix.size()) return false;
+  if (name.substr(0, stem.size()) != stem) return false;
   return name.substr(name.size() - suffix.size()) == suffix;
 }
 
-std::optional<Error> write_file_atomically(const std::string& path, std::string_view text) {
-  if (path.empty()) return std::string("cannot save: the file name is empty");
-  const std::string target = resolve_save_target(path);
-  const std::string folder = folder_of(target);
-  const std::string base = name_of(target);
-  if (base.empty() || base == "." || base == "..") return "cannot save " + path + ": not a file name";
+std::optional<Error> AtomicFile::fail(const std::string& what, int e) {
+  abandon();
+  return what + " " + path_ + ": " + errno_text(e);
+}
+
+std::optional<Error> AtomicFile::open(const std::string& path, bool sync) {
+  abandon();
+  path_ = path;
+  sync_ = sync;
+  if (auto why = check_save_target(path, &target_)) return why;
+  folder_ = folder_of(target_);
+  const std::string base = name_of(target_);
 
   struct stat old {};
-  const bool exists = ::stat(target.c_str(), &old) == 0;
-  // A directory is left to rename() to refuse; a FIFO or a device is never replaced.
-  if (exists && !S_ISREG(old.st_mode) && !S_ISDIR(old.st_mode)) return "cannot save over " + path + ": " + not_regular_reason(old.st_mode);
+  existed_ = ::stat(target_.c_str(), &old) == 0 && S_ISREG(old.st_mode);
 
-  remove_stale_temporaries(folder, base);
+  remove_stale_temporaries(folder_, base);
 
-  // A unique name, created exclusively: O_EXCL fails on anything already there, a
-  // symlink included, so the temporary can never be someone else's file.
-  static const char kChars[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
-  std::random_device seed;
-  std::mt19937_64 rng((static_cast<uint64_t>(seed()) << 32) ^ seed() ^ static_cast<uint64_t>(::getpid()));
-  std::string tmp;
-  int fd = -1;
   int err = 0;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    std::string name = "." + base + ".";
-    for (size_t i = 0; i < kTempRandomChars; ++i) name += kChars[rng() % (sizeof kChars - 1)];
-    name += kTempSuffix;
-    tmp = join(folder, name);
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    err = errno;
-    if (fd < 0 && err != EEXIST) break;
+  fd_ = create_locked_temporary(folder_, base, tmp_, err);
+  if (fd_ < 0) {
+    tmp_.clear();
+    return "cannot create a temporary file in " + folder_ + " for " + base + ": " + errno_text(err);
   }
-  if (fd < 0) return "cannot create a temporary file in " + folder + " for " + base + ": " + errno_text(err);
-  // Held until close: tells a later save this temporary is being written, not stale.
-  ::flock(fd, LOCK_EX);
-
-  auto abandon = [&](const std::string& what, int e) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return what + " " + tmp + ": " + errno_text(e);
-  };
-  if (exists && S_ISREG(old.st_mode)) {
+  if (existed_) {
     // Keep the target's owner where we may (else the file stays ours), then its mode.
-    if (::fchown(fd, old.st_uid, old.st_gid) != 0) {
+    if (::fchown(fd_, old.st_uid, old.st_gid) != 0) {
       // Not ours to give away: keep the permission bits below all the same.
     }
-    if (::fchmod(fd, old.st_mode & 07777) != 0) return abandon("cannot set the mode of", errno);
-  }
-  size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return abandon("cannot write", errno);
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0) return abandon("cannot fsync", errno);
-  if (::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int e = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return "cannot rename " + tmp + " over " + target + ": " + errno_text(e);
-  }
-  if (::close(fd) != 0) {
-    // The data was fsync'ed and the rename is done; a failing close cannot undo either.
-  }
-  // Make the rename itself durable.
-  const int dfd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+    if (::fchmod(fd_, old.st_mode & 07777) != 0) return fail("cannot set the mode of the temporary for", errno);
   }
   return std::nullopt;
+}
+
+std::optional<Error> AtomicFile::write(std::string_view bytes) {
+  if (fd_ < 0) return "cannot write " + path_ + ": the file is not open";
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail("cannot write", errno);
+    }
+    if (n == 0) return fail("cannot write", EIO);
+    written += static_cast<size_t>(n);
+  }
+  return std::nullopt;
+}
+
+std::optional<Error> AtomicFile::commit() {
+  if (fd_ < 0) return "cannot save " + path_ + ": the file is not open";
+  if (sync_ && ::fsync(fd_) != 0) return fail("cannot fsync", errno);
+  // The close is checked before the rename (some file systems report a failed write only
+  // there, and then the old file must stay), on a duplicate: the temporary stays open and
+  // locked until it has been renamed, so no other save takes it for a stale one.
+  if (const int dup = ::dup(fd_); dup < 0 || ::close(dup) != 0) return fail("cannot write", errno);
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0) {
+    const int e = errno;
+    const std::string tmp = tmp_;
+    abandon();
+    return "cannot rename " + tmp + " over " + target_ + ": " + errno_text(e);
+  }
+  ::close(fd_);  // the data is written (and synced when asked); nothing left to report
+  fd_ = -1;
+  tmp_.clear();
+  if (sync_) {
+    // Make the rename itself durable.
+    const int dfd = ::open(folder_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      ::fsync(dfd);
+      ::close(dfd);
+    }
+  }
+  return std::nullopt;
+}
+
+void AtomicFile::abandon() {
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+  tmp_.clear();
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+std::optional<Error> write_file_atomically(const std::string& path, std::string_view text, bool sync) {
+  AtomicFile file;
+  if (auto e = file.open(path, sync)) return e;
+  if (auto e = file.write(text)) return e;
+  return file.commit();
 }
 
 }  // namespace meihua

@@ -65,7 +65,9 @@ constexpr size_t kMaxReportedErrors = 20;
 // Parse and check a performance document. `file_name` only labels the errors.
 PerformanceLoadResult parse_performance(std::string_view text, std::string_view file_name = "<text>");
 // Read `path` and parse it. A file that cannot be read is one error without a position.
-PerformanceLoadResult load_performance(const std::string& path);
+// `text` (optional): receives the text read, for checks that need it again (a file is read
+// once: a second read could find another file, or a FIFO, in its place).
+PerformanceLoadResult load_performance(const std::string& path, std::string* text = nullptr);
 
 // The canonical file text of `performance` (ends with a newline). Non-finite numbers
 // are written as 0; check_performance() tells beforehand whether there are any.

@@ -727,7 +727,7 @@ PerformanceLoadResult parse_performance(std::string_view text, std::string_view 
   return result;
 }
 
-PerformanceLoadResult load_performance(const std::string& path) {
+PerformanceLoadResult load_performance(const std::string& path, std::string* text_out) {
   PerformanceLoadResult result;
   auto fail = [&](std::string message) {
     result.errors.push_back({{"", std::move(message)}, path, {}});
@@ -735,7 +735,9 @@ PerformanceLoadResult load_performance(const std::string& path) {
   };
   std::string text;
   if (auto why = read_regular_file(path, kMaxPerformanceFileBytes, text)) return fail(why->message);
-  return parse_performance(text, path);
+  result = parse_performance(text, path);
+  if (text_out) *text_out = std::move(text);
+  return result;
 }
 
 
