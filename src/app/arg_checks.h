@@ -26,14 +26,16 @@ inline std::string short_number(double v) {
   return buf;
 }
 
-// Parses all of `text` as a finite double.
+// Parses all of `text` as a finite decimal double ("120", "-1.5", "2e3"; an optional
+// leading '+'). Not hexadecimal ("0x78"), not "inf"/"nan", no spaces: strtod would take
+// "0x78" for 120.
 inline std::optional<double> parse_finite(std::string_view text) {
-  if (text.empty()) return std::nullopt;
-  const std::string copy(text);
-  char* end = nullptr;
-  const double v = std::strtod(copy.c_str(), &end);
-  if (end != copy.c_str() + copy.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty() || text.front() == '+') return std::nullopt;
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v == 0.0 ? 0.0 : v;  // -0 is 0
 }
 
 // A finite number in [lo, hi] (or (lo, hi] with open_low). `unit` ends the message.
@@ -45,6 +47,7 @@ inline CLI::Validator finite_in(double lo, double hi, const std::string& unit, b
         if (!v || (open_low ? !(*v > lo) : !(*v >= lo)) || !(*v <= hi)) {
           return "'" + s + "' is not a number in " + range + (unit.empty() ? "" : " " + unit);
         }
+        if (*v == 0.0) s = "0";  // "-0" is stored and printed as 0
         return {};
       },
       "NUMBER in " + range);

@@ -4,6 +4,7 @@
 // built-in demo without FILE) as glTF 2.0 (skinned performer, lion head, stage, one
 // animation) or BVH (the skeleton's motion). Both may be given at once. Prints what was
 // written, which spans were baked and the largest error against `meihua sample`.
+#include "app/arg_checks.h"
 #include "app/command.h"
 #include "app/performance_input.h"
 #include "core/choreography/choreography.h"
@@ -175,12 +176,17 @@ int run_export(const ExportOptions& o) {
   if (o.units != "m" && o.units != "cm") throw CommandError(kExitUsage, "export: --units must be m or cm, not '" + o.units + "'");
   if (o.lod < 6 || o.lod > 512) throw CommandError(kExitUsage, "export: --lod must be in [6, 512] (segments around each ring)");
   if (o.fps != 0.0 && !(o.fps > 0.0 && o.fps <= 1000.0)) throw CommandError(kExitUsage, "export: --fps must be in (0, 1000]");
-  int first = 0, last = -1;
+  int64_t first = 0, last = -1;
   if (!o.frames.empty()) {
-    char extra = 0;
-    if (std::sscanf(o.frames.c_str(), "%d:%d%c", &first, &last, &extra) != 2 || first < 0 || last < first) {
+    // Decimal digits only, each part up to 2^63 - 1: never wrapped, echoed as given.
+    const size_t colon = o.frames.find(':');
+    const std::optional<int64_t> a = colon == std::string::npos ? std::nullopt : parse_int(std::string_view(o.frames).substr(0, colon), 0, INT64_MAX);
+    const std::optional<int64_t> b = colon == std::string::npos ? std::nullopt : parse_int(std::string_view(o.frames).substr(colon + 1), 0, INT64_MAX);
+    if (!a || !b || *b < *a) {
       throw CommandError(kExitUsage, "export: --frames '" + o.frames + "' is not A:B with 0 <= A <= B (e.g. 0:89)");
     }
+    first = *a;
+    last = *b;
   }
 
   std::string text;  // the file, read once
@@ -199,6 +205,20 @@ int run_export(const ExportOptions& o) {
   double start = 0.0, end = 0.0;
   if (const std::string err = frame_range_seconds(perf, fps, first, last, start, end); !err.empty()) {
     throw CommandError(kExitUsage, "export: " + err);
+  }
+  // What a format cannot hold is bad input, refused before any work (exit 2).
+  const double span_frames = std::floor((end - start) * fps + 1e-6) + 1.0;
+  char count[32];
+  std::snprintf(count, sizeof count, "%.0f", span_frames);
+  if (!o.gltf.empty() && span_frames > kMaxBakeFrames) {
+    throw CommandError(kExitUsage, "export: the range has " + std::string(count) + " frames at " + short_number(fps) +
+                                       " fps; a glTF export bakes at most " + std::to_string(kMaxBakeFrames) +
+                                       " (lower --fps or export part of it with --frames)");
+  }
+  if (!o.bvh.empty() && span_frames > kMaxBvhFrames) {
+    throw CommandError(kExitUsage, "export: the range has " + std::string(count) + " frames at " + short_number(fps) +
+                                       " fps; a BVH export writes at most " + std::to_string(kMaxBvhFrames) +
+                                       " (lower --fps or export part of it with --frames)");
   }
   if (!o.gltf.empty()) check_writable(o.gltf);
   if (!o.bvh.empty()) check_writable(o.bvh);

@@ -85,6 +85,14 @@ int run_rhythm(const RhythmOptions& o) {
     drum = track(*a.audio, a.path);
   }
 
+  // Fitting to a drum takes the beats from the drum: a tempo given as well would be
+  // silently overridden, so the pair is refused.
+  if (o.fit && drum && (o.bpm || o.offset)) {
+    throw CommandError(kExitUsage, std::string("rhythm: ") + (o.bpm ? "--bpm" : "--offset") +
+                                       " and --fit-to-drum with a drum do not go together: the fit takes its beats from "
+                                       "the drum (drop " + (o.bpm ? "--bpm" : "--offset") + ", or --fit-to-drum)");
+  }
+
   // The tempo map.
   TempoSettings s = performance_tempo(perf).settings();
   bool tempo_changed = false;
@@ -140,6 +148,12 @@ int run_rhythm(const RhythmOptions& o) {
     }
   }
 
+  // A result that is no valid performance (longer than 24 h, say) is bad input, exit 2; a
+  // failed write exit 1.
+  if (const std::vector<PerformanceError> problems = check_performance(perf); !problems.empty()) {
+    throw CommandError(kExitUsage, "rhythm: not saving " + o.write + ": the result is not a valid performance: " +
+                                       problems.front().Error::to_string());
+  }
   if (auto err = save_performance(perf, o.write)) throw CommandError(kExitFailure, "rhythm: " + err->message);
   const TempoMap tempo = performance_tempo(perf);
   const TempoSettings& t = tempo.settings();
@@ -176,9 +190,10 @@ const bool registered = register_command({"rhythm",
       sub.add_option("--write", o->write, "Where to write the performance")->required()->check(non_empty("--write FILE"));
       return [=] {
         RhythmOptions run = *o;
-        if (b->count()) run.bpm = *bpm;
-        if (f->count()) run.offset = *offset;
-        if (x->count()) run.exaggerate = static_cast<float>(*exaggerate);
+        // (+ 0.0: "-0" is 0, and printed so.)
+        if (b->count()) run.bpm = *bpm + 0.0;
+        if (f->count()) run.offset = *offset + 0.0;
+        if (x->count()) run.exaggerate = static_cast<float>(*exaggerate + 0.0);
         return run_rhythm(run);
       };
     }, 57});

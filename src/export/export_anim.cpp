@@ -129,10 +129,10 @@ glm::vec4 evaluate_curve(const AnimCurve& c, float t) {
   return glm::mix(c.values[i], c.values[i + 1], s);
 }
 
-std::string frame_range_seconds(const Performance& performance, double fps, int first, int last, double& start,
+std::string frame_range_seconds(const Performance& performance, double fps, int64_t first, int64_t last, double& start,
                                 double& end) {
   const double duration = performance.timeline.duration();
-  const int last_available = static_cast<int>(std::floor(duration * fps + 1e-9));
+  const int64_t last_available = static_cast<int64_t>(std::floor(std::min(duration * fps, 1e15) + 1e-9));
   if (first < 0 || (last >= 0 && last < first)) {
     return "--frames " + std::to_string(first) + ":" + std::to_string(last) + " is not a range A:B with 0 <= A <= B";
   }
@@ -142,8 +142,8 @@ std::string frame_range_seconds(const Performance& performance, double fps, int 
     return "--frames " + std::to_string(first) + ":" + std::to_string(last) +
            " is past the end: the performance has frames 0.." + std::to_string(last_available) + " at " + fps_text + " fps";
   }
-  start = first / fps;
-  end = last < 0 ? duration : last / fps;
+  start = static_cast<double>(first) / fps;
+  end = last < 0 ? duration : static_cast<double>(last) / fps;
   return "";
 }
 

@@ -104,7 +104,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
 
 // The frame range [first, last] at `fps` as performance seconds, checked against the
 // performance's length: "" on success, else the one-line reason. last < 0 = the last frame.
-std::string frame_range_seconds(const Performance& performance, double fps, int first, int last, double& start,
+std::string frame_range_seconds(const Performance& performance, double fps, int64_t first, int64_t last, double& start,
                                 double& end);
 
 }  // namespace meihua

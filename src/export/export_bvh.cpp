@@ -124,7 +124,7 @@ std::optional<Error> build_bvh(const Performance& performance, const BvhExportOp
   write_joint(write_joint, joint::pelvis, 0);
 
   const int frames = frame_count(end - o.start, o.fps);
-  constexpr int kMaxFrames = 1000000;  // about 640 bytes of text each
+  constexpr int kMaxFrames = kMaxBvhFrames;
   if (frames <= 0 || frames > kMaxFrames) {
     return "the range has " + std::to_string(frames) + " frames at this rate; a BVH export writes at most " +
            std::to_string(kMaxFrames) + " (lower --fps or export part of it with --frames)";

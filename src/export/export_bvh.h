@@ -27,6 +27,9 @@
 
 namespace meihua {
 
+// The most frames one BVH export writes (about 640 bytes of text each).
+constexpr int kMaxBvhFrames = 1000000;
+
 struct BvhExportOptions {
   double start = 0.0;          // performance seconds of frame 0
   double end = -1.0;           // last time (< 0: the end of the performance)

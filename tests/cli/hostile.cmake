@@ -12,6 +12,13 @@ add_test(NAME cli.hostile.arguments
   COMMAND bash ${_hostile_scripts}/hostile_args.sh $<TARGET_FILE:meihua>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/ARGUMENTS ${_hostile_scratch}/args)
 
+if(TARGET meihua_ui)
+  add_test(NAME cli.hostile.arguments_edit
+    COMMAND bash ${_hostile_scripts}/hostile_args.sh $<TARGET_FILE:meihua>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/ARGUMENTS_EDIT ${_hostile_scratch}/args_edit)
+  set_tests_properties(cli.hostile.arguments_edit PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+endif()
+
 # SIGKILL during `demo --write` 200 times: always the old or the new complete file.
 add_test(NAME cli.hostile.kill_during_save
   COMMAND bash ${_hostile_scripts}/hostile_kill_save.sh $<TARGET_FILE:meihua> ${_hostile_scratch}/kill 200)
@@ -110,3 +117,11 @@ add_test(NAME cli.hostile.read_once COMMAND bash -c "
   $<TARGET_FILE:meihua> demo --write \"$d/perf.json\" >/dev/null
   $<TARGET_FILE:hostile_read_once> $<TARGET_FILE:meihua> \"$d/perf.json\" \"$d\"")
 set_tests_properties(cli.hostile.read_once PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
+
+# Messages that say what is true and exit 2 for bad input (a truncated OGG, --bpm with
+# --fit-to-drum and a drum, -0, a rhythm change past 24 h).
+if(TARGET meihua_make_drum)
+  add_test(NAME cli.hostile.messages COMMAND bash ${_hostile_scripts}/hostile_messages.sh $<TARGET_FILE:meihua>
+           $<TARGET_FILE:meihua_make_drum> ${_hostile_scratch}/messages)
+  set_tests_properties(cli.hostile.messages PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+endif()
