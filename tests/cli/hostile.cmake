@@ -125,3 +125,27 @@ if(TARGET meihua_make_drum)
            $<TARGET_FILE:meihua_make_drum> ${_hostile_scratch}/messages)
   set_tests_properties(cli.hostile.messages PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
 endif()
+
+# Loading stays within 10 times the file (peak resident memory, the process included):
+# a 16 MiB array of zeros (8 million values of two bytes, the loader's worst shape) and
+# the demo repeated to 38 MB. And unknown top-level fields cost linear time: 200 000 of
+# them are reported (the first 20 and a count) well inside the timeout.
+add_executable(hostile_peak_memory ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_peak_memory.cpp)
+target_link_libraries(hostile_peak_memory PRIVATE meihua_warnings)
+add_test(NAME cli.hostile.load_memory COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/load_memory'; rm -rf \"$d\"; mkdir -p \"$d\"
+  { printf '{\"format\":\"meihua-performance\",\"version\":2,\"x\":['; yes 0, | head -n 8388600 | tr -d '\\n'; printf '0]}'; } > \"$d/zeros.json\"
+  $<TARGET_FILE:hostile_peak_memory> 10 \"$d/zeros.json\" 2 $<TARGET_FILE:meihua> validate \"$d/zeros.json\"
+  $<TARGET_FILE:meihua> demo --write \"$d/big.json\" --min-keys 200000 >/dev/null
+  $<TARGET_FILE:hostile_peak_memory> 10 \"$d/big.json\" 0 $<TARGET_FILE:meihua> validate \"$d/big.json\"")
+set_tests_properties(cli.hostile.load_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+add_test(NAME cli.hostile.unknown_fields COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/unknown_fields'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/demo.json\" >/dev/null
+  { printf '{'; seq -f '\"x%06g\":1,' 0 199999 | tr -d '\\n'; tail -c +2 \"$d/demo.json\"; } > \"$d/unknown.json\"
+  out=$($<TARGET_FILE:meihua> validate \"$d/unknown.json\" 2>&1 >/dev/null) && exit 1
+  echo \"$out\" | head -n 2; echo \"$out\" | tail -n 1
+  [ \"$(echo \"$out\" | wc -l)\" -eq 21 ] || exit 1
+  echo \"$out\" | head -n 1 | grep -q '/x000000: unknown field \"x000000\"' || exit 1
+  [ \"$(echo \"$out\" | tail -n 1)\" = \"$d/unknown.json: ... and 199980 more errors\" ]")
+set_tests_properties(cli.hostile.unknown_fields PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 30)

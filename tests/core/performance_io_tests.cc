@@ -562,15 +562,15 @@ TEST(PerformanceSave, FailureLeavesOldFileIntact) {
   write_text(dir + "/plain", old_text);
   const auto e1 = save_performance(p, dir + "/plain/perf.json");
   ASSERT_TRUE(e1.has_value());
-  EXPECT_NE(e1->message.find("cannot create a temporary file in " + dir + "/plain"), std::string::npos) << e1->message;
+  EXPECT_NE(e1->message.find("cannot save " + dir + "/plain/perf.json"), std::string::npos) << e1->message;
   EXPECT_NE(e1->message.find("Not a directory"), std::string::npos) << e1->message;
   EXPECT_EQ(read_text(dir + "/plain"), old_text);
 
-  // The target is a directory: the rename fails, the directory and the temp are handled.
+  // The target is a directory: refused before a temporary is made.
   fs::create_directories(dir + "/folder.json/inside");
   const auto e2 = save_performance(p, dir + "/folder.json");
   ASSERT_TRUE(e2.has_value());
-  EXPECT_NE(e2->message.find("cannot rename"), std::string::npos) << e2->message;
+  EXPECT_NE(e2->message.find("is a directory, not a regular file"), std::string::npos) << e2->message;
   EXPECT_TRUE(fs::is_directory(dir + "/folder.json/inside"));
   for (const auto& entry : fs::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().string().find("meihua-tmp"), std::string::npos) << entry.path();

@@ -16,7 +16,7 @@ namespace {
 using Type = JsonValue::Type;
 
 struct Range {
-  uint32_t first;  // index into children
+  uint32_t first;  // index into children; for a flat container, of its first child node
   uint32_t count;  // elements, or members (an object's children are key, value pairs)
 };
 struct StringRef {
@@ -31,12 +31,21 @@ union Payload {
   Range range;
   StringRef str;
 };
+// 12 bytes a value (4-byte aligned, the payload's double read unaligned where it must):
+// a long array of short numbers costs 6 times its text in nodes, not 8.
+constexpr uint32_t kMaxTextBytes = uint32_t{1} << 28;  // what the offset's 28 bits hold
+#pragma pack(push, 4)
 struct Node {
-  uint32_t offset;  // byte offset of the value's first character in the text
-  Type type;
+  uint32_t offset : 28;  // byte offset of the value's first character in the text
+  Type type : 3;
+  // A container whose children are all scalars (keys included): they are the nodes right
+  // after it, in order, so no list of their indices is kept (a long array of numbers costs
+  // its nodes alone).
+  bool flat : 1;
   Payload p;
 };
-static_assert(sizeof(Node) == 16, "a value is 16 bytes");
+#pragma pack(pop)
+static_assert(sizeof(Node) == 12, "a value is 12 bytes");
 
 // A vector in fixed chunks: growing never copies, so memory stays at what is used.
 template <typename T>
@@ -155,23 +164,24 @@ class Builder {
     Frame& f = frames_.back();
     if (!short_enough(k, false)) return false;
     // Duplicate keys: a linear look at small objects, a set for large ones.
+    auto key_of_member = [&](uint32_t i) {
+      const uint32_t node = f.flat ? f.node + 1 + 2 * i : pending_[f.pending_start + 2 * i];
+      const StringRef r = s_.nodes[node].p.str;
+      return std::string_view(s_.arena).substr(r.offset, r.size);
+    };
     if (f.count < 16) {
-      for (size_t i = f.pending_start; i < pending_.size(); i += 2) {
-        const StringRef r = s_.nodes[pending_[i]].p.str;
-        if (std::string_view(s_.arena).substr(r.offset, r.size) == k) return duplicate(k);
+      for (uint32_t i = 0; i < f.count; ++i) {
+        if (key_of_member(i) == k) return duplicate(k);
       }
     } else {
       if (!f.keys) {
         f.keys = std::make_unique<std::unordered_set<std::string>>();
-        for (size_t i = f.pending_start; i < pending_.size(); i += 2) {
-          const StringRef r = s_.nodes[pending_[i]].p.str;
-          f.keys->emplace(std::string_view(s_.arena).substr(r.offset, r.size));
-        }
+        for (uint32_t i = 0; i < f.count; ++i) f.keys->emplace(key_of_member(i));
       }
       if (!f.keys->insert(k).second) return duplicate(k);
     }
-    Node n{string_start(), Type::string, Payload{.str = store(k, true)}};
-    pending_.push_back(static_cast<uint32_t>(s_.nodes.size()));
+    Node n{string_start(), Type::string, false, Payload{.str = store(k, true)}};
+    if (!f.flat) pending_.push_back(static_cast<uint32_t>(s_.nodes.size()));
     s_.nodes.push_back(n);
     f.last_key = static_cast<uint32_t>(s_.nodes.size() - 1);
     return true;
@@ -286,6 +296,7 @@ class Builder {
     Type type;
     uint32_t token = 0;                 // where it sits in its parent: an index or a key node
     uint32_t last_key = UINT32_MAX;     // node of the last key read (objects)
+    bool flat = true;                   // no child is a container (yet): see Node::flat
     std::unique_ptr<std::unordered_set<std::string>> keys;  // objects with many members
   };
 
@@ -423,14 +434,20 @@ class Builder {
 
   void add(const Node& n) {
     if (!frames_.empty()) {
-      pending_.push_back(static_cast<uint32_t>(s_.nodes.size()));
-      ++frames_.back().count;
+      Frame& f = frames_.back();
+      if (f.flat && (n.type == Type::array || n.type == Type::object)) {
+        // The first child that is a container: from here on the children are listed.
+        for (uint32_t i = f.node + 1; i < s_.nodes.size(); ++i) pending_.push_back(i);
+        f.flat = false;
+      }
+      if (!f.flat) pending_.push_back(static_cast<uint32_t>(s_.nodes.size()));
+      ++f.count;
     }
     s_.nodes.push_back(n);
   }
 
   bool scalar(Type type, Payload p, uint32_t offset) {
-    add(Node{offset, type, p});
+    add(Node{offset, type, false, p});
     return true;
   }
 
@@ -442,7 +459,7 @@ class Builder {
     uint32_t token = 0;
     if (!frames_.empty()) token = frames_.back().type == Type::array ? frames_.back().count : frames_.back().last_key;
     const uint32_t index = static_cast<uint32_t>(s_.nodes.size());
-    add(Node{t_.pos, type, Payload{.range = {0, 0}}});
+    add(Node{t_.pos, type, false, Payload{.range = {0, 0}}});
     Frame f;
     f.node = index;
     f.pending_start = static_cast<uint32_t>(pending_.size());
@@ -455,10 +472,16 @@ class Builder {
   bool close() {
     Frame& f = frames_.back();
     Node& n = s_.nodes[f.node];
-    n.p.range.first = static_cast<uint32_t>(s_.children.size());
     n.p.range.count = f.count;
-    for (size_t i = f.pending_start; i < pending_.size(); ++i) s_.children.push_back(pending_[i]);
-    pending_.resize(f.pending_start);
+    n.flat = f.flat;
+    if (f.flat) {
+      n.p.range.first = f.node + 1;
+    } else {
+      n.p.range.first = static_cast<uint32_t>(s_.children.size());
+      for (size_t i = f.pending_start; i < pending_.size(); ++i) s_.children.push_back(pending_[i]);
+      pending_.resize(f.pending_start);
+      if (pending_.empty() && pending_.capacity() > 4096) pending_ = {};  // a long list, no longer needed
+    }
     frames_.pop_back();
     return true;
   }
@@ -548,12 +571,13 @@ size_t JsonValue::size() const {
 JsonValue JsonValue::operator[](size_t i) const {
   const Node& n = node_of(*doc_->s_, node_);
   const size_t slot = n.type == Type::object ? n.p.range.first + 2 * i + 1 : n.p.range.first + i;
-  return JsonValue(doc_, doc_->s_->children[slot]);
+  return JsonValue(doc_, n.flat ? static_cast<uint32_t>(slot) : doc_->s_->children[slot]);
 }
 
 std::string_view JsonValue::key_at(size_t i) const {
   const Node& n = node_of(*doc_->s_, node_);
-  return JsonValue(doc_, doc_->s_->children[n.p.range.first + 2 * i]).string_view();
+  const size_t slot = n.p.range.first + 2 * i;
+  return JsonValue(doc_, n.flat ? static_cast<uint32_t>(slot) : doc_->s_->children[slot]).string_view();
 }
 
 std::optional<JsonValue> JsonValue::find(std::string_view key) const {
@@ -630,7 +654,7 @@ std::optional<JsonSyntaxError> parse_json_document(std::string_view text, JsonDo
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
     return failed({{"", "the file starts with a byte-order mark; save it as UTF-8 without BOM"}, {1, 1}});
   }
-  if (text.size() >= UINT32_MAX) return failed({{"", "the text is 4 GiB or more"}, {}});
+  if (text.size() >= kMaxTextBytes) return failed({{"", "the text is 256 MiB or more"}, {}});
   Tracker t;
   t.base = text.data();
   Builder b(text, s, t);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace meihua::perf_io {
 
@@ -59,7 +60,14 @@ void check_known_fields(const JsonValue& obj, const std::string& p, std::initial
     if (known) continue;
     std::string list;
     for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    error(child(p, it.key()), "unknown field " + quote_text(it.key()) + " (known: " + list + ")");
+    std::string message = "unknown field " + quote_text(it.key()) + " (known: " + list + ")";
+    // The member's position is at hand: a reporter that takes it is spared looking the
+    // pointer up again (a search through the object for each of its unknown members).
+    if constexpr (std::is_invocable_v<Error&, std::string, std::string, TextPosition>) {
+      error(child(p, it.key()), std::move(message), it.value().position());
+    } else {
+      error(child(p, it.key()), std::move(message));
+    }
   }
 }
 

@@ -38,10 +38,11 @@ class Reader {
   size_t error_count = 0;  // all reported so far
   size_t dropped = 0;      // reported but not kept (later in the file than those kept)
 
-  void error(const std::string& pointer, std::string message) {
+  void error(const std::string& pointer, std::string message) { error(pointer, std::move(message), index_.find(pointer)); }
+  void error(const std::string& pointer, std::string message, TextPosition position) {
     PerformanceError e;
     e.file = std::string(file_);
-    e.position = index_.find(pointer);
+    e.position = position;
     e.pointer = pointer;
     e.message = std::move(message);
     errors.push_back(std::move(e));
@@ -49,9 +50,15 @@ class Reader {
     if (errors.size() >= 4 * kMaxReportedErrors) keep_first(kMaxReportedErrors);
   }
 
-  auto reporter() {
-    return [this](const std::string& pointer, std::string message) { error(pointer, std::move(message)); };
-  }
+  // Reports through error(); also takes the position when the caller has it.
+  struct Reporter {
+    Reader* reader;
+    void operator()(const std::string& pointer, std::string message) const { reader->error(pointer, std::move(message)); }
+    void operator()(const std::string& pointer, std::string message, TextPosition position) const {
+      reader->error(pointer, std::move(message), position);
+    }
+  };
+  Reporter reporter() { return Reporter{this}; }
 
   // Sorts the errors into file order (stable: equal positions keep their report order)
   // and keeps the first `n`.
