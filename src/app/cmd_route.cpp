@@ -29,6 +29,8 @@ struct RouteOptions {
   std::string prefer = "time";
   std::string write;
   bool json = false;
+  int64_t max_states = 200000;
+  int64_t max_search_mb = 1024;
 };
 
 std::vector<int> parse_poles(const std::string& text, const char* option) {
@@ -78,6 +80,10 @@ int run_route(const RouteOptions& o) {
   rq.to = parse_stance(o.to, "--to");
   rq.via = parse_poles(o.via, "--via");
   rq.max_v0 = o.max_v0;
+  if (o.max_states < 1 || o.max_states > 100000000) throw CommandError(kExitUsage, "route: --max-states must be in [1, 100000000]");
+  if (o.max_search_mb < 16 || o.max_search_mb > 1048576) throw CommandError(kExitUsage, "route: --max-search-mb must be in [16, 1048576]");
+  rq.max_expansions = static_cast<size_t>(o.max_states);
+  rq.max_search_bytes = static_cast<size_t>(o.max_search_mb) << 20;
   if (!(o.max_v0 > 0.0) || o.max_v0 > 20.0) throw CommandError(kExitUsage, "route: --max-v0 must be in (0, 20] m/s");
   if (o.prefer == "time") {
     rq.prefer = RoutePrefer::time;
@@ -207,6 +213,13 @@ const bool registered = register_command({"route", "Plan the steps and jumps fro
       sub.add_option("--prefer", o->prefer, "Cost: time (seconds), steps (stance actions) or jumps")->capture_default_str();
       sub.add_option("--write", o->write, "Write the stage with the planned routine and its keys");
       sub.add_flag("--json", o->json, "Print the plan as JSON");
+      sub.add_option("--max-states", o->max_states,
+                     "The search gives up (and says so) after this many states, per leg between via poles")
+          ->capture_default_str();
+      sub.add_option("--max-search-mb", o->max_search_mb,
+                     "... or when its states and queue would take more than this many MiB of memory (per leg; the "
+                     "process needs this much more than the stage itself)")
+          ->capture_default_str();
       return [=] { return run_route(*o); };
     }, 45});
 

@@ -97,6 +97,60 @@ TEST(Route, ViaPolesAreVisitedInOrder) {
   EXPECT_LE(direct.cost, r.cost + 1e-9);
 }
 
+// Many via poles: the legs are planned one after another, so 24 scattered via poles (and
+// 49 neighbouring ones, back and forth) are a few thousand states, every via pole is
+// visited in order and the whole plan samples without a short limb.
+TEST(Route, ManyViaPolesArePlannedLegByLeg) {
+  const Performance demo = make_demo_routine();
+  for (const std::vector<int>& via :
+       {std::vector<int>{5, 17, 3, 9, 14, 2, 20, 7, 11, 4, 18, 6, 15, 8, 19, 10, 16, 12, 1, 13, 3, 9, 20, 0},
+        std::vector<int>{2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 19, 18, 17, 16, 15, 14,
+                         13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14}}) {
+    RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
+    rq.via = via;
+    const RouteResult r = plan_route(rq);
+    ASSERT_TRUE(r.feasible) << message_of(r.error);
+    // (One stance may pass several via poles in a row: both feet on them.)
+    size_t k = 0;
+    for (const RouteMove& m : r.moves) {
+      while (k < rq.via.size() && (m.item.left_pole == rq.via[k] || m.item.right_pole == rq.via[k])) ++k;
+    }
+    EXPECT_EQ(k, rq.via.size());
+    EXPECT_LT(r.expanded, 20000u);
+    expect_feasible(rq, r);
+  }
+}
+
+// At its bound the search says it gave up, after how many states and how long, and
+// claims no gap it did not find.
+TEST(Route, AtItsBoundTheSearchSaysItGaveUp) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
+  rq.max_expansions = 10;
+  RouteResult r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_TRUE(r.gave_up);
+  EXPECT_FALSE(r.gap.has_value());
+  const std::string m = message_of(r.error);
+  EXPECT_NE(m.find("the search gave up after 10 states and "), std::string::npos) << m;
+  EXPECT_NE(m.find(" s (its bound of 10 states)"), std::string::npos) << m;
+  EXPECT_EQ(m.find("cannot be crossed"), std::string::npos) << m;
+  rq.max_expansions = 200000;
+  rq.max_search_bytes = 1;  // any state is more
+  r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_TRUE(r.gave_up);
+  EXPECT_NE(message_of(r.error).find("(its memory bound"), std::string::npos) << message_of(r.error);
+  // With a via pole, the leg says which.
+  rq.max_search_bytes = size_t{1} << 30;
+  rq.max_expansions = 3;
+  rq.via = {6};
+  r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_EQ(message_of(r.error).rfind("leg 1 (to via pole 6): no route to poles 13 and 12 found: the search gave up", 0), 0u)
+      << message_of(r.error);
+}
+
 TEST(Route, PreferStepsAndJumpsCountThem) {
   const Performance stage = stage_of("grid:4x3");
   for (RoutePrefer prefer : {RoutePrefer::time, RoutePrefer::steps, RoutePrefer::jumps}) {

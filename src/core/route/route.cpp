@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <queue>
 #include <set>
@@ -40,6 +41,9 @@ int action_index(std::string_view id) {
 }
 
 // Lexicographic cost: the measure asked for, then time.
+// Stands for the seconds searched in a message (filled in by plan_route).
+constexpr const char* kSecondsMark = "\x01seconds\x01";
+
 struct Cost {
   double primary = 0.0, time = 0.0;
   Cost operator+(const Cost& o) const { return {primary + o.primary, time + o.time}; }
@@ -156,6 +160,7 @@ class KeyMap {
     }
   }
   bool contains(uint64_t key) const { return find(key) >= 0; }
+  size_t size() const { return size_; }
   void insert(uint64_t key, int value) {
     if (2 * (size_ + 1) > slots_.size()) grow();
     place(key, value);
@@ -1105,7 +1110,15 @@ RouteResult Planner::run() {
     expand(0);
   }
   const size_t budget = rq_.max_expansions > spent_ ? rq_.max_expansions - spent_ : 0;
+  // What the search holds: the states kept and the queue (their fixed sizes; the queue's
+  // storage may be up to twice its entries while it grows).
+  auto search_bytes = [&] { return nodes_.size() * sizeof(Node) + 2 * open.size() * sizeof(Entry) + closed.size() * 16; };
+  bool out_of_memory = false;
   while (goal_node < 0 && !open.empty() && r.expanded < budget) {
+    if ((r.expanded & 63) == 0 && search_bytes() > rq_.max_search_bytes) {
+      out_of_memory = true;
+      break;
+    }
     Entry e = open.top();
     open.pop();
     if (closed.contains(e.key)) continue;  // reached already, at no more cost
@@ -1149,6 +1162,19 @@ RouteResult Planner::run() {
     expand(index);
   }
   r.generated = generated_;
+  if (goal_node < 0 && (out_of_memory || (r.expanded >= budget && !open.empty()))) {
+    r.gave_up = true;
+    const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
+                                                            : "poles " + std::to_string(rq_.to.left) + " and " +
+                                                                  std::to_string(rq_.to.right);
+    // (kSecondsMark becomes the time searched, which plan_route knows.)
+    r.error = "no route to " + to_text + " found: the search gave up after " + std::to_string(spent_ + r.expanded) +
+              " states and " + kSecondsMark + " (" +
+              (out_of_memory ? fmt::format("its memory bound, about {} MB", rq_.max_search_bytes >> 20)
+                             : fmt::format("its bound of {} states", rq_.max_expansions)) +
+              "); a route may still exist: add --via poles on the way, or plan from nearer";
+    return r;
+  }
   if (goal_node < 0) {
     // The longest step generated that passes the reach check too (for the message).
     std::sort(steps_.begin(), steps_.end(), [](const StepTaken& a, const StepTaken& b) { return a.length > b.length; });
@@ -1175,7 +1201,13 @@ RouteResult Planner::run() {
     std::string msg = "no route to " + to_text;
     if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
     if (r.expanded >= budget) msg += fmt::format(" within {:g} states", double(rq_.max_expansions));
-    if (std::isfinite(gap.least_v0)) {
+    if (std::isfinite(gap.least_v0) && gap.least_v0 <= rq_.max_v0 + 1e-9) {
+      // Its own numbers say a jump could cross: no claim that it cannot, only what was found.
+      msg += fmt::format(": no move from the poles reached onto pole {} generated (nearest from pole {}, distance "
+                         "{:.2f} m, rise {:.2f} m: a jump needs v0 {:.2f} m/s, within --max-v0 {:.2f}, but no jump "
+                         "there generated)",
+                         gap.to_pole, gap.from_pole, gap.distance, gap.rise, gap.least_v0, rq_.max_v0);
+    } else if (std::isfinite(gap.least_v0)) {
       msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
              fmt::format(" (distance {:.2f} m, rise {:.2f} m) cannot be crossed: a jump needs v0 {:.2f} m/s (--max-v0 {:.2f})",
                  gap.distance, gap.rise, gap.least_v0, rq_.max_v0) +
@@ -1266,13 +1298,10 @@ std::optional<size_t> first_short_move(const Performance& perf, const std::vecto
 
 }  // namespace
 
-RouteResult plan_route(const RouteRequest& request) {
-  if (!request.stage) {
-    RouteResult r;
-    r.bad_request = true;
-    r.error = "no stage";
-    return r;
-  }
+namespace {
+
+// One search from `request.from` (after its prefix) through its via poles to its goal.
+RouteResult plan_search(const RouteRequest& request) {
   // The search checks each move's keys for reach (check_reach); the whole plan is then
   // regenerated and sampled frame by frame with the joint-limited IK. A move that falls
   // short there is forbidden from the state it left and the search runs again.
@@ -1311,6 +1340,88 @@ RouteResult plan_route(const RouteRequest& request) {
   r.generated = generated;
   r.error = "no route found whose every move the legs and arms reach (" + std::to_string(p.banned()) +
             " planned moves fell short, at key or sampled frame)";
+  return r;
+}
+
+double cost_of_moves(const std::vector<RouteMove>& moves, RoutePrefer prefer) {
+  double c = 0.0;
+  for (const RouteMove& m : moves) {
+    const bool jump = m.item.kind == RoutineItem::Kind::jump;
+    c += prefer == RoutePrefer::time ? m.duration : prefer == RoutePrefer::steps ? (jump ? 0.0 : 1.0) : (jump ? 1.0 : 0.0);
+  }
+  return c;
+}
+
+// The legs between via poles, one search each (route.h).
+RouteResult plan_legs(const RouteRequest& request) {
+  RouteResult total;
+  RouteRequest leg = request;
+  for (size_t i = 0; i <= request.via.size(); ++i) {
+    const bool last = i == request.via.size();
+    leg.via = last ? std::vector<int>{} : std::vector<int>{request.via[i]};
+    RouteResult r = plan_search(leg);
+    total.expanded += r.expanded;
+    total.generated += r.generated;
+    if (!r.feasible) {
+      r.expanded = total.expanded;
+      r.generated = total.generated;
+      if (!r.bad_request && !last) {
+        r.error = "leg " + std::to_string(i + 1) + " (to via pole " + std::to_string(request.via[i]) +
+                  "): " + message_of(r.error);
+      }
+      return r;
+    }
+    // Cut at the first move onto the via pole (none: the leg starts on it).
+    size_t keep = r.moves.size();
+    if (!last) {
+      keep = 0;
+      for (size_t k = 0; k < r.moves.size(); ++k) {
+        if (r.moves[k].item.left_pole == request.via[i] || r.moves[k].item.right_pole == request.via[i]) {
+          keep = k + 1;
+          break;
+        }
+      }
+    }
+    for (size_t k = 0; k < keep; ++k) {
+      total.moves.push_back(r.moves[k]);
+      total.duration += r.moves[k].duration;
+      leg.prefix.push_back(r.moves[k].item);
+    }
+  }
+  total.cost = cost_of_moves(total.moves, request.prefer);
+  // Each leg's plan was sampled with the IK as a whole; the joined plan is once more.
+  Performance perf;
+  std::vector<ChoreographyState> states;
+  if (auto err = route_performance_states(request, total, &perf, &states)) {
+    total.error = "internal: the planned route does not generate: " + err->message;
+    return total;
+  }
+  if (const auto short_move = first_short_move(perf, states, request.prefix.size())) {
+    total.error = "the via legs' route has a move a leg or arm falls short in (move " + std::to_string(*short_move + 1) + ")";
+    return total;
+  }
+  total.feasible = true;
+  return total;
+}
+
+}  // namespace
+
+RouteResult plan_route(const RouteRequest& request) {
+  if (!request.stage) {
+    RouteResult r;
+    r.bad_request = true;
+    r.error = "no stage";
+    return r;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  RouteResult r = request.via.empty() ? plan_search(request) : plan_legs(request);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.gave_up && r.error) {
+    std::string& m = r.error->message;
+    if (const size_t at = m.find(kSecondsMark); at != std::string::npos) {
+      m.replace(at, std::string_view(kSecondsMark).size(), fmt::format("{:.1f} s", r.seconds));
+    }
+  }
   return r;
 }
 

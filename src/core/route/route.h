@@ -23,6 +23,16 @@
 // sum of its posers' default times, a jump 1.77 s plus its flight); steps, the number of
 // stance actions; jumps, the number of jumps (both with the time breaking ties).
 //
+// Via poles: the legs are planned one after another. Leg i searches from where the
+// legs before it end, with via pole i as its only via and the goal as its goal; its plan
+// is cut at the first move that stands on the via pole, and the next leg starts there
+// (the moves so far as its prefix). The last leg plans to the goal. Each leg's search is
+// small; the whole is the shortest route per leg, not over all the legs together.
+//
+// Bounds: a search stops after max_expansions states or when its states and queue
+// would take more than max_search_bytes; it then says it gave up, after how many states
+// and how long, never that the goal cannot be reached.
+//
 // Search: A* over states (left pole, right pole, heading, the feet's yaws relative to
 // it in 10° bins, the previous action's class, the via poles passed). The heuristic is
 // the larger of two lower bounds of the cost to go, both consistent, so the plan is
@@ -77,6 +87,9 @@ struct RouteRequest {
   std::optional<float> start_yaw;      // heading at `from`; default: the stage's start_yaw when
                                        // `from` is its start stance, else square to the poles
   size_t max_expansions = 200000;      // gives up (as no route) beyond this
+  // The most memory the search's states and queue may take (an estimate from their
+  // counts); the search gives up, saying so, when it is reached.
+  size_t max_search_bytes = size_t{1} << 30;
   std::vector<RoutineItem> prefix;     // items danced from `from` first: the route starts where they end
                                        // (route_performance writes them before the planned moves)
 };
@@ -103,6 +116,10 @@ struct RouteResult {
   size_t generated = 0;    // moves generated in full
   std::optional<RouteGap> gap;
   bool bad_request = false;  // the request itself is wrong (unknown pole, bad V0)
+  // The search stopped at its bound (max_expansions or max_search_bytes) before finding
+  // a route or running out of moves: no claim that there is none.
+  bool gave_up = false;
+  double seconds = 0.0;      // time spent searching
   std::optional<Error> error;  // set when !feasible
 };
 
