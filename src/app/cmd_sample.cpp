@@ -74,6 +74,9 @@ void print_summary_line(const PoseSample& s) {
               s.lion_head.translation.z, ik.c_str());
 }
 
+// The most frames `sample --fps` prints: a day at 57 fps, about 12 GB of JSON.
+constexpr int64_t kMaxSampleFrames = 5000000;
+
 int run_sample(const SampleOptions& o) {
   if (o.time.has_value() == o.fps.has_value()) {
     throw CommandError(kExitUsage, "sample: give exactly one of --t SECONDS (one frame) or --fps N (every frame)");
@@ -90,6 +93,18 @@ int run_sample(const SampleOptions& o) {
   const Performance& perf = *loaded;
   const Skeleton skeleton;
   const double duration = perf.timeline.duration();
+  // The frames stream in constant memory, but what they print is bounded too: a day at
+  // 1000 fps would be some 180 GB of JSON.
+  if (o.fps) {
+    const double want = std::floor(duration * *o.fps + 1e-6) + 1.0;
+    if (want > static_cast<double>(kMaxSampleFrames)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "sample: --fps %g gives %.0f frames (about %.0f GB of JSON); at most %lld are printed "
+                                       "(lower --fps)",
+                    *o.fps, want, want * 2.35e3 / 1e9, static_cast<long long>(kMaxSampleFrames));
+      throw CommandError(kExitUsage, text);
+    }
+  }
   const int64_t frames = o.time ? 1 : frame_count(duration, *o.fps);
 
   PoseSample pose;

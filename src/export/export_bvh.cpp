@@ -1,6 +1,7 @@
 #include "export/export_bvh.h"
 
 #include "core/anim/sampler.h"
+#include "core/io/file_io.h"
 #include "export/export_file.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <string_view>
 
 namespace meihua {
 namespace {
@@ -75,8 +78,11 @@ void end_site(std::string& out, const std::string& indent, const glm::dvec3& off
 
 }  // namespace
 
-std::optional<Error> build_bvh(const Performance& performance, const BvhExportOptions& o, std::string& text,
-                                     BvhExportReport* report_out) {
+// The BVH text, handed to `sink` in pieces of about a megabyte (so an export of a day's
+// motion holds one piece, not the whole file); a sink's error stops it.
+using BvhSink = std::function<std::optional<Error>(std::string_view)>;
+std::optional<Error> stream_bvh(const Performance& performance, const BvhExportOptions& o, const BvhSink& sink,
+                                BvhExportReport* report_out) {
   if (!(o.fps > 0.0 && o.fps <= 1000.0)) return "the frame rate must be in (0, 1000] frames per second";
   const double end = o.end < 0.0 ? performance.timeline.duration() : o.end;
   if (!(o.start >= 0.0) || !(end >= o.start) || !std::isfinite(end)) return "the time range to export is empty or invalid";
@@ -135,6 +141,13 @@ std::optional<Error> build_bvh(const Performance& performance, const BvhExportOp
 
   BvhExportReport report;
   report.frames = frames;
+  constexpr size_t kPiece = 1 << 20;
+  auto hand_over = [&]() -> std::optional<Error> {
+    report.bytes += out.size();
+    auto e = sink(out);
+    out.clear();
+    return e;
+  };
   PoseSample pose;
   SamplePoseJob job{&performance, &skeleton, 0.0, true, &pose};
   std::array<Euler, kJointCount> previous{};
@@ -180,19 +193,36 @@ std::optional<Error> build_bvh(const Performance& performance, const BvhExportOp
       }
     }
     if (o.progress && f % 64 == 0) o.progress(static_cast<double>(f) / frames);
+    if (out.size() >= kPiece) {
+      if (auto e = hand_over()) return e;
+    }
   }
+  if (auto e = hand_over()) return e;
   if (o.progress) o.progress(1.0);
-  text = std::move(out);
-  report.bytes = text.size();
   if (report_out) *report_out = report;
   return std::nullopt;
 }
 
+std::optional<Error> build_bvh(const Performance& performance, const BvhExportOptions& o, std::string& text,
+                               BvhExportReport* report) {
+  std::string all;
+  auto e = stream_bvh(performance, o, [&](std::string_view piece) -> std::optional<Error> {
+    all.append(piece);
+    return std::nullopt;
+  }, report);
+  if (!e) text = std::move(all);
+  return e;
+}
+
 std::optional<Error> export_bvh(const Performance& performance, const std::string& path,
                                       const BvhExportOptions& options, BvhExportReport* report) {
-  std::string text;
-  if (auto err = build_bvh(performance, options, text, report)) return err;
-  return write_export_file(path, text);
+  // Streamed into the file being saved (core/io/file_io.h): the text is never held whole.
+  AtomicFile file;
+  if (auto e = file.open(path)) return e;
+  if (auto e = stream_bvh(performance, options, [&](std::string_view piece) { return file.write(piece); }, report)) {
+    return e;
+  }
+  return file.commit();
 }
 
 }  // namespace meihua

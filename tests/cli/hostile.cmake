@@ -149,3 +149,13 @@ add_test(NAME cli.hostile.unknown_fields COMMAND bash -c "
   echo \"$out\" | head -n 1 | grep -q '/x000000: unknown field \"x000000\"' || exit 1
   [ \"$(echo \"$out\" | tail -n 1)\" = \"$d/unknown.json: ... and 199980 more errors\" ]")
 set_tests_properties(cli.hostile.unknown_fields PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 30)
+
+# A BVH export streams into its file: the peak resident memory of exporting some 300 MB
+# of BVH (a 2 h performance at 60 fps) stays under 0.7 times the file it writes (holding the text
+# whole, as before, was more than the file).
+add_test(NAME cli.hostile.bvh_streams COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/bvh_streams'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/long.json\" --min-keys 60000 >/dev/null
+  $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60 >/dev/null
+  $<TARGET_FILE:hostile_peak_memory> 0.7 \"$d/out.bvh\" 0 $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60")
+set_tests_properties(cli.hostile.bvh_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)

@@ -40,4 +40,7 @@ echo "ok: --exaggerate -0 is printed as 0"
 expect 2 "^meihua: rhythm: not saving slow\.json: the result is not a valid performance: /tracks/[a-z_]+/[0-9]+/t: time [0-9.]+ s is past the longest performance a file may hold" \
   "$meihua" rhythm long.json --bpm 20 --write slow.json
 [ ! -e slow.json ] || fail "the refused performance was written"
+# sample --fps streams, but what it prints is capped: four hours at 1000 fps is refused.
+expect 2 "^meihua: sample: --fps 1000 gives [0-9]+ frames \(about [0-9]+ GB of JSON\); at most 5000000 are printed \(lower --fps\)$" \
+  "$meihua" sample long.json --fps 1000 --json
 echo "messages ok"
