@@ -453,9 +453,23 @@ class Planner {
     return -1;
   }
 
+  // The relaxation (see above): its nodes, a grid of cells for the jump neighbours, and a
+  // Dijkstra from the goal for each round (one per via pole, the last to the goal).
   void build_relaxation() {
     if (relax_built_) return;
     relax_built_ = true;
+    add_relax_nodes();
+    const RelaxCells cells = relax_cells();
+    const size_t rounds = rq_.via.size() + 1;
+    if (cells.checks * double(rounds) > 2.0e7 || double(relax_.size()) * double(rounds) > 4.0e6) return;
+    const Cost inf{INFINITY, INFINITY};
+    relax_h_.assign(rounds, std::vector<Cost>(relax_.size(), inf));
+    for (size_t round = rounds; round-- > 0;) relax_round(round, rounds, cells);
+  }
+
+  // A node for every stance the search can stand on (one pole, or two near ones; twice for
+  // two poles: free and landed).
+  void add_relax_nodes() {
     const size_t n = stage_.poles.size();
     const double leg_ext = double(takeoff_ext_) * double(leg_length(sk_));
     relax_by_left_.assign(n, {});
@@ -518,110 +532,125 @@ class Planner {
       add(a, a);
       for (int b : near(a)) add(a, b);
     }
-    const double jump_reach = r_max_ + 2.0 * (double(radius_max_) + double(spacing_)) + 2e-3;
-    const double v0_bound = rq_.max_v0 + 1e-5;  // arcs round V0 to whole cm/s
-    const float turn_max = 121.0f * kDeg;
-    const double back_cos = std::cos(101.0 * double(kDeg));
-    // Nodes by their midpoints in cells of the jump's reach: a node's jump neighbours are
-    // in the 3x3 cells around its own. Too many neighbour checks: no bound from here.
-    const double cell = std::max(0.5, jump_reach);
-    std::unordered_map<int64_t, std::vector<int>> cells;
-    auto cell_xz = [&](const glm::vec2& p) {
-      return std::pair<int, int>{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))};
-    };
-    for (size_t k = 0; k < relax_.size(); ++k) {
-      const auto [x, z] = cell_xz(relax_[k].mid);
-      cells[cell_key(x, z)].push_back(static_cast<int>(k));
+  }
+
+  // The farthest a jump's stance midpoint travels, and the nodes by their midpoints in cells
+  // of that size: a node's jump neighbours are in the 3x3 cells around its own.
+  double relax_jump_reach() const { return r_max_ + 2.0 * (double(radius_max_) + double(spacing_)) + 2e-3; }
+  struct RelaxCells {
+    double cell = 0.5;
+    std::unordered_map<int64_t, std::vector<int>> map;
+    double checks = 0.0;  // neighbour checks one round makes (too many: no bound from here)
+    std::pair<int, int> of(const glm::vec2& p) const {
+      return {static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))};
     }
-    double checks = 0.0;
-    for (const auto& [key, list] : cells) {
+  };
+  RelaxCells relax_cells() const {
+    RelaxCells out;
+    out.cell = std::max(0.5, relax_jump_reach());
+    for (size_t k = 0; k < relax_.size(); ++k) {
+      const auto [x, z] = out.of(relax_[k].mid);
+      out.map[cell_key(x, z)].push_back(static_cast<int>(k));
+    }
+    for (const auto& [key, list] : out.map) {
       const int x = static_cast<int>(key >> 32), z = static_cast<int>(static_cast<int32_t>(key & 0xffffffff));
       double around = 0.0;
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells.find(cell_key(x + dx, z + dz));
-          if (it != cells.end()) around += double(it->second.size());
+          const auto it = out.map.find(cell_key(x + dx, z + dz));
+          if (it != out.map.end()) around += double(it->second.size());
         }
       }
-      checks += around * double(list.size());
+      out.checks += around * double(list.size());
     }
-    const size_t rounds = rq_.via.size() + 1;
-    if (checks * double(rounds) > 2.0e7 || double(relax_.size()) * double(rounds) > 4.0e6) return;
+    return out;
+  }
 
+  // One round of the relaxation: the cost to go from every node, from the nodes on this
+  // round's via pole (at the next round's costs) or, in the last round, from the goal.
+  void relax_round(size_t round, size_t rounds, const RelaxCells& cells) {
     const Cost step_edge = move_cost_of(false, c_min_step_);
     const Cost inf{INFINITY, INFINITY};
-    relax_h_.assign(rounds, std::vector<Cost>(relax_.size(), inf));
     using Item = std::pair<Cost, int>;
     auto later = [](const Item& x, const Item& y) { return y.first < x.first; };
     const int goal_l = pole_index(rq_.to.left), goal_r = pole_index(rq_.to.right);
-    for (size_t round = rounds; round-- > 0;) {
-      std::vector<Cost>& h = relax_h_[round];
-      std::priority_queue<Item, std::vector<Item>, decltype(later)> queue(later);
-      for (size_t k = 0; k < relax_.size(); ++k) {
-        const RelaxNode& x = relax_[k];
-        Cost c = inf;
-        if (round + 1 == rounds) {
-          if (x.l == goal_l && x.r == goal_r) c = Cost{};
-        } else {
-          // The nodes on this round's via pole, at the next round's distances.
-          const int v = pole_index(rq_.via[round]);
-          if (x.l == v || x.r == v) c = relax_h_[round + 1][k];
+    std::vector<Cost>& h = relax_h_[round];
+    std::priority_queue<Item, std::vector<Item>, decltype(later)> queue(later);
+    for (size_t k = 0; k < relax_.size(); ++k) {
+      const RelaxNode& x = relax_[k];
+      Cost c = inf;
+      if (round + 1 == rounds) {
+        if (x.l == goal_l && x.r == goal_r) c = Cost{};
+      } else {
+        // The nodes on this round's via pole, at the next round's distances.
+        const int v = pole_index(rq_.via[round]);
+        if (x.l == v || x.r == v) c = relax_h_[round + 1][k];
+      }
+      if (std::isfinite(c.primary)) {
+        h[k] = c;
+        queue.push({c, static_cast<int>(k)});
+      }
+    }
+    std::vector<char> done(relax_.size(), 0);
+    while (!queue.empty()) {
+      // Not a structured binding: the lambda below uses c, and clang before 16 cannot
+      // capture a binding.
+      const Cost c = queue.top().first;
+      const int k = queue.top().second;
+      queue.pop();
+      if (done[static_cast<size_t>(k)]) continue;
+      done[static_cast<size_t>(k)] = 1;
+      auto relax = [&](int j, const Cost& edge) {
+        ++relaxations_;
+        const Cost cj = c + edge;
+        if (cj < h[static_cast<size_t>(j)]) {
+          h[static_cast<size_t>(j)] = cj;
+          queue.push({cj, j});
         }
-        if (std::isfinite(c.primary)) {
-          h[k] = c;
-          queue.push({c, static_cast<int>(k)});
+      };
+      const RelaxNode& y = relax_[static_cast<size_t>(k)];  // the node moved into
+      if (!y.landed) {
+        // Steps into y: the left foot moved (the right one stays) or the right one.
+        for (int j : relax_by_right_[static_cast<size_t>(y.r)]) {
+          if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].l != y.l) relax(j, step_edge);
+        }
+        for (int j : relax_by_left_[static_cast<size_t>(y.l)]) {
+          if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].r != y.r) relax(j, step_edge);
         }
       }
-      std::vector<char> done(relax_.size(), 0);
-      while (!queue.empty()) {
-        // Not a structured binding: the lambda below uses c, and clang before 16 cannot
-        // capture a binding.
-        const Cost c = queue.top().first;
-        const int k = queue.top().second;
-        queue.pop();
-        if (done[static_cast<size_t>(k)]) continue;
-        done[static_cast<size_t>(k)] = 1;
-        auto relax = [&](int j, const Cost& edge) {
-          ++relaxations_;
-          const Cost cj = c + edge;
-          if (cj < h[static_cast<size_t>(j)]) {
-            h[static_cast<size_t>(j)] = cj;
-            queue.push({cj, j});
+      if (!y.landable) continue;
+      relax_jumps_into(k, cells, done, relax);
+    }
+  }
+
+  // The jumps into node `k` from the nodes around it: `relax(j, edge)` for each take-off
+  // node j not yet done that the projectile can cross from.
+  template <class Relax>
+  void relax_jumps_into(int k, const RelaxCells& cells, const std::vector<char>& done, Relax&& relax) const {
+    const double jump_reach = relax_jump_reach();
+    const double v0_bound = rq_.max_v0 + 1e-5;  // arcs round V0 to whole cm/s
+    const float turn_max = 121.0f * kDeg;
+    const double back_cos = std::cos(101.0 * double(kDeg));
+    const RelaxNode& y = relax_[static_cast<size_t>(k)];  // the node moved into
+    const auto [cx, cz] = cells.of(y.mid);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = cells.map.find(cell_key(cx + dx, cz + dz));
+        if (it == cells.map.end()) continue;
+        for (int j : it->second) {
+          if (done[static_cast<size_t>(j)]) continue;
+          const RelaxNode& x = relax_[static_cast<size_t>(j)];  // the take-off
+          if (x.l == y.l && x.r == y.r) continue;                // no hop onto the same poles
+          const glm::vec2 travel = y.mid - x.mid;
+          const double d = glm::length(travel);
+          if (d > jump_reach) continue;
+          if (x.landed) {
+            if (y.landed && std::fabs(wrap_pi(y.heading - x.heading)) > turn_max) continue;
+            if (d > 0.3 + 0.01 && double(glm::dot(travel, x.fwd)) < back_cos * d) continue;
           }
-        };
-        const RelaxNode& y = relax_[static_cast<size_t>(k)];  // the node moved into
-        if (!y.landed) {
-          // Steps into y: the left foot moved (the right one stays) or the right one.
-          for (int j : relax_by_right_[static_cast<size_t>(y.r)]) {
-            if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].l != y.l) relax(j, step_edge);
-          }
-          for (int j : relax_by_left_[static_cast<size_t>(y.l)]) {
-            if (j != k && !done[static_cast<size_t>(j)] && relax_[static_cast<size_t>(j)].r != y.r) relax(j, step_edge);
-          }
-        }
-        if (!y.landable) continue;
-        // Jumps into y.
-        const auto [cx, cz] = cell_xz(y.mid);
-        for (int dx = -1; dx <= 1; ++dx) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = cells.find(cell_key(cx + dx, cz + dz));
-            if (it == cells.end()) continue;
-            for (int j : it->second) {
-              if (done[static_cast<size_t>(j)]) continue;
-              const RelaxNode& x = relax_[static_cast<size_t>(j)];  // the take-off
-              if (x.l == y.l && x.r == y.r) continue;                // no hop onto the same poles
-              const glm::vec2 travel = y.mid - x.mid;
-              const double d = glm::length(travel);
-              if (d > jump_reach) continue;
-              if (x.landed) {
-                if (y.landed && std::fabs(wrap_pi(y.heading - x.heading)) > turn_max) continue;
-                if (d > 0.3 + 0.01 && double(glm::dot(travel, x.fwd)) < back_cos * d) continue;
-              }
-              const double flight = least_flight(std::max(0.0, d - x.slack - y.slack), y.landing_min - x.take_off_max,
-                                                 v0_bound, stage_.g);
-              if (!std::isnan(flight)) relax(j, move_cost_of(true, jump_fixed_ + flight));
-            }
-          }
+          const double flight = least_flight(std::max(0.0, d - x.slack - y.slack), y.landing_min - x.take_off_max,
+                                             v0_bound, stage_.g);
+          if (!std::isnan(flight)) relax(j, move_cost_of(true, jump_fixed_ + flight));
         }
       }
     }
@@ -1022,6 +1051,10 @@ class Planner {
   bool retry() const { return retry_; }
   // States expanded by the runs after the first: they count against max_expansions (the
   // first run is a quick try on its own budget).
+  void explain_no_route(RouteResult& r, const std::unordered_set<int>& reached, size_t budget);
+  void collect_plan(int goal_node, RouteResult& r);
+  void explain_gave_up(RouteResult& r, bool out_of_memory) const;
+  void reset_search();
   void spend(size_t expanded) { spent_ = expanded; }
 
  private:
@@ -1030,9 +1063,89 @@ class Planner {
   size_t spent_ = 0;
 };
 
-RouteResult Planner::run() {
-  RouteResult r;
-  if (check_request(r)) return r;
+// Why the search found no route (it ran out of moves): the next pole it had to reach and
+// the gap to it, in r.error and r.gap.
+void Planner::explain_no_route(RouteResult& r, const std::unordered_set<int>& reached, size_t budget) {
+  const int goal_l = pole_index(rq_.to.left);
+  const int n_via = static_cast<int>(rq_.via.size());
+  // The longest step generated that passes the reach check too (for the message).
+  std::sort(steps_.begin(), steps_.end(), [](const StepTaken& a, const StepTaken& b) { return a.length > b.length; });
+  for (const StepTaken& st : steps_) {
+    const Node& from = nodes_[static_cast<size_t>(st.parent)];
+    ChoreographyState s = from.state;
+    from.tail.load(work_);
+    if (generate(st.move, from.depth, s, work_, true)) {
+      longest_step_ = st.length;
+      break;
+    }
+  }
+  const int target = goal_l;
+  int next_target = target;
+  // The next pole the route had to reach: the first via not passed by any state, else the goal.
+  int most_via = 0;
+  for (const Node& n : nodes_) most_via = std::max(most_via, n.via);
+  if (most_via < n_via) next_target = pole_index(rq_.via[static_cast<size_t>(most_via)]);
+  RouteGap gap = find_gap(reached, next_target);
+  r.gap = gap;
+  const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
+                                                          : "poles " + std::to_string(rq_.to.left) + " and " +
+                                                                std::to_string(rq_.to.right);
+  std::string msg = "no route to " + to_text;
+  if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
+  if (r.expanded >= budget) msg += fmt::format(" within {:g} states", double(rq_.max_expansions));
+  if (std::isfinite(gap.least_v0) && gap.least_v0 <= rq_.max_v0 + 1e-9) {
+    // Its own numbers say a jump could cross: no claim that it cannot, only what was found.
+    msg += fmt::format(": no move from the poles reached onto pole {} generated (nearest from pole {}, distance "
+                       "{:.2f} m, rise {:.2f} m: a jump needs v0 {:.2f} m/s, within --max-v0 {:.2f}, but no jump "
+                       "there generated)",
+                       gap.to_pole, gap.from_pole, gap.distance, gap.rise, gap.least_v0, rq_.max_v0);
+  } else if (std::isfinite(gap.least_v0)) {
+    msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
+           fmt::format(" (distance {:.2f} m, rise {:.2f} m) cannot be crossed: a jump needs v0 {:.2f} m/s (--max-v0 {:.2f})",
+               gap.distance, gap.rise, gap.least_v0, rq_.max_v0) +
+           fmt::format(", a step a reach of {:.2f} m (the longest step here reached {:.2f} m)", gap.distance, gap.longest_step);
+  } else {
+    msg += ": every pole towards it was reached, but no stance on the goal poles works (they may be too far "
+           "apart to stand on, or the feet would cross)";
+  }
+  r.error = msg;
+}
+
+// The search stopped at a bound: says so, after how many states (and, once plan_route
+// fills it in, how long), and makes no claim about a gap.
+void Planner::explain_gave_up(RouteResult& r, bool out_of_memory) const {
+  r.gave_up = true;
+  const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
+                                                          : "poles " + std::to_string(rq_.to.left) + " and " +
+                                                                std::to_string(rq_.to.right);
+  // (kSecondsMark becomes the time searched, which plan_route knows.)
+  r.error = "no route to " + to_text + " found: the search gave up after " + std::to_string(spent_ + r.expanded) +
+            " states and " + kSecondsMark + " (" +
+            (out_of_memory ? fmt::format("its memory bound, about {} MB", rq_.max_search_bytes >> 20)
+                           : fmt::format("its bound of {} states", rq_.max_expansions)) +
+            "); a route may still exist: add --via poles on the way, or plan from nearer";
+}
+
+// The plan that ends at node `goal_node`: its moves (and what a later run needs to ban
+// one of them) into r.
+void Planner::collect_plan(int goal_node, RouteResult& r) {
+  std::vector<int> chain;
+  for (int n = goal_node; n > 0; n = nodes_[static_cast<size_t>(n)].parent) chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  plan_parents_.clear();
+  plan_signatures_.clear();
+  for (int n : chain) {
+    const Node& node = nodes_[static_cast<size_t>(n)];
+    plan_parents_.push_back(nodes_[static_cast<size_t>(node.parent)].key);
+    plan_signatures_.push_back(signature(node.move));
+    r.moves.push_back({item_of(node.move), node.move.duration});
+    r.duration += node.move.duration;
+  }
+  r.cost = nodes_[static_cast<size_t>(goal_node)].g.primary;
+}
+
+// What every run starts from: no states, the start yaw and the relaxation.
+void Planner::reset_search() {
   nodes_.clear();
   nodes_.reserve(1024);
   steps_.clear();
@@ -1042,6 +1155,12 @@ RouteResult Planner::run() {
   build_relaxation();
   scratch_.fps = stage_.fps;
   scratch_.g = stage_.g;
+}
+
+RouteResult Planner::run() {
+  RouteResult r;
+  if (check_request(r)) return r;
+  reset_search();
   Node root;
   std::string why;
   if (!start(&root.state, &work_, &why)) {
@@ -1163,60 +1282,11 @@ RouteResult Planner::run() {
   }
   r.generated = generated_;
   if (goal_node < 0 && (out_of_memory || (r.expanded >= budget && !open.empty()))) {
-    r.gave_up = true;
-    const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
-                                                            : "poles " + std::to_string(rq_.to.left) + " and " +
-                                                                  std::to_string(rq_.to.right);
-    // (kSecondsMark becomes the time searched, which plan_route knows.)
-    r.error = "no route to " + to_text + " found: the search gave up after " + std::to_string(spent_ + r.expanded) +
-              " states and " + kSecondsMark + " (" +
-              (out_of_memory ? fmt::format("its memory bound, about {} MB", rq_.max_search_bytes >> 20)
-                             : fmt::format("its bound of {} states", rq_.max_expansions)) +
-              "); a route may still exist: add --via poles on the way, or plan from nearer";
+    explain_gave_up(r, out_of_memory);
     return r;
   }
   if (goal_node < 0) {
-    // The longest step generated that passes the reach check too (for the message).
-    std::sort(steps_.begin(), steps_.end(), [](const StepTaken& a, const StepTaken& b) { return a.length > b.length; });
-    for (const StepTaken& st : steps_) {
-      const Node& from = nodes_[static_cast<size_t>(st.parent)];
-      ChoreographyState s = from.state;
-      from.tail.load(work_);
-      if (generate(st.move, from.depth, s, work_, true)) {
-        longest_step_ = st.length;
-        break;
-      }
-    }
-    const int target = goal_l;
-    int next_target = target;
-    // The next pole the route had to reach: the first via not passed by any state, else the goal.
-    int most_via = 0;
-    for (const Node& n : nodes_) most_via = std::max(most_via, n.via);
-    if (most_via < n_via) next_target = pole_index(rq_.via[static_cast<size_t>(most_via)]);
-    RouteGap gap = find_gap(reached, next_target);
-    r.gap = gap;
-    const std::string to_text = rq_.to.left == rq_.to.right ? "pole " + std::to_string(rq_.to.left)
-                                                            : "poles " + std::to_string(rq_.to.left) + " and " +
-                                                                  std::to_string(rq_.to.right);
-    std::string msg = "no route to " + to_text;
-    if (most_via < n_via) msg += " through pole " + std::to_string(rq_.via[static_cast<size_t>(most_via)]);
-    if (r.expanded >= budget) msg += fmt::format(" within {:g} states", double(rq_.max_expansions));
-    if (std::isfinite(gap.least_v0) && gap.least_v0 <= rq_.max_v0 + 1e-9) {
-      // Its own numbers say a jump could cross: no claim that it cannot, only what was found.
-      msg += fmt::format(": no move from the poles reached onto pole {} generated (nearest from pole {}, distance "
-                         "{:.2f} m, rise {:.2f} m: a jump needs v0 {:.2f} m/s, within --max-v0 {:.2f}, but no jump "
-                         "there generated)",
-                         gap.to_pole, gap.from_pole, gap.distance, gap.rise, gap.least_v0, rq_.max_v0);
-    } else if (std::isfinite(gap.least_v0)) {
-      msg += ": the gap from pole " + std::to_string(gap.from_pole) + " to pole " + std::to_string(gap.to_pole) +
-             fmt::format(" (distance {:.2f} m, rise {:.2f} m) cannot be crossed: a jump needs v0 {:.2f} m/s (--max-v0 {:.2f})",
-                 gap.distance, gap.rise, gap.least_v0, rq_.max_v0) +
-             fmt::format(", a step a reach of {:.2f} m (the longest step here reached {:.2f} m)", gap.distance, gap.longest_step);
-    } else {
-      msg += ": every pole towards it was reached, but no stance on the goal poles works (they may be too far "
-             "apart to stand on, or the feet would cross)";
-    }
-    r.error = msg;
+    explain_no_route(r, reached, budget);
     return r;
   }
   if (!check_plan_reach(goal_node)) {
@@ -1226,19 +1296,7 @@ RouteResult Planner::run() {
     eager_reach_ = true;
     return r;
   }
-  std::vector<int> chain;
-  for (int n = goal_node; n > 0; n = nodes_[static_cast<size_t>(n)].parent) chain.push_back(n);
-  std::reverse(chain.begin(), chain.end());
-  plan_parents_.clear();
-  plan_signatures_.clear();
-  for (int n : chain) {
-    const Node& node = nodes_[static_cast<size_t>(n)];
-    plan_parents_.push_back(nodes_[static_cast<size_t>(node.parent)].key);
-    plan_signatures_.push_back(signature(node.move));
-    r.moves.push_back({item_of(node.move), node.move.duration});
-    r.duration += node.move.duration;
-  }
-  r.cost = nodes_[static_cast<size_t>(goal_node)].g.primary;
+  collect_plan(goal_node, r);
   r.feasible = true;
   return r;
 }
