@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <functional>
 
@@ -149,6 +151,40 @@ TEST(Route, AtItsBoundTheSearchSaysItGaveUp) {
   ASSERT_FALSE(r.feasible);
   EXPECT_EQ(message_of(r.error).rfind("leg 1 (to via pole 6): no route to poles 13 and 12 found: the search gave up", 0), 0u)
       << message_of(r.error);
+}
+
+// The plans of a few requests on the demo, move by move, with the states the search
+// expanded: a refactoring of the planner must keep them exactly.
+TEST(Route, PlansOnTheDemoAreUnchanged) {
+  const Performance demo = make_demo_routine();
+  struct Case {
+    RouteStance from, to;
+    RoutePrefer prefer;
+    double cost;
+    size_t expanded;
+    std::vector<std::tuple<std::string, int, int>> moves;  // name, left pole, right pole
+  };
+  const std::vector<Case> cases = {
+      {{1, 0}, {19, 20}, RoutePrefer::time, 10.658571, 151,
+       {{"pole", 4, 4}, {"pole", 7, 9}, {"pole", 11, 11}, {"pole", 17, 20}, {"standing", 19, 20}}},
+      {{0, 1}, {13, 12}, RoutePrefer::jumps, 3.0, 16132,
+       {{"AS3", 2, 1}, {"AS5", 2, 2}, {"AS3", 4, 2}, {"pole", 7, 8}, {"pole", 11, 11}, {"pole", 13, 12}}},
+      {{1, 0}, {8, 9}, RoutePrefer::steps, 0.0, 3, {{"pole", 4, 4}, {"pole", 8, 9}}},
+  };
+  for (const Case& c : cases) {
+    RouteRequest rq = request_on(demo, c.from, c.to);
+    rq.prefer = c.prefer;
+    const RouteResult r = plan_route(rq);
+    ASSERT_TRUE(r.feasible) << message_of(r.error);
+    EXPECT_NEAR(r.cost, c.cost, 1e-6);
+    EXPECT_EQ(r.expanded, c.expanded);
+    ASSERT_EQ(r.moves.size(), c.moves.size());
+    for (size_t i = 0; i < r.moves.size(); ++i) {
+      EXPECT_EQ(r.moves[i].item.name, std::get<0>(c.moves[i])) << i;
+      EXPECT_EQ(r.moves[i].item.left_pole, std::get<1>(c.moves[i])) << i;
+      EXPECT_EQ(r.moves[i].item.right_pole, std::get<2>(c.moves[i])) << i;
+    }
+  }
 }
 
 TEST(Route, PreferStepsAndJumpsCountThem) {
