@@ -571,7 +571,9 @@ int run_mux(const std::string& dir_arg) {
   if (!loaded.ok()) {
     throw CommandError(kExitUsage, "farm mux: " + (loaded.errors.empty() ? copy + ": cannot load" : loaded.errors.front().to_string()));
   }
-  encode_video(dir, (*m)["video"].get<std::string>(), *loaded.performance, copy, fps, chunks.first, total, "farm mux");
+  VideoOutput output;
+  output.prepare((*m)["video"].get<std::string>());
+  encode_video(dir, output, *loaded.performance, copy, fps, chunks.first, total, "farm mux");
   std::printf("farm: %s: %lld frames\n", (*m)["video"].get<std::string>().c_str(), static_cast<long long>(total));
   return kExitOk;
 }

@@ -6,6 +6,7 @@
 #include "app/render_command.h"
 #include "app/spawn.h"
 #include "app/video_audio.h"
+#include "app/video_output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,7 @@ std::string frame_file_name(int64_t frame) {
   return name;
 }
 
-void encode_video(const std::string& frames_dir, const std::string& video, const Performance& performance,
+void encode_video(const std::string& frames_dir, VideoOutput& output, const Performance& performance,
                   const std::string& performance_path, double fps, int64_t first, int64_t frames, const char* who) {
   if (!find_program("ffmpeg")) {
     throw CommandError(kExitFailure, std::string(who) + ": --video needs the ffmpeg command (apt install ffmpeg); the PNG frames are in " +
@@ -45,13 +46,7 @@ void encode_video(const std::string& frames_dir, const std::string& video, const
   }
   for (const std::string& a : audio_out) argv.push_back(a);
   for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"}) argv.push_back(a);
-  argv.push_back("file:" + video);
-  std::string spawn_error;
-  const int status = run_program(argv, &spawn_error);
-  if (status != 0) {
-    throw CommandError(kExitFailure, std::string(who) + ": ffmpeg failed to write " + video +
-                                         (status < 0 ? " (" + spawn_error + ")" : " (exit status " + std::to_string(status) + ")"));
-  }
+  output.encode(std::move(argv));
 }
 
 void parse_render_camera(const std::string& text, RenderOptions& o, const char* who) {
@@ -153,7 +148,7 @@ class PngWriter {
       std::string error;
       bool written = false;
       try {
-        const render::Status s = render::write_png(job.path, job.w, job.h, job.rgba);
+        const render::Status s = render::write_png(job.path, job.w, job.h, job.rgba, false);
         written = static_cast<bool>(s);
         error = s.message;
       } catch (const std::bad_alloc&) {
@@ -369,6 +364,9 @@ std::string render_frames(const RenderOptions& o, const RenderPlan& plan, Render
 
 int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   const RenderPlan plan = plan_render(o);
+  // The video's path is checked, and its temporary made, before any frame is rendered.
+  VideoOutput video;
+  if (!o.video.empty()) video.prepare(o.video);
   std::string write_error;
   {
     RenderGpu gpu(o);
@@ -387,7 +385,7 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
     }
   }
   if (!o.video.empty()) {
-    encode_video(o.out_dir, o.video, plan.source->performance(), o.file, plan.fps, plan.first, plan.total(), "render");
+    encode_video(o.out_dir, video, plan.source->performance(), o.file, plan.fps, plan.first, plan.total(), "render");
   }
   return kExitOk;
 }

@@ -2,6 +2,8 @@
 // of `meihua render`, shared with `meihua demo --out DIR`.
 #pragma once
 
+#include "app/video_output.h"
+
 #include "core/performance.h"
 
 #include <cstdint>
@@ -61,10 +63,11 @@ int64_t last_render_frame(const Performance& performance, double fps);
 std::string frame_file_name(int64_t frame);
 
 // Encodes frames_dir/frame_NNNNN.png, `frames` of them from `first`, at `fps` into the MP4
-// `video` with ffmpeg, with the drum `performance` names (resolved against
+// `output` (prepared: app/video_output.h, which replaces the old file only with a complete
+// one) with ffmpeg, with the drum `performance` names (resolved against
 // `performance_path`'s folder) cut to those frames. Throws CommandError (exit 1) when
-// ffmpeg is missing or fails; `who` starts the message ("render", "farm").
-void encode_video(const std::string& frames_dir, const std::string& video, const Performance& performance,
+// ffmpeg is missing or fails; `who` starts the message ("render", "farm mux").
+void encode_video(const std::string& frames_dir, VideoOutput& output, const Performance& performance,
                   const std::string& performance_path, double fps, int64_t first, int64_t frames, const char* who);
 
 }  // namespace meihua::app

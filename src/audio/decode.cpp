@@ -1,5 +1,7 @@
 #include "audio/decode.h"
 
+#include "core/io/file_io.h"
+
 #include <sndfile.h>
 
 #include <fcntl.h>
@@ -29,12 +31,6 @@ std::string format_name(int format) {
   }
 }
 
-std::string minutes(double seconds) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60.0);
-  return buf;
-}
-
 // Checks an opened file's header, then reads every frame into mono samples, handing
 // them to `on_block` kChunkFrames at a time. `name` labels errors. Closes `file`.
 std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name,
@@ -62,10 +58,13 @@ std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::s
                 " to " + std::to_string(kMaxSampleRate) + " Hz");
   }
   if (info.frames < 0) return fail("the header gives a negative length");
+  // libsndfile gives the largest count when it cannot find the end (a truncated OGG).
+  if (info.frames == SF_COUNT_MAX) return fail("cannot tell its length: the file is truncated or damaged");
   if (info.frames > kMaxAudioFrames) {
-    return fail(minutes(static_cast<double>(info.frames) / info.samplerate) + " of audio at " +
-                std::to_string(info.samplerate) + " Hz is longer than the " + std::to_string(kMaxAudioFrames) +
-                " sample frames (10 min at 48 kHz) meihua reads");
+    // The length is what the header says; a truncated or damaged file can claim any, so
+    // it is not put as minutes of audio.
+    return fail("the header gives a length of " + std::to_string(info.frames) + " sample frames, more than the " +
+                std::to_string(kMaxAudioFrames) + " (10 min at 48 kHz) meihua reads (a file that long, or a damaged one)");
   }
   on_open(AudioInfo{info.samplerate, info.channels, format, static_cast<int64_t>(info.frames)});
   if (!on_block) {  // the header only
@@ -169,26 +168,24 @@ namespace {
 // the open file to `read` (which closes it).
 template <typename Read>
 auto with_open_file(const std::string& path, Read&& read) -> std::optional<Error> {
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below anyway.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return path + ": " + std::string("cannot open: ") + std::strerror(errno);
+  // Its type is checked before it is opened (a device can act on being opened), then
+  // opened without blocking and checked again (core/io/file_io.h).
+  int fd = -1;
+  if (auto why = open_regular_file(path, fd)) {
+    return path + ": " +
+           (why->message == "is a directory, not a regular file" ? std::string("is a directory, not an audio file") : why->message);
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int e = errno;
     ::close(fd);
     return path + ": " + std::string("cannot stat: ") + std::strerror(e);
   }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return path + ": " + (S_ISDIR(st.st_mode) ? "is a directory, not an audio file" : "is not a regular file");
-  }
   if (static_cast<uint64_t>(st.st_size) > kMaxAudioFileBytes) {
     ::close(fd);
     return path + ": the file is " + std::to_string(static_cast<uint64_t>(st.st_size) >> 20) + " MiB, more than the " +
            std::to_string(kMaxAudioFileBytes >> 20) + " MiB an audio file may hold";
   }
-  const int flags = ::fcntl(fd, F_GETFL);
-  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   SF_INFO info{};
   // SF_FALSE: libsndfile leaves the descriptor to us, on success and on failure alike.
   SNDFILE* file = sf_open_fd(fd, SFM_READ, &info, SF_FALSE);

@@ -12,6 +12,13 @@ add_test(NAME cli.hostile.arguments
   COMMAND bash ${_hostile_scripts}/hostile_args.sh $<TARGET_FILE:meihua>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/ARGUMENTS ${_hostile_scratch}/args)
 
+if(TARGET meihua_ui)
+  add_test(NAME cli.hostile.arguments_edit
+    COMMAND bash ${_hostile_scripts}/hostile_args.sh $<TARGET_FILE:meihua>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/ARGUMENTS_EDIT ${_hostile_scratch}/args_edit)
+  set_tests_properties(cli.hostile.arguments_edit PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}")
+endif()
+
 # SIGKILL during `demo --write` 200 times: always the old or the new complete file.
 add_test(NAME cli.hostile.kill_during_save
   COMMAND bash ${_hostile_scripts}/hostile_kill_save.sh $<TARGET_FILE:meihua> ${_hostile_scratch}/kill 200)
@@ -80,3 +87,75 @@ add_test(NAME cli.hostile.sample_streams COMMAND bash -c "
   echo \"$ends\"
   [ \"$ends\" = '{\"poles\":[{\"]}' ]")
 set_tests_properties(cli.hostile.sample_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+
+# Every output on a full file system (a 300 KiB tmpfs mounted as root): exit 1, one
+# line, the good file it would have replaced intact, no temporary. Skipped only when it
+# cannot mount outside CI.
+set(_hostile_xvfb "")
+if(TARGET meihua_ui)
+  find_program(MEIHUA_XVFB_RUN xvfb-run)
+  if(MEIHUA_XVFB_RUN)
+    set(_hostile_xvfb ${MEIHUA_XVFB_RUN})
+  endif()
+endif()
+add_test(NAME cli.hostile.full_disk COMMAND bash ${_hostile_scripts}/hostile_full_disk.sh $<TARGET_FILE:meihua>
+         ${_hostile_scratch}/full_disk ${_hostile_xvfb})
+set_tests_properties(cli.hostile.full_disk PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
+                     TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^skipped: ")
+
+# FIFOs and devices as outputs: refused at once with one line; ffmpeg ends with meihua.
+add_test(NAME cli.hostile.fifo_outputs COMMAND bash ${_hostile_scripts}/hostile_fifo_outputs.sh $<TARGET_FILE:meihua>
+         ${_hostile_scratch}/fifo_outputs ${_hostile_xvfb})
+set_tests_properties(cli.hostile.fifo_outputs PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV};GLIBC_TUNABLES=${MEIHUA_XVFB_TUNABLES}"
+                     TIMEOUT 600)
+
+# validate and export read their file once (an inotify watch counts the opens).
+add_executable(hostile_read_once ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_read_once.cpp)
+target_link_libraries(hostile_read_once PRIVATE meihua_warnings)
+add_test(NAME cli.hostile.read_once COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/read_once'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/perf.json\" >/dev/null
+  $<TARGET_FILE:hostile_read_once> $<TARGET_FILE:meihua> \"$d/perf.json\" \"$d\"")
+set_tests_properties(cli.hostile.read_once PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 120)
+
+# Messages that say what is true and exit 2 for bad input (a truncated OGG, --bpm with
+# --fit-to-drum and a drum, -0, a rhythm change past 24 h).
+if(TARGET meihua_make_drum)
+  add_test(NAME cli.hostile.messages COMMAND bash ${_hostile_scripts}/hostile_messages.sh $<TARGET_FILE:meihua>
+           $<TARGET_FILE:meihua_make_drum> ${_hostile_scratch}/messages)
+  set_tests_properties(cli.hostile.messages PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+endif()
+
+# Loading stays within 10 times the file (peak resident memory, the process included):
+# a 16 MiB array of zeros (8 million values of two bytes, the loader's worst shape) and
+# the demo repeated to 38 MB. And unknown top-level fields cost linear time: 200 000 of
+# them are reported (the first 20 and a count) well inside the timeout.
+add_executable(hostile_peak_memory ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_peak_memory.cpp)
+target_link_libraries(hostile_peak_memory PRIVATE meihua_warnings)
+add_test(NAME cli.hostile.load_memory COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/load_memory'; rm -rf \"$d\"; mkdir -p \"$d\"
+  { printf '{\"format\":\"meihua-performance\",\"version\":2,\"x\":['; yes 0, | head -n 8388600 | tr -d '\\n'; printf '0]}'; } > \"$d/zeros.json\"
+  $<TARGET_FILE:hostile_peak_memory> 10 \"$d/zeros.json\" 2 $<TARGET_FILE:meihua> validate \"$d/zeros.json\"
+  $<TARGET_FILE:meihua> demo --write \"$d/big.json\" --min-keys 200000 >/dev/null
+  $<TARGET_FILE:hostile_peak_memory> 10 \"$d/big.json\" 0 $<TARGET_FILE:meihua> validate \"$d/big.json\"")
+set_tests_properties(cli.hostile.load_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+add_test(NAME cli.hostile.unknown_fields COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/unknown_fields'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/demo.json\" >/dev/null
+  { printf '{'; seq -f '\"x%06g\":1,' 0 199999 | tr -d '\\n'; tail -c +2 \"$d/demo.json\"; } > \"$d/unknown.json\"
+  out=$($<TARGET_FILE:meihua> validate \"$d/unknown.json\" 2>&1 >/dev/null) && exit 1
+  echo \"$out\" | head -n 2; echo \"$out\" | tail -n 1
+  [ \"$(echo \"$out\" | wc -l)\" -eq 21 ] || exit 1
+  echo \"$out\" | head -n 1 | grep -q '/x000000: unknown field \"x000000\"' || exit 1
+  [ \"$(echo \"$out\" | tail -n 1)\" = \"$d/unknown.json: ... and 199980 more errors\" ]")
+set_tests_properties(cli.hostile.unknown_fields PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 30)
+
+# A BVH export streams into its file: the peak resident memory of exporting some 300 MB
+# of BVH (a 2 h performance at 60 fps) stays under 0.7 times the file it writes (holding the text
+# whole, as before, was more than the file).
+add_test(NAME cli.hostile.bvh_streams COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/bvh_streams'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> demo --write \"$d/long.json\" --min-keys 60000 >/dev/null
+  $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60 >/dev/null
+  $<TARGET_FILE:hostile_peak_memory> 0.7 \"$d/out.bvh\" 0 $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60")
+set_tests_properties(cli.hostile.bvh_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)

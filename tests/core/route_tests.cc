@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <functional>
 
@@ -95,6 +97,94 @@ TEST(Route, ViaPolesAreVisitedInOrder) {
   const RouteResult direct = plan_route(rq);
   ASSERT_TRUE(direct.feasible);
   EXPECT_LE(direct.cost, r.cost + 1e-9);
+}
+
+// Many via poles: the legs are planned one after another, so 24 scattered via poles (and
+// 49 neighbouring ones, back and forth) are a few thousand states, every via pole is
+// visited in order and the whole plan samples without a short limb.
+TEST(Route, ManyViaPolesArePlannedLegByLeg) {
+  const Performance demo = make_demo_routine();
+  for (const std::vector<int>& via :
+       {std::vector<int>{5, 17, 3, 9, 14, 2, 20, 7, 11, 4, 18, 6, 15, 8, 19, 10, 16, 12, 1, 13, 3, 9, 20, 0},
+        std::vector<int>{2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 19, 18, 17, 16, 15, 14,
+                         13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14}}) {
+    RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
+    rq.via = via;
+    const RouteResult r = plan_route(rq);
+    ASSERT_TRUE(r.feasible) << message_of(r.error);
+    // (One stance may pass several via poles in a row: both feet on them.)
+    size_t k = 0;
+    for (const RouteMove& m : r.moves) {
+      while (k < rq.via.size() && (m.item.left_pole == rq.via[k] || m.item.right_pole == rq.via[k])) ++k;
+    }
+    EXPECT_EQ(k, rq.via.size());
+    EXPECT_LT(r.expanded, 20000u);
+    expect_feasible(rq, r);
+  }
+}
+
+// At its bound the search says it gave up, after how many states and how long, and
+// claims no gap it did not find.
+TEST(Route, AtItsBoundTheSearchSaysItGaveUp) {
+  const Performance demo = make_demo_routine();
+  RouteRequest rq = request_on(demo, {1, 0}, {13, 12});
+  rq.max_expansions = 10;
+  RouteResult r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_TRUE(r.gave_up);
+  EXPECT_FALSE(r.gap.has_value());
+  const std::string m = message_of(r.error);
+  EXPECT_NE(m.find("the search gave up after 10 states and "), std::string::npos) << m;
+  EXPECT_NE(m.find(" s (its bound of 10 states)"), std::string::npos) << m;
+  EXPECT_EQ(m.find("cannot be crossed"), std::string::npos) << m;
+  rq.max_expansions = 200000;
+  rq.max_search_bytes = 1;  // any state is more
+  r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_TRUE(r.gave_up);
+  EXPECT_NE(message_of(r.error).find("(its memory bound"), std::string::npos) << message_of(r.error);
+  // With a via pole, the leg says which.
+  rq.max_search_bytes = size_t{1} << 30;
+  rq.max_expansions = 3;
+  rq.via = {6};
+  r = plan_route(rq);
+  ASSERT_FALSE(r.feasible);
+  EXPECT_EQ(message_of(r.error).rfind("leg 1 (to via pole 6): no route to poles 13 and 12 found: the search gave up", 0), 0u)
+      << message_of(r.error);
+}
+
+// The plans of a few requests on the demo, move by move, with the states the search
+// expanded: a refactoring of the planner must keep them exactly.
+TEST(Route, PlansOnTheDemoAreUnchanged) {
+  const Performance demo = make_demo_routine();
+  struct Case {
+    RouteStance from, to;
+    RoutePrefer prefer;
+    double cost;
+    size_t expanded;
+    std::vector<std::tuple<std::string, int, int>> moves;  // name, left pole, right pole
+  };
+  const std::vector<Case> cases = {
+      {{1, 0}, {19, 20}, RoutePrefer::time, 10.658571, 151,
+       {{"pole", 4, 4}, {"pole", 7, 9}, {"pole", 11, 11}, {"pole", 17, 20}, {"standing", 19, 20}}},
+      {{0, 1}, {13, 12}, RoutePrefer::jumps, 3.0, 16132,
+       {{"AS3", 2, 1}, {"AS5", 2, 2}, {"AS3", 4, 2}, {"pole", 7, 8}, {"pole", 11, 11}, {"pole", 13, 12}}},
+      {{1, 0}, {8, 9}, RoutePrefer::steps, 0.0, 3, {{"pole", 4, 4}, {"pole", 8, 9}}},
+  };
+  for (const Case& c : cases) {
+    RouteRequest rq = request_on(demo, c.from, c.to);
+    rq.prefer = c.prefer;
+    const RouteResult r = plan_route(rq);
+    ASSERT_TRUE(r.feasible) << message_of(r.error);
+    EXPECT_NEAR(r.cost, c.cost, 1e-6);
+    EXPECT_EQ(r.expanded, c.expanded);
+    ASSERT_EQ(r.moves.size(), c.moves.size());
+    for (size_t i = 0; i < r.moves.size(); ++i) {
+      EXPECT_EQ(r.moves[i].item.name, std::get<0>(c.moves[i])) << i;
+      EXPECT_EQ(r.moves[i].item.left_pole, std::get<1>(c.moves[i])) << i;
+      EXPECT_EQ(r.moves[i].item.right_pole, std::get<2>(c.moves[i])) << i;
+    }
+  }
 }
 
 TEST(Route, PreferStepsAndJumpsCountThem) {
