@@ -191,7 +191,7 @@ TEST(Decode, LongAudioIsRefusedWithTheLimit) {
   sf_close(f);
   const AudioResult r = decode_audio_file(path);
   ::unlink(path.c_str());
-  expect_one_line_error(r, path, "longer than the 28800000 sample frames");
+  expect_one_line_error(r, path, "more than the 28800000 (10 min at 48 kHz) meihua reads");
 }
 
 TEST(Decode, WaveformSummaryIsExact) {
