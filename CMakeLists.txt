@@ -113,15 +113,29 @@ if(MEIHUA_WITH_RENDER)
     PRIVATE meihua_warnings)
 endif()
 
-# ---- ui: ImGui editor --------------------------------------------------------
+# ---- ui: the editor -----------------------------------------------------------
+# Two targets. meihua_editor_model: the editor's document, history, selection and the
+# commands that change them, the directing and rhythm state, the scene each frame shows;
+# no ImGui (it does not link it, so a panel's code cannot creep in). meihua_ui: the ImGui
+# panels, the window (GLFW, swapchain, ImGui's backends) and the main loop, over the model.
+set(MEIHUA_EDITOR_MODEL_SOURCES
+  ui/commands.cpp ui/curve_view.cpp ui/direct_state.cpp ui/editor_audio.cpp ui/editor_model.cpp
+  ui/export_menu.cpp ui/history.cpp ui/key_taps.cpp ui/onion.cpp ui/rhythm.cpp ui/routine_commands.cpp
+  ui/scene_frame.cpp ui/stage_pick.cpp ui/timeline_view.cpp)
+set(MEIHUA_UI_SOURCES
+  ui/editor_app.cpp ui/editor_bench.cpp ui/editor_frame.cpp ui/editor_screenshot.cpp ui/editor_test_hooks.cpp
+  ui/editor_window.cpp ui/imgui_backends.cpp ui/swapchain.cpp ui/sprites.cpp
+  ui/panels_curves.cpp ui/panels_file.cpp ui/panels_jump.cpp ui/panels_keys_overlay.cpp ui/panels_layout.cpp
+  ui/panels_menu_bar.cpp ui/panels_modals.cpp ui/panels_rhythm.cpp ui/panels_routine.cpp ui/panels_stage.cpp
+  ui/panels_status_bar.cpp ui/panels_timeline.cpp ui/panels_viewport.cpp ui/shortcuts.cpp ui/stage_viewport.cpp)
 if(MEIHUA_WITH_RENDER AND MEIHUA_WITH_UI)
+  add_library(meihua_editor_model STATIC ${MEIHUA_EDITOR_MODEL_SOURCES})
+  target_include_directories(meihua_editor_model PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(meihua_editor_model PUBLIC meihua_core meihua_render meihua_export meihua_audio PRIVATE meihua_warnings)
+
   add_subdirectory(third_party)
-  file(GLOB MEIHUA_UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)
-endif()
-if(MEIHUA_UI_SOURCES)
   add_library(meihua_ui STATIC ${MEIHUA_UI_SOURCES})
-  target_include_directories(meihua_ui PUBLIC ${CMAKE_SOURCE_DIR})
-  target_link_libraries(meihua_ui PUBLIC meihua_render meihua_imgui meihua_export meihua_audio PRIVATE meihua_warnings)
+  target_link_libraries(meihua_ui PUBLIC meihua_editor_model meihua_imgui PRIVATE meihua_warnings)
 endif()
 
 # ---- the meihua executable ---------------------------------------------------

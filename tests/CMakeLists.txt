@@ -42,7 +42,12 @@ if(TARGET meihua_render)
   meihua_add_tests(render meihua_render)
 endif()
 if(TARGET meihua_ui)
-  meihua_add_tests(ui meihua_ui)
+  # The editor's tests link the model only (no ImGui); the few that draw the panels or
+  # bake the sprites link the ImGui side too.
+  meihua_add_tests(ui meihua_editor_model)
+  foreach(t first_use_tests layout_tests sprites_tests)
+    target_link_libraries(test_ui_${t} PRIVATE meihua_ui)
+  endforeach()
 endif()
 
 # Command-line tests: each tests/cli/*.cmake adds plain add_test() calls against

@@ -147,6 +147,8 @@ struct EditorUi {
 // plus `extra` flags. Returns false (after ImGui::End) when there is nothing to draw;
 // otherwise the caller draws and calls ImGui::End.
 bool begin_panel(const char* name, const Rect& rect, ImGuiWindowFlags extra = 0);
+// The next window's position and size: `rect`.
+void place(const Rect& r);
 
 // SameLine() when an item `width` wide still fits on the current line, else a new line
 // (a narrow panel wraps its widgets instead of cutting them off).

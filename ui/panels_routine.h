@@ -15,6 +15,8 @@ void draw_stage_panel(EditorUi& ui);
 // Menu items: File > New stage (empty, or a layout: the performer on its first poles),
 // View > Routine panel / Stage panel.
 void draw_new_stage_menu_items(EditorUi& ui);
+// The File > Open... dialog (a modal), when the menu item asked for it.
+void draw_open_dialog(EditorUi& ui);
 void draw_routine_view_menu_items(EditorUi& ui);
 bool& routine_panel_open();
 bool& stage_panel_open();
