@@ -1,0 +1,140 @@
+// A stance action (AS1-AS6): the graph plan, its phases, then a key per planned poser.
+#include "core/choreography/builder.h"
+
+#include <fmt/format.h>
+
+namespace meihua::choreography_builder {
+
+bool Builder::action(const RoutineItem& item) {
+  if (!check_item_params(item)) return false;
+  const ActionGraph& g = stance_graph();
+  if (!g.find_action(item.name)) {
+    std::string known;
+    for (const GraphAction& a : g.actions) known += (known.empty() ? "" : ", ") + a.id + " " + a.name;
+    return fail("unknown stance action (known: " + known + ")");
+  }
+  for (const auto& [kind, a] : g.jumps) {
+    if (a == item.name) return fail("is a jump: write it as a jump item (\"" + kind + "\")");
+  }
+  const int left = item.left_pole >= 0 ? item.left_pole : st_.feet[0].pole;
+  const int right = item.right_pole >= 0 ? item.right_pole : st_.feet[1].pole;
+  const Pole* lp = pole_or_fail(left);
+  const Pole* rp = lp ? pole_or_fail(right) : nullptr;
+  if (!lp || !rp) return false;
+  const bool left_moves = left != st_.feet[0].pole, right_moves = right != st_.feet[1].pole;
+  if (item.name == "AS1" && (left_moves || right_moves)) return fail("AS1 (stand) keeps both feet where they are");
+  if (item.name != "AS1") {
+    if (left_moves && right_moves) return fail("moves both feet; use a jump to change both poles");
+    if (!left_moves && !right_moves) return fail("needs a new pole for one foot (left_pole or right_pole)");
+  }
+  const Side free = left_moves ? Side::left : Side::right;
+  st_.support = item.name == "AS1" ? st_.support : other(free);
+  const Pole& target = *perf_.find_pole(free == Side::left ? left : right);
+
+  // The heading at the end: given, or square to the line between the final feet.
+  float heading = st_.yaw;
+  if (item.params.count("heading")) {
+    heading = deg_to_rad(item.params.at("heading"));
+  } else if (item.name != "AS1") {
+    FootState sup = st_.foot(st_.support);
+    const glm::vec3 goal = sole_on_pole(target, free, sup, st_.yaw, poser_param(Poser::PF3, {}, "spacing"));
+    const glm::vec3 l = free == Side::left ? goal : sup.sole, r = free == Side::left ? sup.sole : goal;
+    if (auto h = heading_from_feet(l, r)) heading = *h;
+  }
+  heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+
+  std::vector<int> nodes;
+  Error err;
+  if (!PlanJob{&g, prev_action_, item.name, &nodes, &err}.run()) return fail(err.message);
+  // Phases: before the free foot moves (anticipation), up to its contact (action), after.
+  std::vector<int> phase(nodes.size(), 1);
+  {
+    int contact = -1, first_foot = -1;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const Poser p = g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser;
+      if (p == Poser::PF3) contact = static_cast<int>(i);
+    }
+    for (int i = 0; i < contact; ++i) {
+      const Poser p = g.nodes[static_cast<size_t>(nodes[static_cast<size_t>(i)])].posers[0].poser;
+      if (first_foot < 0 && (p == Poser::PF1 || p == Poser::PF2)) first_foot = i;
+    }
+    if (first_foot < 0) first_foot = contact;
+    for (int i = 0; i < static_cast<int>(nodes.size()) && contact >= 0; ++i) {
+      phase[static_cast<size_t>(i)] = i < first_foot ? 0 : i <= contact ? 1 : 2;
+    }
+  }
+  std::array<double, 3> natural{};
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    natural[static_cast<size_t>(phase[i])] += poser_duration(g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser);
+  }
+  Phases ph;
+  if (!plan_phases(item, body_t_, natural, 0.0, &ph)) return false;
+
+  double t = body_t_;
+  cur_.start = t;
+  int last_phase = -1;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const GraphNode& node = g.nodes[static_cast<size_t>(nodes[i])];
+    PoserParams params = merged(item, node);
+    amplify(node, params);
+    const size_t k = static_cast<size_t>(phase[i]);
+    for (int skipped = last_phase + 1; skipped <= phase[i]; ++skipped) t += ph.pause[static_cast<size_t>(skipped)];
+    last_phase = phase[i];
+    for (const GraphPoser& gp : node.posers) {
+      PoserJob job;
+      job.poser = gp.poser;
+      job.side = gp.side;
+      job.params = &params;
+      job.time = t + poser_duration(gp.poser) * ph.scale[k];
+      switch (gp.poser) {
+        case Poser::PT1:
+          if (i + 1 == nodes.size()) {
+            params["shift"] = 0.0f;  // the end: pelvis to the middle of the next start
+            job.target_yaw = heading;
+          }
+          break;
+        case Poser::PT2:
+        case Poser::PF2:
+          if (item.name != "AS1") job.target_pole = target.id;
+          break;
+        case Poser::PT3:
+          job.target_pole = target.id;
+          job.target_yaw = heading;
+          break;
+        case Poser::PF1:
+          if (st_.foot(free).pole == target.id) {
+            // After the foot is placed: the support foot pivots to the new heading.
+            job.side = st_.support;
+            job.target = st_.foot(st_.support).sole;
+            job.target_yaw = heading;
+          } else {
+            job.target_pole = target.id;
+            job.target_yaw = heading;
+          }
+          break;
+        case Poser::PF3:
+          job.target_pole = target.id;
+          job.target_yaw = heading;
+          break;
+        default:
+          break;
+      }
+      const glm::vec3 pelvis_before = st_.pelvis;
+      if (!pose(job, t)) return false;
+      if (gp.poser == Poser::PT2) check_crouch(pelvis_before, params, job.target_pole);
+      if (gp.poser == Poser::PF3) {
+        cur_.accent = job.time;
+        cur_.contacts.push_back(job.time);
+      }
+      t = job.time;
+    }
+  }
+  for (int skipped = last_phase + 1; skipped <= 2; ++skipped) t += ph.pause[static_cast<size_t>(skipped)];
+  t += ph.hold;
+  body_t_ = t;
+  cur_.end = t;
+  prev_action_ = item.name;
+  return true;
+}
+
+}  // namespace meihua::choreography_builder
