@@ -5,11 +5,6 @@
 
 namespace meihua::ui {
 
-DirectState& direct_state() {
-  static DirectState s;
-  return s;
-}
-
 void DirectState::select_item(int index, bool extend) {
   if (index < 0) {
     item_first = item_last = -1;

@@ -49,8 +49,6 @@ struct DirectState {
   void prune(const Performance& doc);
 };
 
-DirectState& direct_state();
-
 // Starts picking the selected item's target poles (refused without one, or for a
 // gesture, which stands where it is) or a route's goal.
 Result start_pole_pick(EditorModel& model, DirectState& s, PolePick what);

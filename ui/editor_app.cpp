@@ -138,7 +138,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     job.camera = ui.camera;
     job.output = &scene;
     job.pose = &ui.pose;
-    job.route_preview = &direct_state().plan_path;
+    job.route_preview = &ui.panels.direct.plan_path;
     job.run();
     ui.pose_valid = !scene.joint_model.empty();
     render::updateSceneFrame(w->renderer, device, scene);

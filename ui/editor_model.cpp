@@ -1,5 +1,7 @@
 #include "ui/editor_model.h"
 
+#include "ui/model_caches.h"
+
 #include "core/choreography/jump.h"
 
 #include <algorithm>
@@ -7,6 +9,14 @@
 #include <cstdio>
 
 namespace meihua::ui {
+
+ModelCachesHolder::ModelCachesHolder() : caches_(std::make_unique<ModelCaches>()) {}
+ModelCachesHolder::~ModelCachesHolder() = default;
+ModelCachesHolder::ModelCachesHolder(const ModelCachesHolder&) : caches_(std::make_unique<ModelCaches>()) {}
+ModelCachesHolder& ModelCachesHolder::operator=(const ModelCachesHolder&) {
+  caches_ = std::make_unique<ModelCaches>();
+  return *this;
+}
 
 void Selection::click(const KeyRef& k, bool shift) {
   if (!shift) {

@@ -11,6 +11,7 @@
 #include "ui/timeline_view.h"
 
 #include <compare>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -65,6 +66,22 @@ struct Clipboard {
   bool empty() const { return keys.empty(); }
 };
 
+struct ModelCaches;  // ui/model_caches.h
+
+// Owns the model's caches (made on first use). A copy starts empty: the caches describe
+// the model they were made for.
+class ModelCachesHolder {
+ public:
+  ModelCachesHolder();
+  ~ModelCachesHolder();
+  ModelCachesHolder(const ModelCachesHolder&);
+  ModelCachesHolder& operator=(const ModelCachesHolder&);
+  ModelCaches& get() const { return *caches_; }
+
+ private:
+  std::unique_ptr<ModelCaches> caches_;
+};
+
 struct EditorModel {
   Performance doc;
   std::string path;              // file the document came from and saves to; "" = demo
@@ -83,6 +100,10 @@ struct EditorModel {
   double autosave_interval = 30.0;
   double autosave_pending_since = -1.0;  // clock time of the first edit not yet autosaved
   uint64_t autosaved_revision = 0;
+
+  // What the commands derive from the document and keep between calls (generation, item
+  // rhythm), keyed by the document's state.
+  ModelCachesHolder caches;
 
   bool dirty() const { return history.revision() != saved_revision; }
   double duration() const { return doc.timeline.duration(); }

@@ -8,8 +8,8 @@
 
 namespace meihua::ui {
 
-void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale) {
-  static std::string last;
+void print_geometry(EditorUi& ui, const EditorModel& model, float ui_scale) {
+  std::string& last = ui.panels.last_geometry;
   char line[512];
   const TimelineGeometry& g = ui.timeline;
   std::string text;

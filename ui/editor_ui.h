@@ -12,6 +12,7 @@
 #include "ui/editor_audio.h"
 #include "ui/key_taps.h"
 #include "ui/onion.h"
+#include "ui/panel_state.h"
 #include "ui/rhythm.h"
 
 #include <imgui.h>
@@ -19,10 +20,6 @@
 #include <string>
 
 namespace meihua::ui {
-
-struct Rect {
-  float x = 0, y = 0, w = 0, h = 0;
-};
 
 // Fixed tiling of the window (no docking in ImGui 1.86): the same layout for the same
 // window size, so the window tests know where everything is.
@@ -140,6 +137,9 @@ struct EditorUi {
   bool quit_after_save = false;
   char save_as_path[512] = {};
   std::string recover_path;
+
+  // the panels' own state and caches (ui/panel_state.h)
+  PanelState panels;
 };
 
 // A fixed panel window over `rect`: no move, resize, collapse or background of its own
@@ -169,7 +169,6 @@ void draw_status_bar(EditorUi& ui);
 // The Rhythm panel (tempo map, tap tempo, the drum and its beats), its View menu item, and
 // what the timeline draws of the beat: the bar and beat lines and the waveform behind the
 // rows, and the snap selector in its toolbar.
-bool& rhythm_panel_open();
 void draw_rhythm_panel(EditorUi& ui);
 void draw_rhythm_rows(EditorUi& ui, ImDrawList* dl, float left, float right, float top, float bottom);
 void draw_snap_selector(EditorUi& ui);

@@ -133,6 +133,6 @@ bool write_screenshot(Window& w, const std::string& path, std::string* error);
 void record_bench_sample(Window& w, EditorResult& result, double frame_ms, const std::array<double, 6>& phase);
 
 // Window tests read these lines to know where to click (see tests/ui/edit_window_test.sh).
-void print_geometry(const EditorUi& ui, const EditorModel& model, float ui_scale);
+void print_geometry(EditorUi& ui, const EditorModel& model, float ui_scale);
 
 }  // namespace meihua::ui

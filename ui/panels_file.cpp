@@ -13,29 +13,15 @@
 #include <string>
 
 namespace meihua::ui {
-namespace {
-
-struct OpenDialog {
-  bool ask = false;
-  char path[512] = {};
-  std::string error;
-};
-OpenDialog& open_dialog() {
-  static OpenDialog d;
-  return d;
-}
-
-}  // namespace
-
 void draw_new_stage_menu_items(EditorUi& ui) {
   EditorModel& m = *ui.model;
   const bool open = ImGui::BeginMenu("New stage");
-  note_direct_rect("menu_new_stage");
+  note_direct_rect(ui, "menu_new_stage");
   if (open) {
     const char* layouts[] = {"empty", "competition", "line:8", "grid:4x4", "random:30"};
     for (const char* l : layouts) {
       const bool chosen = ImGui::MenuItem(l);
-      note_direct_rect(std::string("menu_new_") + l);
+      note_direct_rect(ui, std::string("menu_new_") + l);
       if (!chosen) continue;
       if (m.dirty()) {
         m.status = "new stage: save or undo the edits first";
@@ -50,12 +36,12 @@ void draw_new_stage_menu_items(EditorUi& ui) {
         p = make_new_performance(make_stage_layout(spec), std::string("new stage: ") + l);
       }
       m.reset(std::move(p), "");
-      DirectState& s = direct_state();
+      DirectState& s = ui.panels.direct;
       discard_plan(s);
       s.pick = PolePick::none;
       s.select_item(-1, false);
       s.selected_pole = -1;
-      routine_panel_open() = stage_panel_open() = true;
+      ui.panels.routine_open = ui.panels.stage_open = true;
       if (std::string(l) == "empty") {
         // An empty floor: look down on it from the front, so a click puts a pole where it shows.
         ui.camera = render::OrbitCamera{};
@@ -77,15 +63,15 @@ void draw_new_stage_menu_items(EditorUi& ui) {
     if (m.dirty()) {
       m.status = "open: save or undo the edits first";
     } else {
-      open_dialog().ask = true;
+      ui.panels.open_dialog.ask = true;
     }
   }
-  note_direct_rect("menu_open");
+  note_direct_rect(ui, "menu_open");
 }
 
 void draw_open_dialog(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  OpenDialog& d = open_dialog();
+  OpenDialogState& d = ui.panels.open_dialog;
   if (d.ask) {
     std::snprintf(d.path, sizeof d.path, "%s", m.path.c_str());
     d.error.clear();
@@ -99,12 +85,12 @@ void draw_open_dialog(EditorUi& ui) {
   ImGui::SetNextItemWidth(420);
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   const bool enter = ImGui::InputText("##open_path", d.path, sizeof d.path, ImGuiInputTextFlags_EnterReturnsTrue);
-  note_direct_rect("open_path");
+  note_direct_rect(ui, "open_path");
   if (ImGui::Button("Open", ImVec2(100, 0)) || enter) {
     PerformanceLoadResult r = load_performance(d.path);
     if (r.ok()) {
       m.reset(std::move(*r.performance), d.path);
-      DirectState& s = direct_state();
+      DirectState& s = ui.panels.direct;
       discard_plan(s);
       s.pick = PolePick::none;
       s.select_item(-1, false);

@@ -14,22 +14,12 @@
 namespace meihua::ui {
 namespace {
 
-struct RhythmPanel {
-  char audio_path[1024] = "";
-  uint64_t merge = 0;
-  bool synced = false;
-};
-
 // The timing every item shares, or the first item's when they differ (*same false).
 ItemTiming shared_timing(const Performance& doc, bool* same) {
   *same = true;
   if (doc.routine.empty()) return {};
   for (const RoutineItem& i : doc.routine) *same = *same && i.timing == doc.routine.front().timing;
   return doc.routine.front().timing;
-}
-RhythmPanel& panel() {
-  static RhythmPanel p;
-  return p;
 }
 
 bool tip(const char* text) {
@@ -40,11 +30,6 @@ bool tip(const char* text) {
 TempoSettings settings_or_default(const EditorModel& m) { return m.doc.tempo ? m.doc.tempo->settings() : TempoSettings{}; }
 
 }  // namespace
-
-bool& rhythm_panel_open() {
-  static bool open = false;
-  return open;
-}
 
 bool beat_snapping(const EditorUi& ui, bool free) { return !free && ui.beat_snap != BeatSnap::off && ui.model->doc.tempo.has_value(); }
 
@@ -141,9 +126,9 @@ void draw_rhythm_rows(EditorUi& ui, ImDrawList* dl, float left, float right, flo
 }
 
 void draw_rhythm_panel(EditorUi& ui) {
-  if (!rhythm_panel_open()) return;
+  if (!ui.panels.rhythm_open) return;
   EditorModel& m = *ui.model;
-  RhythmPanel& p = panel();
+  RhythmPanelState& p = ui.panels.rhythm;
   if (!p.synced || ui.audio.named != m.doc.audio) {
     std::snprintf(p.audio_path, sizeof p.audio_path, "%s", m.doc.audio.c_str());
     p.synced = true;
@@ -152,7 +137,7 @@ void draw_rhythm_panel(EditorUi& ui) {
   const Rect& vp = ui.layout.viewport;
   ImGui::SetNextWindowPos(ImVec2(vp.x + 8, vp.y + 28), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(std::min(420.0f, vp.w - 16), std::min(420.0f, vp.h - 36)), ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Rhythm", &rhythm_panel_open())) {
+  if (!ImGui::Begin("Rhythm", &ui.panels.rhythm_open)) {
     ImGui::End();
     return;
   }
@@ -198,7 +183,7 @@ void draw_rhythm_panel(EditorUi& ui) {
   const bool x_changed = ImGui::SliderFloat("exaggeration", &x, 0.0f, kMaxExaggeration, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::IsItemActivated()) p.merge = next_merge_id();
   if (x_changed) set_exaggeration(m, x, p.merge);
-  note_direct_rect("rhythm_exaggeration");
+  note_direct_rect(ui, "rhythm_exaggeration");
   tip("The whole routine's amplitude: 0 no crouch, lift, lean or head motion, 1 as designed, 2 twice (times each item's own; "
       "what the rig cannot reach is clamped and said). Ctrl+click to type");
   if (!m.doc.routine.empty()) {
@@ -270,7 +255,7 @@ void draw_rhythm_panel(EditorUi& ui) {
       tip("Set the tempo map from the detected beats: their tempo, the first beat, and tempo changes where the drum drifts");
       ImGui::SameLine();
       if (ImGui::Button("Fit the routine to the drum")) fit_to_drum(m, b.beats);
-      note_direct_rect("fit_to_drum");
+      note_direct_rect(ui, "fit_to_drum");
       tip("Retime the routine so that every foot contact and landing falls on a drum beat (the tempo map follows the drum; undoable)");
     } else if (!ui.audio.beats_error.empty()) {
       ImGui::TextDisabled("beats: %s", ui.audio.beats_error.c_str());

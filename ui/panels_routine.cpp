@@ -3,7 +3,6 @@
 #include "ui/direct_state.h"
 #include "ui/routine_commands.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,16 +10,6 @@
 
 namespace meihua::ui {
 namespace {
-
-struct RoutinePanel {
-  int goal[2] = {0, 0};
-  uint64_t merge = 0;
-};
-
-RoutinePanel& panel() {
-  static RoutinePanel p;
-  return p;
-}
 
 const char* kActions[] = {"AS1 stand", "AS2 step forward", "AS3 step back", "AS4 triangle step", "AS5 side step",
                           "AS6 turn"};
@@ -44,29 +33,20 @@ std::string item_label(const RoutineItem& it, size_t i) {
 
 }  // namespace
 
-bool& routine_panel_open() {
-  static bool open = false;
-  return open;
-}
-bool& stage_panel_open() {
-  static bool open = false;
-  return open;
-}
-
-void draw_routine_view_menu_items(EditorUi&) {
+void draw_routine_view_menu_items(EditorUi& ui) {
   ImGui::Separator();
-  ImGui::MenuItem("Routine panel", nullptr, &routine_panel_open());
-  note_direct_rect("menu_routine_panel");
-  ImGui::MenuItem("Stage panel", nullptr, &stage_panel_open());
-  note_direct_rect("menu_stage_panel");
-  ImGui::MenuItem("Rhythm panel", nullptr, &rhythm_panel_open());
-  note_direct_rect("menu_rhythm_panel");
+  ImGui::MenuItem("Routine panel", nullptr, &ui.panels.routine_open);
+  note_direct_rect(ui, "menu_routine_panel");
+  ImGui::MenuItem("Stage panel", nullptr, &ui.panels.stage_open);
+  note_direct_rect(ui, "menu_stage_panel");
+  ImGui::MenuItem("Rhythm panel", nullptr, &ui.panels.rhythm_open);
+  note_direct_rect(ui, "menu_rhythm_panel");
 }
 
 // The item's rhythm: what it came to (beats, seconds, the exaggeration used and any
 // clamp), its own exaggeration and timing, and for a jump "Land on the beat". True when
 // `it` was changed (the caller applies it as one edit with `merge`).
-static bool draw_item_rhythm(EditorModel& m, RoutineItem& it, size_t index, uint64_t& merge, float max_v0) {
+static bool draw_item_rhythm(EditorUi& ui, EditorModel& m, RoutineItem& it, size_t index, uint64_t& merge, float max_v0) {
   bool changed = false;
   const std::vector<ItemRhythm>& rhythm = item_rhythm(m);
   if (index < rhythm.size()) {
@@ -80,7 +60,7 @@ static bool draw_item_rhythm(EditorModel& m, RoutineItem& it, size_t index, uint
   }
   const bool x_changed = ImGui::SliderFloat("exaggeration##item", &it.exaggerate, 0.0f, kMaxExaggeration, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::IsItemActivated()) merge = next_merge_id();
-  note_direct_rect("item_exaggeration");
+  note_direct_rect(ui, "item_exaggeration");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("This item's amplitude, times the whole routine's (Rhythm panel); ctrl+click to type");
   changed |= x_changed;
   if (ImGui::TreeNode("timing##item")) {
@@ -104,7 +84,7 @@ static bool draw_item_rhythm(EditorModel& m, RoutineItem& it, size_t index, uint
   }
   if (it.kind == RoutineItem::Kind::jump) {
     if (ImGui::Button("Land on the beat")) land_on_beat(m, index, max_v0);
-    note_direct_rect("land_on_beat");
+    note_direct_rect(ui, "land_on_beat");
     if (ImGui::IsItemHovered()) {
       ImGui::SetTooltip("Pick the V0 (either arc, up to the max v0 below: %.2f m/s) whose flight lands the feet on the next beat", max_v0);
     }
@@ -114,28 +94,28 @@ static bool draw_item_rhythm(EditorModel& m, RoutineItem& it, size_t index, uint
 
 void draw_routine_panel(EditorUi& ui) {
   draw_open_dialog(ui);
-  if (!routine_panel_open()) return;
+  if (!ui.panels.routine_open) return;
   EditorModel& m = *ui.model;
-  RoutinePanel& p = panel();
-  DirectState& s = direct_state();
+  RoutinePanelState& p = ui.panels.routine;
+  DirectState& s = ui.panels.direct;
   s.prune(m.doc);
   // Over the curve editor (the right column above the timeline); the Stage panel goes under it.
   const Rect& c = ui.layout.curves;
   ImGui::SetNextWindowPos(ImVec2(c.x + 4, c.y + 4), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(std::max(300.0f, c.w - 8), std::max(240.0f, ui.layout.timeline.y - c.y - 8)), ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Routine", &routine_panel_open())) {
+  if (!ImGui::Begin("Routine", &ui.panels.routine_open)) {
     ImGui::End();
     return;
   }
   auto& routine = m.doc.routine;
   // The first item that does not generate, recomputed when the document changes.
-  static std::tuple<uint64_t, size_t, const Performance*, size_t, size_t> seen{~uint64_t{0}, 0, nullptr, 0, 0};
-  static ItemProblem problem;
+  ProblemCache& cache = ui.panels.routine_problem;
   const auto key = std::make_tuple(m.history.revision(), m.history.size(), &m.doc, routine.size(), m.doc.poles.size());
-  if (key != seen) {
-    problem = current_problem(m);
-    seen = key;
+  if (key != cache.key) {
+    cache.problem = current_problem(m);
+    cache.key = key;
   }
+  const ItemProblem& problem = cache.problem;
   ImGui::BeginChild("items", ImVec2(0, 120), true);
   for (size_t i = 0; i < routine.size(); ++i) {
     const int ii = static_cast<int>(i);
@@ -146,7 +126,7 @@ void draw_routine_panel(EditorUi& ui) {
     if (waiting) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(200, 130, 130, 255));
     const bool selected = s.has_items() && ii >= s.item_first && ii <= s.item_last;
     if (ImGui::Selectable(item_label(routine[i], i).c_str(), selected)) s.select_item(ii, ImGui::GetIO().KeyShift);
-    note_direct_rect("item_" + std::to_string(i));
+    note_direct_rect(ui, "item_" + std::to_string(i));
     if (bad && ImGui::IsItemHovered()) ImGui::SetTooltip("%s\n%s", problem.reason.c_str(), problem.fix.c_str());
     if (waiting && ImGui::IsItemHovered()) ImGui::SetTooltip("no keys until routine[%d] is fixed", problem.index);
     if (bad || waiting) ImGui::PopStyleColor();
@@ -161,7 +141,7 @@ void draw_routine_panel(EditorUi& ui) {
     }
   }
   ImGui::EndChild();
-  note_direct_rect("routine_items");  // the list's visible part (its items scroll inside)
+  note_direct_rect(ui, "routine_items");  // the list's visible part (its items scroll inside)
   if (problem.index >= 0) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 90, 90, 255));
     ImGui::TextWrapped("%s", problem.reason.c_str());
@@ -177,7 +157,7 @@ void draw_routine_panel(EditorUi& ui) {
     it.name = "AS1";
     insert(it);
   }
-  note_direct_rect("add_step");
+  note_direct_rect(ui, "add_step");
   ImGui::SameLine();
   if (ImGui::Button("+ gesture")) {
     RoutineItem it;
@@ -185,7 +165,7 @@ void draw_routine_panel(EditorUi& ui) {
     it.name = "HA2";
     insert(it);
   }
-  note_direct_rect("add_gesture");
+  note_direct_rect(ui, "add_gesture");
   ImGui::SameLine();
   if (ImGui::Button("+ jump")) {
     RoutineItem it;
@@ -193,7 +173,7 @@ void draw_routine_panel(EditorUi& ui) {
     it.name = "standing";
     insert(it);
   }
-  note_direct_rect("add_jump");
+  note_direct_rect(ui, "add_jump");
   if (s.has_items()) {
     const size_t i = static_cast<size_t>(s.item_first);
     ImGui::SameLine();
@@ -251,17 +231,17 @@ void draw_routine_panel(EditorUi& ui) {
       }
       ImGui::SameLine();
       if (ImGui::SmallButton("Pick in view")) start_pole_pick(m, s, PolePick::item_poles);
-      note_direct_rect("pick_poles");
+      note_direct_rect(ui, "pick_poles");
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the left foot's pole, then the right foot's, in the viewport");
     }
     // Said before a change: the item's own hand edits go with it (the others are kept).
-    static std::tuple<uint64_t, size_t, const Performance*, size_t> edits_seen{~uint64_t{0}, 0, nullptr, 0};
-    static std::vector<std::string> item_edits;
+    ItemEditsCache& edits_cache = ui.panels.item_edits;
     const auto edits_key = std::make_tuple(m.history.revision(), m.history.size(), &m.doc, index);
-    if (edits_key != edits_seen) {
-      item_edits = hand_edits_of_item(m, index);
-      edits_seen = edits_key;
+    if (edits_key != edits_cache.key) {
+      edits_cache.edits = hand_edits_of_item(m, index);
+      edits_cache.key = edits_key;
     }
+    const std::vector<std::string>& item_edits = edits_cache.edits;
     if (!item_edits.empty()) {
       std::string list;
       for (const std::string& e : item_edits) list += (list.empty() ? "" : "; ") + e;
@@ -277,7 +257,7 @@ void draw_routine_panel(EditorUi& ui) {
     }
     if (ImGui::IsItemActivated()) p.merge = next_merge_id();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("The item's length in beats of the tempo map; 0: the posers' default length");
-    changed |= draw_item_rhythm(m, it, index, p.merge, s.max_v0);
+    changed |= draw_item_rhythm(ui, m, it, index, p.merge, s.max_v0);
     if (changed) {
       const std::string dropped = edits_dropped_by(m, [&] {
         auto r = routine;
@@ -300,7 +280,7 @@ void draw_routine_panel(EditorUi& ui) {
     discard_plan(s);
     start_pole_pick(m, s, PolePick::route_goal);
   }
-  note_direct_rect("plan_route");
+  note_direct_rect(ui, "plan_route");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the goal poles in the viewport: the left foot's, then the right foot's (the same pole twice: both feet on it)");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
@@ -310,7 +290,7 @@ void draw_routine_panel(EditorUi& ui) {
   }
   if (s.has_plan && s.plan.feasible) {
     if (ImGui::Button(s.plan_first == s.plan_end ? "Accept (append)" : "Accept (replace)")) accept_plan(m, s);
-    note_direct_rect("accept_plan_panel");
+    note_direct_rect(ui, "accept_plan_panel");
     ImGui::SameLine();
     if (ImGui::Button("Discard")) discard_plan(s);
     ImGui::SameLine();

@@ -18,8 +18,6 @@ void draw_new_stage_menu_items(EditorUi& ui);
 // The File > Open... dialog (a modal), when the menu item asked for it.
 void draw_open_dialog(EditorUi& ui);
 void draw_routine_view_menu_items(EditorUi& ui);
-bool& routine_panel_open();
-bool& stage_panel_open();
 
 // The viewport's stage mode and pole picking (ui/direct_state.h), called by
 // draw_viewport right after its full-size invisible button: a left click on the floor
@@ -35,8 +33,8 @@ void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size);
 void draw_stage_toolbar(EditorUi& ui);
 // Window tests (--print-geometry): where the directing widgets and the poles are, as
 // "geometry direct ..." lines in window pixels (k: the UI scale).
-std::string direct_geometry(const EditorUi& ui, float k);
-// Remembers a widget's rectangle for direct_geometry (the last item when `r` is null).
-void note_direct_rect(const std::string& name);
+std::string direct_geometry(EditorUi& ui, float k);
+// Remembers the last item's rectangle under `name` for direct_geometry.
+void note_direct_rect(EditorUi& ui, const std::string& name);
 
 }  // namespace meihua::ui

@@ -7,33 +7,19 @@
 #include <cstdio>
 
 namespace meihua::ui {
-namespace {
-
-struct StagePanel {
-  float add_at[2] = {0.0f, 0.0f};
-  float add_height = 1.5f;
-  uint64_t merge = 0;
-};
-StagePanel& panel() {
-  static StagePanel p;
-  return p;
-}
-
-}  // namespace
-
 void draw_stage_panel(EditorUi& ui) {
   draw_stage_toolbar(ui);
-  if (!stage_panel_open()) return;
+  if (!ui.panels.stage_open) return;
   EditorModel& m = *ui.model;
-  StagePanel& p = panel();
-  DirectState& s = direct_state();
+  StagePanelState& p = ui.panels.stage;
+  DirectState& s = ui.panels.direct;
   s.prune(m.doc);
   // Under the Routine panel, over the right end of the timeline.
   const Rect& c = ui.layout.curves;
   const Rect& t = ui.layout.timeline;
   ImGui::SetNextWindowPos(ImVec2(c.x + 4, t.y + 4), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(std::max(300.0f, c.w - 8), std::max(200.0f, t.h - 8)), ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Stage", &stage_panel_open())) {
+  if (!ImGui::Begin("Stage", &ui.panels.stage_open)) {
     ImGui::End();
     return;
   }

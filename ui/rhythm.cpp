@@ -3,6 +3,7 @@
 #include "core/rhythm/rhythm.h"
 #include "core/anim/rig.h"
 #include "ui/editor_model.h"
+#include "ui/model_caches.h"
 
 #include <fmt/format.h>
 
@@ -278,18 +279,15 @@ Result land_on_beat(EditorModel& model, size_t index, float max_v0) {
 }
 
 const std::vector<ItemRhythm>& item_rhythm(const EditorModel& model) {
-  static const EditorModel* seen_model = nullptr;
-  static uint64_t seen_epoch = ~uint64_t{0}, seen_revision = 0;
-  static size_t seen_size = 0;
-  static std::vector<ItemRhythm> out;
-  if (seen_model == &model && seen_epoch == model.epoch && seen_revision == model.history.revision() &&
-      seen_size == model.history.size()) {
+  ItemRhythmCache& c = model.caches.get().item_rhythm;
+  std::vector<ItemRhythm>& out = c.items;
+  if (c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() && c.size == model.history.size()) {
     return out;
   }
-  seen_model = &model;
-  seen_epoch = model.epoch;
-  seen_revision = model.history.revision();
-  seen_size = model.history.size();
+  c.model = &model;
+  c.epoch = model.epoch;
+  c.revision = model.history.revision();
+  c.size = model.history.size();
   out.clear();
   Performance doc = model.doc;
   if (doc.routine.empty() || generate_timeline(doc, skeleton())) return out;

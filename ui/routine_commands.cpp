@@ -1,5 +1,7 @@
 #include "ui/routine_commands.h"
 
+#include "ui/model_caches.h"
+
 #include "core/choreography/choreography.h"
 #include "core/choreography/routine_edits.h"
 
@@ -38,23 +40,9 @@ bool feasible_prefix(const Performance& doc, Performance* prefix, GeneratedRouti
   }
 }
 
-// The generation of the document as the last routine or stage command left it (each
-// command knows it already), so the next command does not generate the whole routine
-// again to learn it: keyed by the model, its epoch and the history revision.
-struct GenerationCache {
-  const EditorModel* model = nullptr;
-  uint64_t epoch = 0, revision = 0;
-  size_t prefix = 0;  // items that generate
-  GeneratedRoutine g;
-  bool valid = false;
-};
-GenerationCache& cache() {
-  static GenerationCache c;
-  return c;
-}
 // feasible_prefix of model.doc, from the cache when it knows the current state.
 bool current_prefix(const EditorModel& model, Performance* prefix, GeneratedRoutine* g) {
-  GenerationCache& c = cache();
+  GenerationCache& c = model.caches.get().generation;
   if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
       c.prefix <= model.doc.routine.size()) {
     *prefix = model.doc;
@@ -67,7 +55,7 @@ bool current_prefix(const EditorModel& model, Performance* prefix, GeneratedRout
   return feasible_prefix(model.doc, prefix, g);
 }
 void remember(const EditorModel& model, size_t prefix, GeneratedRoutine g) {
-  GenerationCache& c = cache();
+  GenerationCache& c = model.caches.get().generation;
   c.model = &model;
   c.epoch = model.epoch;
   c.revision = model.history.revision();
@@ -275,7 +263,7 @@ Result set_routine(EditorModel& model, std::vector<RoutineItem> routine, std::st
 std::string edits_dropped_by(const EditorModel& model, const std::vector<RoutineItem>& routine) {
   GeneratedRoutine g;
   Performance prefix;
-  const GenerationCache& cached = cache();
+  const GenerationCache& cached = model.caches.get().generation;
   if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
       cached.prefix == model.doc.routine.size()) {
     g = cached.g;  // what the last command generated (a copy: the cache stays)
@@ -292,7 +280,7 @@ std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t ind
   std::vector<std::string> out;
   Performance prefix;
   GeneratedRoutine g;
-  const GenerationCache& cached = cache();
+  const GenerationCache& cached = model.caches.get().generation;
   if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
       cached.prefix <= model.doc.routine.size()) {
     prefix = model.doc;
@@ -309,7 +297,7 @@ std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t ind
 }
 
 ItemProblem current_problem(const EditorModel& model) {
-  const GenerationCache& c = cache();
+  const GenerationCache& c = model.caches.get().generation;
   if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
       c.prefix == model.doc.routine.size()) {
     return {};  // the last command generated every item

@@ -13,41 +13,12 @@
 namespace meihua::ui {
 namespace {
 
-struct ViewportDrag {
-  bool pressed = false;      // the left button went down in the viewport
-  ImVec2 press{};
-  int pole = -1;             // dragging this pole
-  float plane_y = 0.0f;      // in the plane through the point grabbed
-  glm::vec2 offset{0.0f};    // pole axis minus the grabbed point (x, z)
-  uint64_t merge = 0;
-  bool moved = false;
-};
-ViewportDrag& drag() {
-  static ViewportDrag d;
-  return d;
-}
-
-struct ViewportSeen {
-  ImVec2 o{}, size{1, 1};
-  render::OrbitCamera camera;
-  int hovered_pole = -1;
-};
-ViewportSeen& seen() {
-  static ViewportSeen s;
-  return s;
-}
-
-std::map<std::string, Rect>& rects() {
-  static std::map<std::string, Rect> r;
-  return r;
-}
-
 constexpr float kPickSlack = 0.06f;  // metres: thin poles are easier to hit
 constexpr float kNewPoleRadius = 0.15f;
 
 // Deletes the selected pole, or (when the start or the routine stands on it) opens the
 // Stage panel's question: which items use it, delete them too or keep them red.
-void request_delete_pole(EditorModel& m, DirectState& s) {
+void request_delete_pole(EditorUi& ui, EditorModel& m, DirectState& s) {
   const int id = s.selected_pole;
   const std::string users = pole_users(m.doc, id);
   if (users.empty()) {
@@ -55,18 +26,18 @@ void request_delete_pole(EditorModel& m, DirectState& s) {
     return;
   }
   s.confirm_delete = id;
-  stage_panel_open() = true;
+  ui.panels.stage_open = true;
   m.status = "pole " + std::to_string(id) + " is used by " + users + ": answer in the Stage panel";
 }
 
 }  // namespace
 
-void note_direct_rect(const std::string& name) { rects()[name] = item_rect(); }
+void note_direct_rect(EditorUi& ui, const std::string& name) { ui.panels.direct_rects[name] = item_rect(); }
 
 bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
   EditorModel& m = *ui.model;
-  DirectState& s = direct_state();
-  ViewportDrag& d = drag();
+  DirectState& s = ui.panels.direct;
+  ViewportDrag& d = ui.panels.viewport_drag;
   s.prune(m.doc);
   const ImGuiIO& io = ImGui::GetIO();
   const glm::vec2 sz(std::max(size.x, 1.0f), std::max(size.y, 1.0f));
@@ -78,7 +49,7 @@ bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
     if (const auto h = pick_pole(ray, m.doc.poles, kPickSlack)) hit = *h;
   }
   const bool on_pole = hit.id >= 0;
-  seen().hovered_pole = hovered ? hit.id : -1;
+  ui.panels.viewport_seen.hovered_pole = hovered ? hit.id : -1;
   const bool picking = s.pick != PolePick::none;
   if (picking && hovered && (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE))) {
     end_pole_pick(m, s);
@@ -90,7 +61,7 @@ bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
   // selected pole; when the routine stands on it, the Stage panel asks.
   if (s.stage_mode && hovered && !io.WantTextInput && m.selection.keys.empty() && ImGui::IsKeyPressed(GLFW_KEY_DELETE, false) &&
       m.doc.find_pole(s.selected_pole)) {
-    request_delete_pole(m, s);
+    request_delete_pole(ui, m, s);
   }
 
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !ui.grab) {
@@ -158,8 +129,8 @@ bool stage_viewport_input(EditorUi& ui, ImVec2 o, ImVec2 size) {
 
 void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size) {
   EditorModel& m = *ui.model;
-  DirectState& s = direct_state();
-  ViewportSeen& v = seen();
+  DirectState& s = ui.panels.direct;
+  ViewportSeen& v = ui.panels.viewport_seen;
   v.o = o;
   v.size = size;
   v.camera = ui.camera;
@@ -176,7 +147,7 @@ void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size) {
     if (k == n) dl->AddPolyline(pts, n, col, ImDrawFlags_Closed, thickness);
   };
   for (const Pole& p : m.doc.poles) {
-    if (p.id == s.selected_pole && (s.stage_mode || stage_panel_open())) ring(p, IM_COL32(80, 220, 255, 255), 2.5f);
+    if (p.id == s.selected_pole && (s.stage_mode || ui.panels.stage_open)) ring(p, IM_COL32(80, 220, 255, 255), 2.5f);
     else if (p.id == v.hovered_pole && (s.stage_mode || s.pick != PolePick::none)) ring(p, IM_COL32(255, 255, 255, 200), 1.5f);
     if (s.pick != PolePick::none && p.id == s.pick_left) ring(p, IM_COL32(120, 255, 120, 255), 2.5f);
   }
@@ -205,7 +176,7 @@ void draw_stage_overlay(EditorUi& ui, ImDrawList* dl, ImVec2 o, ImVec2 size) {
 
 void draw_stage_toolbar(EditorUi& ui) {
   EditorModel& m = *ui.model;
-  DirectState& s = direct_state();
+  DirectState& s = ui.panels.direct;
   const Rect& vp = ui.layout.viewport;
   if (vp.w < 50 || vp.h < 50) return;
   ImGui::SetNextWindowPos(ImVec2(vp.x + vp.w - 8, vp.y + 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
@@ -219,44 +190,44 @@ void draw_stage_toolbar(EditorUi& ui) {
   if (ImGui::Checkbox("Stage mode", &s.stage_mode)) {
     if (s.stage_mode) m.status = "stage mode: click the floor to add a pole, drag a pole to move it";
   }
-  note_direct_rect("stage_mode");
+  note_direct_rect(ui, "stage_mode");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click the floor to add a pole, drag a pole to move it (Stage panel: height, radius)");
   if (s.stage_mode && m.doc.find_pole(s.selected_pole)) {
     ImGui::SameLine();
     char label[48];
     std::snprintf(label, sizeof label, "Delete pole %d", s.selected_pole);
-    if (ImGui::SmallButton(label)) request_delete_pole(m, s);
+    if (ImGui::SmallButton(label)) request_delete_pole(ui, m, s);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Delete the selected pole (or Delete over the viewport)");
-    note_direct_rect("delete_pole");
+    note_direct_rect(ui, "delete_pole");
   }
   if (s.pick != PolePick::none) {
     if (ImGui::SmallButton("Cancel pick")) end_pole_pick(m, s);
-    note_direct_rect("cancel_pick");
+    note_direct_rect(ui, "cancel_pick");
   }
   if (s.has_plan && s.plan.feasible) {
     ImGui::Text("plan: %zu moves, %.2f s", s.plan.moves.size(), s.plan.duration);
     ImGui::SameLine();
     if (ImGui::SmallButton(s.plan_first == s.plan_end ? "Accept (append)" : "Accept (replace)")) accept_plan(m, s);
-    note_direct_rect("accept_plan");
+    note_direct_rect(ui, "accept_plan");
     ImGui::SameLine();
     if (ImGui::SmallButton("Discard")) discard_plan(s);
-    note_direct_rect("discard_plan");
+    note_direct_rect(ui, "discard_plan");
   }
   ImGui::End();
 }
 
-std::string direct_geometry(const EditorUi& ui, float k) {
+std::string direct_geometry(EditorUi& ui, float k) {
   const EditorModel& m = *ui.model;
-  const DirectState& s = direct_state();
-  const ViewportSeen& v = seen();
+  const DirectState& s = ui.panels.direct;
+  const ViewportSeen& v = ui.panels.viewport_seen;
   std::string text;
   char line[768];
-  for (const auto& [name, r] : rects()) {
+  for (const auto& [name, r] : ui.panels.direct_rects) {
     std::snprintf(line, sizeof line, "geometry direct rect %s %.1f %.1f %.1f %.1f\n", name.c_str(), r.x * k, r.y * k, (r.x + r.w) * k,
                   (r.y + r.h) * k);
     text += line;
   }
-  rects().clear();
+  ui.panels.direct_rects.clear();
   // The viewport's view-projection (column-major) and region in window pixels: a floor
   // point's pixel is o + (ndc * 0.5 + 0.5) * size.
   const glm::vec2 sz(std::max(v.size.x, 1.0f), std::max(v.size.y, 1.0f));
@@ -278,13 +249,13 @@ std::string direct_geometry(const EditorUi& ui, float k) {
       text += line;
     }
   }
-  static ItemProblem problem;
-  static std::tuple<uint64_t, size_t, size_t, size_t, std::string> seen_key;
+  GeometryProblemCache& cache = ui.panels.geometry_problem;
   const auto key = std::make_tuple(m.history.revision(), m.history.size(), m.doc.routine.size(), m.doc.poles.size(), m.path);
-  if (key != seen_key) {
-    problem = current_problem(m);
-    seen_key = key;
+  if (key != cache.key) {
+    cache.problem = current_problem(m);
+    cache.key = key;
   }
+  const ItemProblem& problem = cache.problem;
   std::snprintf(line, sizeof line,
                 "geometry direct state poles %zu routine %zu stage_mode %d pick %d pick_left %d selected_pole %d items %d items_last %d plan %d "
                 "moves %zu problem %d path %s dirty %d playing %d playhead %.3f duration %.3f\n",
