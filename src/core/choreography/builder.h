@@ -162,6 +162,24 @@ class Builder {
   // After a PT2 key: the crouch the legs allowed, when less than the exaggerated depth.
   void check_crouch(const glm::vec3& before, const PoserParams& params, int target_pole);
 
+  // ---- stance actions ------------------------------------------------------------------
+
+  // Which foot an action moves and where, and the heading at its end.
+  struct ActionStep {
+    Side free = Side::left;        // the foot that moves (AS1: the one that would)
+    const Pole* target = nullptr;  // its pole
+    float heading = 0.0f;          // at the end of the item, unwrapped to the current yaw
+  };
+  // The action's feet and poles checked (one foot moves, AS1 none), the support foot
+  // set, the heading at the end.
+  bool action_step(const RoutineItem& item, const ActionGraph& g, ActionStep& a);
+  // The heading at the end: given ("heading"), or square to the line between the final feet.
+  float action_heading(const RoutineItem& item, Side free, const Pole& target) const;
+  // Each planned node's phase: 0 before the free foot moves (anticipation), 1 up to its
+  // contact (action), 2 after (reaction).
+  static std::vector<int> action_phase_of_nodes(const ActionGraph& g, const std::vector<int>& nodes);
+  // A planned poser's target: the pole, the heading, the pivot of the support foot.
+  void aim_action_job(PoserJob& job, const RoutineItem& item, const ActionStep& a, bool last_node, PoserParams& params) const;
   bool action(const RoutineItem& item);
 
   // ---- jumps: landing feet, the arc, the plan, then the keys ----------------------------

@@ -1,20 +1,19 @@
-// A stance action (AS1-AS6): the graph plan, its phases, then a key per planned poser.
+// A stance action (AS1-AS6): which foot moves to which pole and the heading at the end,
+// the graph plan and its phases, then a key per planned poser.
 #include "core/choreography/builder.h"
 
 #include <fmt/format.h>
 
 namespace meihua::choreography_builder {
 
-bool Builder::action(const RoutineItem& item) {
-  if (!check_item_params(item)) return false;
-  const ActionGraph& g = stance_graph();
+bool Builder::action_step(const RoutineItem& item, const ActionGraph& g, ActionStep& a) {
   if (!g.find_action(item.name)) {
     std::string known;
-    for (const GraphAction& a : g.actions) known += (known.empty() ? "" : ", ") + a.id + " " + a.name;
+    for (const GraphAction& ga : g.actions) known += (known.empty() ? "" : ", ") + ga.id + " " + ga.name;
     return fail("unknown stance action (known: " + known + ")");
   }
-  for (const auto& [kind, a] : g.jumps) {
-    if (a == item.name) return fail("is a jump: write it as a jump item (\"" + kind + "\")");
+  for (const auto& [kind, ja] : g.jumps) {
+    if (ja == item.name) return fail("is a jump: write it as a jump item (\"" + kind + "\")");
   }
   const int left = item.left_pole >= 0 ? item.left_pole : st_.feet[0].pole;
   const int right = item.right_pole >= 0 ? item.right_pole : st_.feet[1].pole;
@@ -27,11 +26,14 @@ bool Builder::action(const RoutineItem& item) {
     if (left_moves && right_moves) return fail("moves both feet; use a jump to change both poles");
     if (!left_moves && !right_moves) return fail("needs a new pole for one foot (left_pole or right_pole)");
   }
-  const Side free = left_moves ? Side::left : Side::right;
-  st_.support = item.name == "AS1" ? st_.support : other(free);
-  const Pole& target = *perf_.find_pole(free == Side::left ? left : right);
+  a.free = left_moves ? Side::left : Side::right;
+  st_.support = item.name == "AS1" ? st_.support : other(a.free);
+  a.target = perf_.find_pole(a.free == Side::left ? left : right);
+  a.heading = action_heading(item, a.free, *a.target);
+  return true;
+}
 
-  // The heading at the end: given, or square to the line between the final feet.
+float Builder::action_heading(const RoutineItem& item, Side free, const Pole& target) const {
   float heading = st_.yaw;
   if (item.params.count("heading")) {
     heading = deg_to_rad(item.params.at("heading"));
@@ -41,28 +43,75 @@ bool Builder::action(const RoutineItem& item) {
     const glm::vec3 l = free == Side::left ? goal : sup.sole, r = free == Side::left ? sup.sole : goal;
     if (auto h = heading_from_feet(l, r)) heading = *h;
   }
-  heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+  return st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+}
+
+std::vector<int> Builder::action_phase_of_nodes(const ActionGraph& g, const std::vector<int>& nodes) {
+  std::vector<int> phase(nodes.size(), 1);
+  int contact = -1, first_foot = -1;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const Poser p = g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser;
+    if (p == Poser::PF3) contact = static_cast<int>(i);
+  }
+  for (int i = 0; i < contact; ++i) {
+    const Poser p = g.nodes[static_cast<size_t>(nodes[static_cast<size_t>(i)])].posers[0].poser;
+    if (first_foot < 0 && (p == Poser::PF1 || p == Poser::PF2)) first_foot = i;
+  }
+  if (first_foot < 0) first_foot = contact;
+  for (int i = 0; i < static_cast<int>(nodes.size()) && contact >= 0; ++i) {
+    phase[static_cast<size_t>(i)] = i < first_foot ? 0 : i <= contact ? 1 : 2;
+  }
+  return phase;
+}
+
+void Builder::aim_action_job(PoserJob& job, const RoutineItem& item, const ActionStep& a, bool last_node, PoserParams& params) const {
+  const Pole& target = *a.target;
+  switch (job.poser) {
+    case Poser::PT1:
+      if (last_node) {
+        params["shift"] = 0.0f;  // the end: pelvis to the middle of the next start
+        job.target_yaw = a.heading;
+      }
+      break;
+    case Poser::PT2:
+    case Poser::PF2:
+      if (item.name != "AS1") job.target_pole = target.id;
+      break;
+    case Poser::PT3:
+      job.target_pole = target.id;
+      job.target_yaw = a.heading;
+      break;
+    case Poser::PF1:
+      if (st_.foot(a.free).pole == target.id) {
+        // After the foot is placed: the support foot pivots to the new heading.
+        job.side = st_.support;
+        job.target = st_.foot(st_.support).sole;
+        job.target_yaw = a.heading;
+      } else {
+        job.target_pole = target.id;
+        job.target_yaw = a.heading;
+      }
+      break;
+    case Poser::PF3:
+      job.target_pole = target.id;
+      job.target_yaw = a.heading;
+      break;
+    default:
+      break;
+  }
+}
+
+bool Builder::action(const RoutineItem& item) {
+  if (!check_item_params(item)) return false;
+  const ActionGraph& g = stance_graph();
+  ActionStep a;
+  if (!action_step(item, g, a)) return false;
 
   std::vector<int> nodes;
   Error err;
   if (!PlanJob{&g, prev_action_, item.name, &nodes, &err}.run()) return fail(err.message);
   // Phases: before the free foot moves (anticipation), up to its contact (action), after.
-  std::vector<int> phase(nodes.size(), 1);
-  {
-    int contact = -1, first_foot = -1;
-    for (size_t i = 0; i < nodes.size(); ++i) {
-      const Poser p = g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser;
-      if (p == Poser::PF3) contact = static_cast<int>(i);
-    }
-    for (int i = 0; i < contact; ++i) {
-      const Poser p = g.nodes[static_cast<size_t>(nodes[static_cast<size_t>(i)])].posers[0].poser;
-      if (first_foot < 0 && (p == Poser::PF1 || p == Poser::PF2)) first_foot = i;
-    }
-    if (first_foot < 0) first_foot = contact;
-    for (int i = 0; i < static_cast<int>(nodes.size()) && contact >= 0; ++i) {
-      phase[static_cast<size_t>(i)] = i < first_foot ? 0 : i <= contact ? 1 : 2;
-    }
-  }
+  const std::vector<int> phase = action_phase_of_nodes(g, nodes);
   std::array<double, 3> natural{};
   for (size_t i = 0; i < nodes.size(); ++i) {
     natural[static_cast<size_t>(phase[i])] += poser_duration(g.nodes[static_cast<size_t>(nodes[i])].posers[0].poser);
@@ -86,39 +135,7 @@ bool Builder::action(const RoutineItem& item) {
       job.side = gp.side;
       job.params = &params;
       job.time = t + poser_duration(gp.poser) * ph.scale[k];
-      switch (gp.poser) {
-        case Poser::PT1:
-          if (i + 1 == nodes.size()) {
-            params["shift"] = 0.0f;  // the end: pelvis to the middle of the next start
-            job.target_yaw = heading;
-          }
-          break;
-        case Poser::PT2:
-        case Poser::PF2:
-          if (item.name != "AS1") job.target_pole = target.id;
-          break;
-        case Poser::PT3:
-          job.target_pole = target.id;
-          job.target_yaw = heading;
-          break;
-        case Poser::PF1:
-          if (st_.foot(free).pole == target.id) {
-            // After the foot is placed: the support foot pivots to the new heading.
-            job.side = st_.support;
-            job.target = st_.foot(st_.support).sole;
-            job.target_yaw = heading;
-          } else {
-            job.target_pole = target.id;
-            job.target_yaw = heading;
-          }
-          break;
-        case Poser::PF3:
-          job.target_pole = target.id;
-          job.target_yaw = heading;
-          break;
-        default:
-          break;
-      }
+      aim_action_job(job, item, a, i + 1 == nodes.size(), params);
       const glm::vec3 pelvis_before = st_.pelvis;
       if (!pose(job, t)) return false;
       if (gp.poser == Poser::PT2) check_crouch(pelvis_before, params, job.target_pole);
