@@ -308,3 +308,11 @@ TEST(PoserDocs, EveryParameterIsDocumented) {
 
 }  // namespace
 }  // namespace meihua
+
+// A parameter name that is not the poser's is a caller's bug: a failed check that says
+// where the names are, not a NaN that spreads through the pose.
+TEST(PoserParamsDeathTest, AnUnknownNameIsAFailedCheckThatSaysWhereTheNamesAre) {
+  EXPECT_DEATH(meihua::poser_param(meihua::Poser::PT1, {}, "no_such_parameter"),
+               "internal error: poser_param: \"no_such_parameter\" is not a parameter of PT1; use a name of "
+               "data/poser_params.json");
+}

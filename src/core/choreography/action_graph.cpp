@@ -1,5 +1,6 @@
 #include "core/choreography/action_graph.h"
 
+#include "core/check.h"
 #include "core/embedded.h"
 #include "core/choreography/posers.h"
 
@@ -7,7 +8,6 @@
 
 #include <cmath>
 #include <set>
-#include <stdexcept>
 
 namespace meihua {
 namespace {
@@ -26,16 +26,12 @@ std::string in_quotes(std::string_view s) {
   return q;
 }
 
-// Reads a required string member, or sets `err`.
-bool get_string(const json& obj, const char* key, const std::string& where, std::string* out,
-                std::string* err) {
+// Reads a required string member into *out, or says which is missing.
+std::optional<Error> get_string(const json& obj, const char* key, const std::string& where, std::string* out) {
   const auto it = obj.find(key);
-  if (it == obj.end() || !it->is_string()) {
-    *err = where + ": missing " + in_quotes(key) + " (a string)";
-    return false;
-  }
+  if (it == obj.end() || !it->is_string()) return where + ": missing " + in_quotes(key) + " (a string)";
   *out = it->get<std::string>();
-  return true;
+  return std::nullopt;
 }
 
 std::string edge_label(const ActionGraph& g, size_t e) {
@@ -170,14 +166,14 @@ std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std
 
   ActionGraph g;
   g.file = f;
-  std::string err, format;
-  if (!get_string(doc, "format", f, &format, &err)) return err;
+  std::string format;
+  if (auto bad = get_string(doc, "format", f, &format)) return bad;
   if (format != kGraphFormat) return f + ": format is " + in_quotes(format) + ", expected " + in_quotes(kGraphFormat);
   const auto version = doc.find("version");
   if (version == doc.end() || !version->is_number_integer() || version->get<int>() != kGraphVersion) {
     return f + ": \"version\" must be the integer " + std::to_string(kGraphVersion);
   }
-  if (!get_string(doc, "graph", f, &g.kind, &err)) return err;
+  if (auto bad = get_string(doc, "graph", f, &g.kind)) return bad;
 
   // Actions.
   const auto actions = doc.find("actions");
@@ -189,7 +185,8 @@ std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std
     const std::string where = f + ": actions[" + std::to_string(i) + "]";
     if (!a.is_object()) return where + ": must be an object";
     GraphAction action;
-    if (!get_string(a, "id", where, &action.id, &err) || !get_string(a, "name", where, &action.name, &err)) return err;
+    if (auto bad = get_string(a, "id", where, &action.id)) return bad;
+    if (auto bad = get_string(a, "name", where, &action.name)) return bad;
     if (action.id.empty() || action.id == "*") return where + ": bad action id " + in_quotes(action.id);
     if (a.contains("doc") && a["doc"].is_string()) action.doc = a["doc"].get<std::string>();
     if (g.find_action(action.id)) return where + ": duplicate action " + in_quotes(action.id);
@@ -206,7 +203,7 @@ std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std
     std::string where = f + ": nodes[" + std::to_string(i) + "]";
     if (!n.is_object()) return where + ": must be an object";
     GraphNode node;
-    if (!get_string(n, "id", where, &node.id, &err)) return err;
+    if (auto bad = get_string(n, "id", where, &node.id)) return bad;
     where = f + ": node " + in_quotes(node.id);
     if (g.find_node(node.id) >= 0) return where + ": duplicate node id";
     const auto posers = n.find("posers");
@@ -243,7 +240,7 @@ std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std
   }
 
   std::string start;
-  if (!get_string(doc, "start", f, &start, &err)) return err;
+  if (auto bad = get_string(doc, "start", f, &start)) return bad;
   g.start = g.find_node(start);
   if (g.start < 0) return f + ": start node " + in_quotes(start) + " is not among the nodes";
 
@@ -258,7 +255,8 @@ std::optional<Error> load_action_graph_unguarded(std::string_view json_text, std
     if (!e.is_object()) return where + ": must be an object";
     GraphEdge edge;
     std::string from, to;
-    if (!get_string(e, "from", where, &from, &err) || !get_string(e, "to", where, &to, &err)) return err;
+    if (auto bad = get_string(e, "from", where, &from)) return bad;
+    if (auto bad = get_string(e, "to", where, &to)) return bad;
     edge.from = g.find_node(from);
     edge.to = g.find_node(to);
     if (edge.from < 0) return where + ": unknown node " + in_quotes(from);
@@ -312,11 +310,14 @@ std::optional<Error> load_action_graph(std::string_view json_text, std::string_v
 
 namespace {
 
+// A shipped graph that does not load is a build defect (tests/core/action_graph_tests.cc
+// loads both), never a user's input: a failed check, not an Error.
 ActionGraph load_shipped(std::string_view file) {
   const std::string_view text = embedded_file(file);
-  if (text.empty()) throw std::runtime_error(std::string(file) + ": not embedded in the binary (rebuild?)");
+  MEIHUA_CHECK(!text.empty(), "data/" + std::string(file) + " is not embedded in the binary; every data/*.json is embedded when CMake configures: restore the file and rebuild");
   ActionGraph g;
-  if (auto err = load_action_graph(text, file, &g)) throw std::runtime_error(err->to_string());
+  const std::optional<Error> err = load_action_graph(text, file, &g);
+  MEIHUA_CHECK(!err, "data/" + std::string(file) + " does not load: " + message_of(err) + "; the file is embedded at build time: fix it and rebuild");
   return g;
 }
 

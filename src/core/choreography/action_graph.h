@@ -82,9 +82,9 @@ struct ActionGraph {
 std::optional<Error> load_action_graph(std::string_view json_text, std::string_view file_name,
                                              ActionGraph* out);
 
-// The shipped graphs (data/stance_graph.json, data/hand_graph.json), loaded and
-// checked once on first use; a broken shipped file throws std::runtime_error with the
-// loader's message.
+// The shipped graphs (data/stance_graph.json, data/hand_graph.json, embedded at build
+// time), loaded and checked once on first use. A shipped file that does not load is a
+// build defect: a failed MEIHUA_CHECK (core/check.h) with the loader's message.
 const ActionGraph& stance_graph();
 const ActionGraph& hand_graph();
 

@@ -3,6 +3,8 @@
 // the start stance, and appending keys.
 #include "core/choreography/builder.h"
 
+#include "core/check.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -16,7 +18,8 @@ float choreo_param(const PoserParams& params, std::string_view name) {
     const auto it = params.find(std::string(name));
     return it != params.end() ? it->second : p.value;
   }
-  return std::nanf("");
+  check_failed("name is one of kParams", __FILE__, __LINE__,
+               "choreo_param: \"" + std::string(name) + "\" is not a choreographer parameter; use a name of kParams (builder.h)");
 }
 
 double poser_duration(Poser p) {
@@ -94,14 +97,15 @@ bool Builder::item(size_t i) {
   if (asked == 1.0f) return item_at(it, 1.0f, i);
   ChoreographyState before;
   save(before);
-  std::string why;
-  if (item_at(it, asked, i) && (why = item_reach()).empty()) return true;
+  std::optional<Error> unreached;
+  if (item_at(it, asked, i) && !(unreached = item_reach())) return true;
+  std::string why = message_of(unreached);
   if (why.empty() && error_) why = error_->message.substr(error_->message.find(": ") + 2);
   float good = 1.0f, bad = asked;
   for (int step = 0; step < 7; ++step) {
     const float mid = 0.5f * (good + bad);
     restore(before);
-    if (item_at(it, mid, i) && item_reach().empty()) {
+    if (item_at(it, mid, i) && !item_reach()) {
       good = mid;
     } else {
       bad = mid;
@@ -133,14 +137,14 @@ bool Builder::item_at(const RoutineItem& it, float x, size_t i) {
   return ok;
 }
 
-std::string Builder::item_reach() {
+std::optional<Error> Builder::item_reach() {
   Performance check;
   check.fps = perf_.fps;
   check.g = perf_.g;
   check.timeline = std::move(tl_);
   auto bad = check_reach(check, sk_, 1.0 / std::max(perf_.fps, 1.0), cur_.start, cur_.end);
   tl_ = std::move(check.timeline);
-  return bad ? bad->message : std::string();
+  return bad;
 }
 
 void Builder::restore(const ChoreographyState& s) {

@@ -36,8 +36,8 @@ inline constexpr ChoreographyParam kParams[] = {
 
 inline constexpr double kEps = 1e-6;
 
-// A choreographer parameter of `params` (kParams), or its default; NaN for a name that
-// is not one.
+// A choreographer parameter of `params` (kParams), or its default. Precondition
+// (MEIHUA_CHECK): `name` is one of kParams.
 float choreo_param(const PoserParams& params, std::string_view name);
 
 // Default time from the previous key of an action to this poser's key, seconds.
@@ -103,8 +103,9 @@ class Builder {
   // Generates item `it` (index i) at exaggeration x; fills reports[i].
   bool item_at(const RoutineItem& it, float x, size_t i);
 
-  // The reach check over the current item's interval ("" when it passes).
-  std::string item_reach();
+  // The reach check over the current item's interval: the first limb out of reach, or
+  // nullopt when it passes.
+  std::optional<Error> item_reach();
 
   // Back to the generator state `s` saved by save() during this run (keys after it dropped).
   void restore(const ChoreographyState& s);

@@ -32,18 +32,13 @@ double default_jump_duration(double flight) {
 
 std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton,
                                                    std::vector<ChoreographyState>* states) {
-  try {
-    Builder b(performance, performance.routine, skeleton);
-    Timeline out;
-    if (auto e = b.run(&out, states)) return e;
-    performance.timeline = std::move(out);
-    performance.reports = std::move(b.reports);
-    performance.reports.resize(performance.routine.size());
-    return std::nullopt;
-  } catch (const std::exception& e) {
-    // A broken shipped graph file: stance_graph() / hand_graph() throw with its message.
-    return Error(e.what());
-  }
+  Builder b(performance, performance.routine, skeleton);
+  Timeline out;
+  if (auto e = b.run(&out, states)) return e;
+  performance.timeline = std::move(out);
+  performance.reports = std::move(b.reports);
+  performance.reports.resize(performance.routine.size());
+  return std::nullopt;
 }
 
 std::optional<Error> generate_timeline(Performance& performance, const Skeleton& skeleton) {
@@ -67,43 +62,31 @@ std::optional<Error> regenerate_from(Performance& performance, const Skeleton& s
   if (from.jumps > performance.timeline.jumps.size()) return generate_timeline(performance, skeleton, states);
   kept.jumps.assign(performance.timeline.jumps.begin(),
                     performance.timeline.jumps.begin() + static_cast<std::ptrdiff_t>(from.jumps));
-  try {
-    std::vector<ChoreographyState> fresh(states->begin(), states->end());
-    Builder b(performance, performance.routine, skeleton);
-    Timeline out;
-    if (auto e = b.resume(first, from, std::move(kept), &out, &fresh)) return e;
-    performance.timeline = std::move(out);
-    std::vector<ItemReport> reports = std::move(b.reports);
-    reports.resize(performance.routine.size());
-    for (size_t i = 0; i < first && i < performance.reports.size(); ++i) reports[i] = performance.reports[i];
-    performance.reports = std::move(reports);
-    *states = std::move(fresh);
-    return std::nullopt;
-  } catch (const std::exception& e) {
-    return Error(e.what());
-  }
+  std::vector<ChoreographyState> fresh(states->begin(), states->end());
+  Builder b(performance, performance.routine, skeleton);
+  Timeline out;
+  if (auto e = b.resume(first, from, std::move(kept), &out, &fresh)) return e;
+  performance.timeline = std::move(out);
+  std::vector<ItemReport> reports = std::move(b.reports);
+  reports.resize(performance.routine.size());
+  for (size_t i = 0; i < first && i < performance.reports.size(); ++i) reports[i] = performance.reports[i];
+  performance.reports = std::move(reports);
+  *states = std::move(fresh);
+  return std::nullopt;
 }
 
 std::optional<Error> generate_item(const Performance& stage, const RoutineItem& item, int routine_index,
                                                const Skeleton& skeleton, ChoreographyState& state, Timeline& timeline) {
-  try {
-    Builder b(stage, std::span<const RoutineItem>(&item, 1), skeleton, routine_index);
-    return b.one(state, timeline);
-  } catch (const std::exception& e) {
-    return Error(e.what());
-  }
+  Builder b(stage, std::span<const RoutineItem>(&item, 1), skeleton, routine_index);
+  return b.one(state, timeline);
 }
 
 std::optional<ChoreographyState> start_state(const Performance& stage, const Skeleton& skeleton, Timeline* keys) {
-  try {
-    Performance empty = stage_of(stage);
-    std::vector<ChoreographyState> states;
-    if (generate_timeline(empty, skeleton, &states)) return std::nullopt;
-    if (keys) *keys = std::move(empty.timeline);
-    return states.front();
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  Performance empty = stage_of(stage);
+  std::vector<ChoreographyState> states;
+  if (generate_timeline(empty, skeleton, &states)) return std::nullopt;
+  if (keys) *keys = std::move(empty.timeline);
+  return states.front();
 }
 
 std::optional<Error> generate_timeline(Performance& performance) {

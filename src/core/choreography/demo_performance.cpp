@@ -1,12 +1,12 @@
 #include "core/choreography/demo_performance.h"
 
+#include "core/check.h"
 #include "core/choreography/choreography.h"
 
 #include <algorithm>
 #include <initializer_list>
 #include <iterator>
 #include <map>
-#include <stdexcept>
 #include <utility>
 
 namespace meihua {
@@ -119,7 +119,10 @@ Performance make_demo_routine() {
 
 Performance make_demo_performance() {
   Performance p = make_demo_routine();
-  if (auto err = generate_timeline(p)) throw std::logic_error("demo performance: " + err->message);
+  const std::optional<Error> err = generate_timeline(p);
+  MEIHUA_CHECK(!err, "the demo performance does not generate: " + message_of(err) +
+                         "; an edit of data/*_graph.json, data/poser_params.json or the demo routine broke it "
+                         "(tests/core/demo_performance_tests.cc says how)");
   return p;
 }
 

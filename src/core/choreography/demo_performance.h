@@ -15,8 +15,8 @@
 namespace meihua {
 
 // The demo with its generated keys. Never fails (tests/core/demo_performance_tests.cc
-// holds the demo to every invariant); throws std::logic_error if the shipped graphs or
-// the demo itself were broken by an edit.
+// holds the demo to every invariant); a failed MEIHUA_CHECK (core/check.h) if the shipped
+// graphs or the demo itself were broken by an edit.
 Performance make_demo_performance();
 
 // The same stage and routine without keys (timeline empty), e.g. to regenerate.

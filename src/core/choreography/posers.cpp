@@ -1,5 +1,6 @@
 #include "core/choreography/posers.h"
 
+#include "core/check.h"
 #include "core/embedded.h"
 
 #include <fmt/format.h>
@@ -9,7 +10,6 @@
 #include <array>
 #include <cmath>
 #include <deque>
-#include <stdexcept>
 
 namespace meihua {
 namespace {
@@ -22,12 +22,14 @@ struct ParamTable {
   std::array<std::span<const PoserParam>, kPoserCount> by_poser{};
 };
 
-// A broken table is a build defect (the posers tests load it), never a user's input.
+// A broken table is a build defect (the posers tests load it), never a user's input: a
+// failed check, not an Error.
 [[noreturn]] void bad_table(const std::string& what) {
-  throw std::logic_error("data/poser_params.json: " + what);
+  check_failed("the embedded poser parameter table is valid", __FILE__, __LINE__,
+               "data/poser_params.json: " + what + "; the file is embedded at build time: fix it and rebuild");
 }
 
-ParamTable load_param_table() {
+ParamTable load_param_table_unguarded() {
   const nlohmann::json doc = nlohmann::json::parse(embedded_file("poser_params.json"), nullptr, false);
   if (!doc.is_object()) bad_table("not a JSON object");
   ParamTable table;
@@ -51,6 +53,14 @@ ParamTable load_param_table() {
     table.by_poser[i] = std::span<const PoserParam>(table.rows).subspan(ranges[i].first, ranges[i].second);
   }
   return table;
+}
+
+ParamTable load_param_table() {
+  try {
+    return load_param_table_unguarded();
+  } catch (const nlohmann::json::exception& e) {  // a row without a field, or a field of the wrong type
+    bad_table(e.what());
+  }
 }
 
 const ParamTable& param_table() {
@@ -98,7 +108,9 @@ float poser_param(Poser poser, const PoserParams& params, std::string_view name)
     const auto it = params.find(std::string(name));
     return it != params.end() ? it->second : p.value;
   }
-  return std::nanf("");  // a programming error: checked names only
+  check_failed("name is one of poser_params(poser)", __FILE__, __LINE__,
+               fmt::format("poser_param: \"{}\" is not a parameter of {}; use a name of data/poser_params.json's \"{}\" list",
+                           name, poser_name(poser), poser_name(poser)));
 }
 
 std::optional<Error> check_poser_params(Poser poser, const PoserParams& params, bool allow_foreign) {

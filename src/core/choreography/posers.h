@@ -55,7 +55,8 @@ struct PoserParam {
 };
 // The parameters of a poser with their defaults (empty for Poser::manual).
 std::span<const PoserParam> poser_params(Poser poser);
-// `params[name]` if set, else the default; the name must be one of poser_params(poser).
+// `params[name]` if set, else the default. Precondition (MEIHUA_CHECK, core/check.h): the
+// name is one of poser_params(poser).
 float poser_param(Poser poser, const PoserParams& params, std::string_view name);
 // Error ("PF2: unknown parameter \"lfit\" (known: lift, tuck, ...)" or "... out of
 // range") for the first bad entry of `params`, or nullopt. Names other posers use are
