@@ -476,14 +476,9 @@ Result set_gravity(EditorModel& model, double g, uint64_t merge) {
 Result regenerate(EditorModel& model) {
   std::string error;
   const bool done = perform(model, "regenerate keys", kAllTracks | kJumpsPart, [&](Performance& doc) {
-    try {
-      if (auto problem = generate_timeline(doc)) {
-        error = problem->message;
-        return false;  // History::perform puts the old keys back
-      }
-    } catch (const std::exception& e) {
-      error = e.what();
-      return false;
+    if (auto problem = generate_timeline(doc)) {
+      error = problem->message;
+      return false;  // History::perform puts the old keys back
     }
     return true;
   });

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "ui/editor_model.h"
+#include "ui/result.h"
 
 #include <glm/glm.hpp>
 
@@ -21,11 +22,6 @@ namespace meihua::ui {
 // A fresh id for one gesture (never 0).
 uint64_t next_merge_id();
 
-struct Result {
-  bool ok = true;
-  std::string error;  // one line when !ok
-  explicit operator bool() const { return ok; }
-};
 // A refused command: `message` goes to model.status and into the Result.
 Result command_failed(EditorModel& model, std::string message);
 

@@ -59,8 +59,7 @@ WindowStep prepare_window(Window& w, EditorUi& ui, const EditorModel& model, boo
   }
   if (recreate || static_cast<uint32_t>(fbw) != w.swapchain.extent.width || static_cast<uint32_t>(fbh) != w.swapchain.extent.height) {
     vkDeviceWaitIdle(w.device.device);
-    std::string sc_error;
-    if (!createSwapchain(w.swapchain, w.device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
+    if (!createSwapchain(w.swapchain, w.device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync)) {
       glfwWaitEventsTimeout(0.1);
       return WindowStep::wait;
     }
@@ -124,7 +123,7 @@ std::optional<uint32_t> acquire_image(Window& w) {
   return image_index;
 }
 
-// Bench: the ms of each phase of one frame (see EditorResult::phase_ms).
+// Bench: the ms of each phase of one frame (see EditorRun::phase_ms).
 struct PhaseClock {
   std::array<double, 6> phase{};
   double mark = now_seconds();
@@ -137,20 +136,19 @@ struct PhaseClock {
 
 }  // namespace
 
-EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
-  EditorResult result;
-  auto fail = [&](int code, std::string message) {
-    result.exit_code = code;
-    result.message = std::move(message);
+EditorRun run_editor(EditorModel& model, const EditorOptions& options) {
+  EditorRun result;
+  auto fail = [&](Result status) {
+    result.status = std::move(status);
     return result;
   };
-  if (options.width < 320 || options.height < 240) return fail(kExitUsage, "edit: the window must be at least 320x240");
-  if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(kExitUsage, "edit: --viewport-scale must be in (0, 1]");
+  if (options.width < 320 || options.height < 240) return fail(failure(kExitUsage, "edit: the window must be at least 320x240"));
+  if (!(options.viewport_scale > 0.0 && options.viewport_scale <= 1.0)) return fail(failure(kExitUsage, "edit: --viewport-scale must be in (0, 1]"));
 
   // ---- start-up ----
   auto w = std::make_unique<Window>();
   const std::string title = "meihua edit - " + (model.path.empty() ? std::string("demo") : model.path);
-  if (const auto f = open_window(*w, title, options)) return fail(f->code, f->message);
+  if (Result r = open_window(*w, title, options); !r) return fail(std::move(r));
   const render::Device& device = w->device;
   const bool vsync = options.bench_frames <= 0;
   ImGuiBackends imgui;
@@ -190,7 +188,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
 
     const ViewportRegion region = viewport_region(ui.viewport_pixels, w->swapchain.extent, options.viewport_scale);
     bool direct = false;
-    if (const auto f = prepare_scene_target(*w, region, &direct)) return fail(f->code, f->message);
+    if (Result r = prepare_scene_target(*w, region, &direct); !r) return fail(std::move(r));
     update_scene(*w, ui, model);
     clock.lap(2);
 
@@ -214,8 +212,7 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
     if (!submit_and_present(*w, *image_index)) recreate = true;
 
     if (shoot) {
-      std::string error;
-      if (!write_screenshot(*w, options.screenshot, &error)) return fail(kExitFailure, "edit: " + error);
+      if (Result r = write_screenshot(*w, options.screenshot); !r) return fail(std::move(r));
       break;
     }
     ++frame;
@@ -229,8 +226,8 @@ EditorResult run_editor(EditorModel& model, const EditorOptions& options) {
   // ---- shut-down (the Window's destructor, in reverse order of creation) ----
   w.reset();
   result.validation_errors = render::validation_counts().errors;
-  if (result.validation_errors > 0 && result.exit_code == 0) {
-    return fail(kExitFailure, "edit: the Vulkan validation layers reported " + std::to_string(result.validation_errors) + " error(s)");
+  if (result.validation_errors > 0 && result.status) {
+    return fail(failure(kExitFailure, "edit: the Vulkan validation layers reported " + std::to_string(result.validation_errors) + " error(s)"));
   }
   return result;
 }

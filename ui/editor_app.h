@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ui/editor_model.h"
+#include "ui/result.h"
 
 #include <array>
 #include <string>
@@ -25,9 +26,11 @@ struct EditorOptions {
                                     // are on screen (stdout, a line each time it changes)
 };
 
-struct EditorResult {
-  int exit_code = 0;                // 0 ok, 1 failure (incl. validation errors), 3 no display / device
-  std::string message;              // one line when exit_code != 0
+// What a run of the editor came to: its status (ok; or the exit code and one line: 1 a
+// failure, validation errors included; 2 a bad option; 3 no display or device) and, when
+// benching, the timed frames.
+struct EditorRun {
+  Result status;
   std::vector<double> frame_ms;     // bench: wall time of each timed frame
   // bench: per timed frame, ms spent in: 0 events + UI, 1 waiting for the previous frame
   // (GPU), 2 pose + scene update, 3 acquire, 4 record + submit, 5 present (on lavapipe
@@ -44,7 +47,7 @@ struct EditorResult {
 // Runs the editor on `model` (already holding the document) until the window closes
 // (asking first when there are unsaved edits), the screenshot is written or the bench
 // frames are done.
-EditorResult run_editor(EditorModel& model, const EditorOptions& options);
+EditorRun run_editor(EditorModel& model, const EditorOptions& options);
 
 // Median and 95th percentile of frame times (ms); 0 for an empty list.
 struct FrameStats {

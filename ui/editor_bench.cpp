@@ -7,7 +7,7 @@
 
 namespace meihua::ui {
 
-void record_bench_sample(Window& w, EditorResult& result, double frame_ms, const std::array<double, 6>& phase) {
+void record_bench_sample(Window& w, EditorRun& result, double frame_ms, const std::array<double, 6>& phase) {
   result.frame_ms.push_back(frame_ms);
   result.phase_ms.push_back(phase);
   result.ui_geometry.push_back({static_cast<double>(ImGui::GetIO().MetricsRenderVertices), static_cast<double>(ImGui::GetIO().MetricsRenderIndices)});

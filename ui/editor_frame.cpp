@@ -33,7 +33,7 @@ ViewportRegion viewport_region(const Rect& pixels, VkExtent2D extent, double sca
   return v;
 }
 
-std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, bool* direct) {
+Result prepare_scene_target(Window& w, const ViewportRegion& v, bool* direct) {
   const render::Device& device = w.device;
   if (!w.renderer_made) {
     render::RendererOptions ro;
@@ -41,7 +41,7 @@ std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, 
     ro.height = v.rh;
     // In the swapchain's channel order, so that at scale 1 the result is copied in.
     if (w.swapchain.srgb_twin == VK_FORMAT_B8G8R8A8_SRGB) ro.color_format = VK_FORMAT_B8G8R8A8_SRGB;
-    if (render::Status s = render::createSceneRenderer(w.renderer, device, ro); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+    if (render::Status s = render::createSceneRenderer(w.renderer, device, ro); !s) return failure(exit_code_of(s), "edit: " + s.message);
     w.renderer_made = true;
   } else if (w.renderer.width != v.rw || w.renderer.height != v.rh) {
     vkDeviceWaitIdle(device.device);
@@ -53,7 +53,7 @@ std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, 
     render::createImage(w.viewport_image, device, v.w, v.h, w.swapchain.srgb_twin,
                         VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);  // sampled: createImage makes a view
   }
-  return std::nullopt;
+  return {};
 }
 
 void record_frame(Window& w, VkCommandBuffer cmd, uint32_t image_index, const ViewportRegion& v, bool direct, bool shoot) {

@@ -5,7 +5,7 @@
 
 namespace meihua::ui {
 
-bool write_screenshot(Window& w, const std::string& path, std::string* error) {
+Result write_screenshot(Window& w, const std::string& path) {
   VK_CHECK(vkWaitForFences(w.device.device, 1, &w.fence, VK_TRUE, UINT64_MAX));
   const VkExtent2D extent = w.swapchain.extent;
   std::vector<uint8_t> rgba(static_cast<size_t>(extent.width) * extent.height * 4);
@@ -18,8 +18,8 @@ bool write_screenshot(Window& w, const std::string& path, std::string* error) {
     rgba[i + 3] = 255;
   }
   const render::Status s = render::write_png(path, extent.width, extent.height, rgba);
-  if (!s && error) *error = s.message;
-  return static_cast<bool>(s);
+  if (!s) return failure(kExitFailure, "edit: " + s.message);
+  return {};
 }
 
 }  // namespace meihua::ui

@@ -61,39 +61,38 @@ void Window::make_semaphores() {
 // Start-up: the window, the Vulkan instance, its surface, the device, the swapchain and
 // the per-frame objects (one command buffer, its fence, the acquire semaphore; timestamps
 // when benching).
-std::optional<Failure> open_window(Window& w, const std::string& title, const EditorOptions& options) {
+Result open_window(Window& w, const std::string& title, const EditorOptions& options) {
   glfwSetErrorCallback(glfw_error);
   if (!glfwInit()) {
-    return Failure{kExitNoDevice, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
-                          " (run under X11, or xvfb-run)"};
+    return failure(kExitNoDevice, "edit: no display: " + (g_glfw_error.empty() ? std::string("glfwInit failed") : g_glfw_error) +
+                          " (run under X11, or xvfb-run)");
   }
-  if (!glfwVulkanSupported()) return Failure{kExitNoDevice, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)"};
+  if (!glfwVulkanSupported()) return failure(kExitNoDevice, "edit: no Vulkan loader or driver that can present to a window (install mesa-vulkan-drivers)");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
   w.window = glfwCreateWindow(options.width, options.height, title.c_str(), nullptr, nullptr);
-  if (!w.window) return Failure{kExitNoDevice, "edit: cannot open a window: " + g_glfw_error};
+  if (!w.window) return failure(kExitNoDevice, "edit: cannot open a window: " + g_glfw_error);
 
   uint32_t ext_count = 0;
   const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
   render::InstanceOptions io_opts;
   io_opts.validate = render::validation_requested_by_env();
   for (uint32_t i = 0; i < ext_count; ++i) io_opts.extensions.emplace_back(exts[i]);
-  if (render::Status s = render::createInstance(w.instance, io_opts); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+  if (render::Status s = render::createInstance(w.instance, io_opts); !s) return failure(exit_code_of(s), "edit: " + s.message);
   if (glfwCreateWindowSurface(w.instance.instance, w.window, nullptr, &w.surface) != VK_SUCCESS) {
-    return Failure{kExitNoDevice, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error};
+    return failure(kExitNoDevice, "edit: cannot create a Vulkan surface for the window: " + g_glfw_error);
   }
   render::DeviceOptions dev_opts;
   dev_opts.surface = w.surface;
   dev_opts.swapchain = true;
-  if (render::Status s = render::createDevice(w.device, w.instance, dev_opts); !s) return Failure{exit_code_of(s), "edit: " + s.message};
+  if (render::Status s = render::createDevice(w.device, w.instance, dev_opts); !s) return failure(exit_code_of(s), "edit: " + s.message);
   const render::Device& device = w.device;
 
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(w.window, &fbw, &fbh);
-  std::string sc_error;
   const bool vsync = options.bench_frames <= 0;
-  if (!createSwapchain(w.swapchain, device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync, &sc_error)) {
-    return Failure{kExitNoDevice, "edit: " + sc_error};
+  if (Result r = createSwapchain(w.swapchain, device, w.surface, static_cast<uint32_t>(fbw), static_cast<uint32_t>(fbh), vsync); !r) {
+    return failure(r.failure_code, "edit: " + r.error);
   }
   w.make_semaphores();
   w.pool = render::createCommandPool(device, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
@@ -101,7 +100,7 @@ std::optional<Failure> open_window(Window& w, const std::string& title, const Ed
   w.fence = render::createFence(device, VK_FENCE_CREATE_SIGNALED_BIT);
   w.acquired = render::createSemaphore(device);
   if (options.bench_frames > 0) w.timestamps = render::createTimestampPool(device, 4);
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace meihua::ui

@@ -71,16 +71,10 @@ struct Window {
   void make_semaphores();
 };
 
-// A start-up step that failed: the exit code and the one-line message.
-struct Failure {
-  int code = 0;
-  std::string message;
-};
-
 // Start-up: the window, the Vulkan instance, its surface, the device, the swapchain and
 // the per-frame objects (one command buffer, its fence, the acquire semaphore; timestamps
 // when benching).
-std::optional<Failure> open_window(Window& w, const std::string& title, const EditorOptions& options);
+Result open_window(Window& w, const std::string& title, const EditorOptions& options);
 
 // Dear ImGui with its GLFW and Vulkan backends (1.86: the render pass is an argument),
 // drawn `scale` times larger (see monitor_scale).
@@ -115,7 +109,7 @@ ViewportRegion viewport_region(const Rect& pixels, VkExtent2D extent, double sca
 // The scene renderer at the region's render size (made on the first frame, resized after),
 // and the viewport image the result is blitted into when it is not copied straight in.
 // Returns whether the result is copied straight in (swapchain order, scale 1).
-std::optional<Failure> prepare_scene_target(Window& w, const ViewportRegion& v, bool* direct);
+Result prepare_scene_target(Window& w, const ViewportRegion& v, bool* direct);
 
 // One frame's commands: the scene, the swapchain image cleared to the panel colour with
 // the scene copied into the viewport region, ImGui over it; with `shoot`, the finished
@@ -127,10 +121,10 @@ void record_frame(Window& w, VkCommandBuffer cmd, uint32_t image_index, const Vi
 bool submit_and_present(Window& w, uint32_t image_index);
 
 // After a frame recorded with `shoot`: waits for it and writes the window as a PNG.
-bool write_screenshot(Window& w, const std::string& path, std::string* error);
+Result write_screenshot(Window& w, const std::string& path);
 
 // Benching: one timed frame's wall time, phases, GPU passes and ImGui geometry.
-void record_bench_sample(Window& w, EditorResult& result, double frame_ms, const std::array<double, 6>& phase);
+void record_bench_sample(Window& w, EditorRun& result, double frame_ms, const std::array<double, 6>& phase);
 
 // Window tests read these lines to know where to click (see tests/ui/edit_window_test.sh).
 void print_geometry(EditorUi& ui, const EditorModel& model, float ui_scale);

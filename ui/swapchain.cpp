@@ -51,11 +51,10 @@ VkRenderPass create_render_pass(VkDevice device, VkFormat format) {
 
 }  // namespace
 
-bool createSwapchain(Swapchain& sc, const render::Device& device, VkSurfaceKHR surface, uint32_t width,
-                     uint32_t height, bool vsync, std::string* error) {
+Result createSwapchain(Swapchain& sc, const render::Device& device, VkSurfaceKHR surface, uint32_t width,
+                       uint32_t height, bool vsync) {
   auto set_error = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
+    return failure(kExitNoDevice, m);
   };
   VkSurfaceCapabilitiesKHR caps{};
   VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(device.physical, surface, &caps));
@@ -146,7 +145,7 @@ bool createSwapchain(Swapchain& sc, const render::Device& device, VkSurfaceKHR s
     VK_CHECK(vkCreateFramebuffer(device.device, &fi, nullptr, &fb));
     sc.framebuffers.push_back(fb);
   }
-  return true;
+  return {};
 }
 
 void destroySwapchain(Swapchain& sc, const render::Device& device, bool everything) {

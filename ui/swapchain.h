@@ -10,6 +10,7 @@
 #pragma once
 
 #include "render/device.h"
+#include "ui/result.h"
 
 #include <string>
 #include <vector>
@@ -30,9 +31,10 @@ struct Swapchain {
 };
 
 // `vsync` false prefers MAILBOX / IMMEDIATE (benchmarks); FIFO otherwise.
-// Returns false (nothing created) when the surface offers no usable format or usage.
-bool createSwapchain(Swapchain& result, const render::Device& device, VkSurfaceKHR surface, uint32_t width,
-                     uint32_t height, bool vsync, std::string* error);
+// Fails (nothing created; exit code kExitNoDevice) when the surface offers no usable
+// format or usage, or the window is minimised.
+Result createSwapchain(Swapchain& result, const render::Device& device, VkSurfaceKHR surface, uint32_t width,
+                       uint32_t height, bool vsync);
 // Destroys images' views, framebuffers and the swapchain (the render pass survives
 // unless `everything`).
 void destroySwapchain(Swapchain& swapchain, const render::Device& device, bool everything);

@@ -45,8 +45,8 @@ int run_edit(const EditArgs& a) {
   }
   ui::EditorOptions options = a.options;
   options.offer_recovery = !a.no_recover;
-  const ui::EditorResult result = ui::run_editor(model, options);
-  if (result.exit_code != 0) throw CommandError(result.exit_code, result.message);
+  const ui::EditorRun result = ui::run_editor(model, options);
+  if (!result.status) throw CommandError(result.status.exit_code(), result.status.error);
   if (a.options.bench_frames > 0) {
     const ui::FrameStats s = ui::frame_stats(result.frame_ms);
     std::printf("edit bench: %zu frames at %dx%d (viewport scale %.2f), median %.2f ms, p95 %.2f ms, mean %.2f ms\n", result.frame_ms.size(), a.options.width,
