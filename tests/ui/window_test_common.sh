@@ -9,7 +9,9 @@
 # a 1280x720 Xvfb (it does not return). Inside (MEIHUA_XVFB_INNER=1): returns at once.
 # GLIBC_TUNABLES comes from MEIHUA_XVFB_TUNABLES (set by tests/cli/edit.cmake and ./run):
 # it keeps Xvfb's frame-sized malloc buffers, without which Xvfb spends ~25 ms of CPU
-# faulting in each 1280x720 frame.
+# faulting in each 1280x720 frame. Auto-repeat starts after 10 s (-ardelay): a key that
+# press() holds must not repeat when a loaded machine is slow to send its release (a
+# repeated ctrl+Z undoes twice); no test relies on auto-repeat.
 run_under_xvfb() {
   [ "${MEIHUA_XVFB_INNER:-}" = 1 ] && return 0
   local work=$1 tool
@@ -21,7 +23,7 @@ run_under_xvfb() {
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work/xdg-runtime}
   mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
   exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
-    xvfb-run -a -s "-screen 0 1280x720x24" bash "$@"
+    xvfb-run -a -s "-screen 0 1280x720x24 -ardelay 10000" bash "$@"
 }
 
 # Lets a few frames pass (lavapipe frames are slow on a loaded machine); default 0.8 s.
