@@ -1,11 +1,12 @@
 #include "ui/curve_view.h"
 
+#include "core/anim/transform.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace meihua::ui {
 namespace {
-constexpr float kRadToDeg = 57.29577951308232f;
 }
 
 float channel_value(TrackId track, const glm::vec3& p, float yaw, int c) {

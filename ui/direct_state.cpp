@@ -157,4 +157,11 @@ void discard_plan(DirectState& s) {
   s.plan_path.clear();
 }
 
+void reset_directing(DirectState& s) {
+  discard_plan(s);
+  s.pick = PolePick::none;
+  s.select_item(-1, false);
+  s.selected_pole = -1;
+}
+
 }  // namespace meihua::ui

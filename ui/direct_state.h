@@ -68,5 +68,7 @@ void plan_to_goal(EditorModel& model, DirectState& s);
 // undoable edit.
 Result accept_plan(EditorModel& model, DirectState& s);
 void discard_plan(DirectState& s);
+// After another document is loaded or made: no plan, no pick, nothing selected.
+void reset_directing(DirectState& s);
 
 }  // namespace meihua::ui

@@ -1,6 +1,8 @@
 // The curve editor: value over time of the selected track with the Bezier handles of the
 // active key's segments, presets, and numeric fields for exact values.
 #include "ui/editor_ui.h"
+
+#include "core/anim/transform.h"
 #include "ui/curve_view.h"
 #include "ui/sprites.h"
 
@@ -11,7 +13,6 @@
 namespace meihua::ui {
 namespace {
 
-constexpr float kRadToDeg = 57.29577951308232f;
 
 const char* kChannelNames[] = {"x", "y", "z", "yaw", "x y z"};
 constexpr int kChannelAll = 4;  // ui.channel: x, y and z overlaid

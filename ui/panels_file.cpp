@@ -37,10 +37,7 @@ void draw_new_stage_menu_items(EditorUi& ui) {
       }
       m.reset(std::move(p), "");
       DirectState& s = ui.panels.direct;
-      discard_plan(s);
-      s.pick = PolePick::none;
-      s.select_item(-1, false);
-      s.selected_pole = -1;
+      reset_directing(s);
       ui.panels.routine_open = ui.panels.stage_open = true;
       if (std::string(l) == "empty") {
         // An empty floor: look down on it from the front, so a click puts a pole where it shows.
@@ -91,10 +88,7 @@ void draw_open_dialog(EditorUi& ui) {
     if (r.ok()) {
       m.reset(std::move(*r.performance), d.path);
       DirectState& s = ui.panels.direct;
-      discard_plan(s);
-      s.pick = PolePick::none;
-      s.select_item(-1, false);
-      s.selected_pole = -1;
+      reset_directing(s);
       ui.camera_framed = false;
       m.status = "opened " + std::string(d.path);
       ImGui::CloseCurrentPopup();

@@ -1,6 +1,8 @@
 // The jump panel: where the selected jump flies, or why it cannot, and its V0, arc and g.
 #include "ui/editor_ui.h"
 
+#include "core/anim/transform.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +10,6 @@
 namespace meihua::ui {
 namespace {
 
-constexpr float kRadToDeg = 57.29577951308232f;
 
 }  // namespace
 

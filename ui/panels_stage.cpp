@@ -7,6 +7,7 @@
 #include <cstdio>
 
 namespace meihua::ui {
+
 void draw_stage_panel(EditorUi& ui) {
   draw_stage_toolbar(ui);
   if (!ui.panels.stage_open) return;

@@ -64,6 +64,20 @@ void remember(const EditorModel& model, size_t prefix, GeneratedRoutine g) {
   c.valid = true;
 }
 
+// After a routine or stage edit went in: remembers its generation (`prefix` items
+// generate), refreshes the model, and says in the status which hand edits it dropped and,
+// when the routine no longer generates to its end (`truncated`), which item cannot be
+// generated and its fix.
+void report_change(EditorModel& model, size_t prefix, GeneratedRoutine g, const std::string& dropped, bool truncated) {
+  if (!g.states.empty()) remember(model, prefix, std::move(g));
+  model.refresh();
+  model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
+  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
+    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
+                                                           (p.fix.empty() ? p.reason : p.fix));
+  }
+}
+
 // Changes `cur` (a feasible prefix document, generation g) to the longest generating
 // prefix of `routine`, then gives it the whole of `routine`: the items from the first
 // one that does not generate on are kept, without keys (the routine panel shows them in
@@ -109,13 +123,7 @@ Result change(EditorModel& model, std::vector<RoutineItem> routine, std::string_
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : error);
-  if (!g.states.empty()) remember(model, prefix, std::move(g));
-  model.refresh();
-  model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
-  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
-    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
-                                                           (p.fix.empty() ? p.reason : p.fix));
-  }
+  report_change(model, prefix, std::move(g), dropped, truncated);
   return {};
 }
 
@@ -199,13 +207,8 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : std::string(label) + ": " + error);
-  if (!result_g.states.empty()) remember(model, result_g.states.size() - 1, std::move(result_g));
-  model.refresh();
-  model.status = dropped_text.empty() ? "" : "dropped hand edits: " + dropped_text;
-  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
-    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
-                                                           (p.fix.empty() ? p.reason : p.fix));
-  }
+  const size_t prefix = result_g.states.empty() ? 0 : result_g.states.size() - 1;
+  report_change(model, prefix, std::move(result_g), dropped_text, truncated);
   return {};
 }
 

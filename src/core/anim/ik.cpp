@@ -16,13 +16,6 @@ using glm::dvec3;
 constexpr double kTwoPi = 6.283185307179586476925;
 constexpr double kPiD = 3.141592653589793238463;
 
-// Angle wrapped into (-pi, pi].
-double wrap_angle(double a) {
-  if (a > -kPiD && a <= kPiD) return a;
-  a = std::remainder(a, kTwoPi);
-  return a <= -kPiD ? a + kTwoPi : a;
-}
-
 double swivel_sign(Limb limb) {
   // v = sign * (n x u): positive phi swings the mid joint away from the midline.
   switch (limb) {

@@ -75,4 +75,22 @@ inline float remainder_turn(float x) {
   return std::fabs(x) <= 0.5f * turn ? x : std::remainder(x, turn);
 }
 
+// The same in double precision, into (-pi, pi] (the IK's swivel angles).
+inline double wrap_angle(double a) {
+  constexpr double kTwoPi = 6.283185307179586476925;
+  constexpr double kPiD = 3.141592653589793238463;
+  if (a > -kPiD && a <= kPiD) return a;
+  a = std::remainder(a, kTwoPi);
+  return a <= -kPiD ? a + kTwoPi : a;
+}
+
+// From yaw a toward yaw b by the fraction f, the short way round.
+inline float lerp_yaw(float a, float b, float f) { return a + remainder_turn(b - a) * f; }
+
+// Degrees per radian, where angles are shown or written in degrees (files, the editor).
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// The ground-plane part (x, z) of a world point.
+inline glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
+
 }  // namespace meihua

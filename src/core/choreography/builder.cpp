@@ -40,6 +40,12 @@ std::optional<float> heading_from_feet(const glm::vec3& left, const glm::vec3& r
   return yaw_of(glm::vec3(-d.y, 0.0f, d.x));
 }
 
+std::string known_actions(const ActionGraph& g) {
+  std::string known;
+  for (const GraphAction& a : g.actions) known += (known.empty() ? "" : ", ") + a.id + " " + a.name;
+  return known;
+}
+
 std::string poles_text(int a, int b) {
   return a == b ? "pole " + std::to_string(a) : "poles " + std::to_string(a) + " and " + std::to_string(b);
 }

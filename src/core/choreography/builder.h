@@ -43,13 +43,14 @@ float choreo_param(const PoserParams& params, std::string_view name);
 // Default time from the previous key of an action to this poser's key, seconds.
 double poser_duration(Poser p);
 
-inline glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
-inline float lerp_yaw(float a, float b, float f) { return a + std::remainder(b - a, 2.0f * kPi) * f; }
 inline TrackId foot_track(Side s) { return s == Side::left ? TrackId::left_foot : TrackId::right_foot; }
 inline Side other(Side s) { return s == Side::left ? Side::right : Side::left; }
 
 // Heading square to the line from the right sole to the left sole (left on +X of it).
 std::optional<float> heading_from_feet(const glm::vec3& left, const glm::vec3& right);
+
+// The graph's actions as "AS1 stand, AS2 step forward, ..." (for an unknown action's message).
+std::string known_actions(const ActionGraph& g);
 
 // "pole 3" or "poles 3 and 4".
 std::string poles_text(int a, int b);

@@ -8,9 +8,7 @@ namespace meihua::choreography_builder {
 
 bool Builder::action_step(const RoutineItem& item, const ActionGraph& g, ActionStep& a) {
   if (!g.find_action(item.name)) {
-    std::string known;
-    for (const GraphAction& ga : g.actions) known += (known.empty() ? "" : ", ") + ga.id + " " + ga.name;
-    return fail("unknown stance action (known: " + known + ")");
+    return fail("unknown stance action (known: " + known_actions(g) + ")");
   }
   for (const auto& [kind, ja] : g.jumps) {
     if (ja == item.name) return fail("is a jump: write it as a jump item (\"" + kind + "\")");
@@ -43,7 +41,7 @@ float Builder::action_heading(const RoutineItem& item, Side free, const Pole& ta
     const glm::vec3 l = free == Side::left ? goal : sup.sole, r = free == Side::left ? sup.sole : goal;
     if (auto h = heading_from_feet(l, r)) heading = *h;
   }
-  return st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+  return st_.yaw + remainder_turn(heading - st_.yaw);
 }
 
 std::vector<int> Builder::action_phase_of_nodes(const ActionGraph& g, const std::vector<int>& nodes) {

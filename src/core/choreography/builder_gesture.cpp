@@ -9,9 +9,7 @@ bool Builder::gesture(const RoutineItem& item) {
   if (!check_item_params(item)) return false;
   const ActionGraph& g = hand_graph();
   if (!g.find_action(item.name)) {
-    std::string known;
-    for (const GraphAction& a : g.actions) known += (known.empty() ? "" : ", ") + a.id + " " + a.name;
-    return fail("unknown gesture (known: " + known + ")");
+    return fail("unknown gesture (known: " + known_actions(g) + ")");
   }
   std::vector<int> nodes;
   Error err;

@@ -35,7 +35,7 @@ bool Builder::jump_landing(const RoutineItem& item, JumpPlan& jp) {
     if (auto h = heading_from_feet(lp->top(), rp->top())) heading = *h;
   }
   if (ip.count("heading")) heading = deg_to_rad(ip.at("heading"));
-  jp.heading = st_.yaw + std::remainder(heading - st_.yaw, 2.0f * kPi);
+  jp.heading = st_.yaw + remainder_turn(heading - st_.yaw);
   jp.land[0] = {lp->top(), jp.heading, lp->id};
   jp.land[1] = {rp->top(), jp.heading, rp->id};
   if (jp.left == jp.right) {

@@ -72,9 +72,7 @@ constexpr float kMinLimbMargin = 0.02f;  // metres beyond |L1 - L2| a limb keeps
 
 const char* side_name(Side s) { return s == Side::left ? "left" : "right"; }
 
-glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
 
-float lerp_yaw(float a, float b, float f) { return a + std::remainder(b - a, 2.0f * kPi) * f; }
 
 const Pole* find(std::span<const Pole> poles, int id) {
   for (const Pole& p : poles) {

@@ -5,11 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace meihua {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 bool same_ease(const Ease& a, const Ease& b) { return a.x1 == b.x1 && a.y1 == b.y1 && a.x2 == b.x2 && a.y2 == b.y2; }
 
@@ -271,6 +270,22 @@ void read_key_edits(const JsonValue& v, const std::string& pointer, Performance&
     *out = *d;
     return true;
   };
+  // A JSON array of out.size() numbers ("[x, y, z]" names its shape) into `out`; false
+  // (and ok false, with the error) when it is not an array of that length. A number that
+  // does not read sets ok false.
+  auto numbers = [&](const JsonValue& o, const std::string& p, const char* shape, std::span<float> out, bool& ok) {
+    if (!o.is_array() || o.size() != out.size()) {
+      error(p, std::string("expected ") + shape);
+      ok = false;
+      return false;
+    }
+    double d = 0.0;
+    for (size_t c = 0; c < out.size(); ++c) {
+      ok = number(o[c], p + "/" + std::to_string(c), &d) && ok;
+      out[c] = static_cast<float>(d);
+    }
+    return true;
+  };
   for (size_t i = 0; i < v.size(); ++i) {
     const std::string p = pointer + "/" + std::to_string(i);
     const JsonValue e = v[i];
@@ -323,28 +338,12 @@ void read_key_edits(const JsonValue& v, const std::string& pointer, Performance&
       edit.dyaw = static_cast<float>(d / kRadToDeg);
     }
     if (e.find("offset").has_value()) {
-      const JsonValue o = (*e.find("offset"));
-      if (!o.is_array() || o.size() != 3) {
-        error(p + "/offset", "expected [x, y, z]");
-        ok = false;
-      } else {
-        for (size_t c = 0; c < 3; ++c) {
-          ok = number(o[c], p + "/offset/" + std::to_string(c), &d) && ok;
-          edit.offset[static_cast<int>(c)] = static_cast<float>(d);
-        }
-      }
+      float o[3] = {};
+      if (numbers(*e.find("offset"), p + "/offset", "[x, y, z]", o, ok)) edit.offset = glm::vec3(o[0], o[1], o[2]);
     }
     if (e.find("ease").has_value()) {
-      const JsonValue o = (*e.find("ease"));
-      if (!o.is_array() || o.size() != 4) {
-        error(p + "/ease", "expected [x1, y1, x2, y2]");
-        ok = false;
-      } else {
-        float h[4];
-        for (size_t c = 0; c < 4; ++c) {
-          ok = number(o[c], p + "/ease/" + std::to_string(c), &d) && ok;
-          h[c] = static_cast<float>(d);
-        }
+      float h[4] = {};
+      if (numbers(*e.find("ease"), p + "/ease", "[x1, y1, x2, y2]", h, ok)) {
         if (h[0] < 0 || h[0] > 1 || h[2] < 0 || h[2] > 1) {
           error(p + "/ease", "x1 and x2 must be in [0, 1]");
           ok = false;

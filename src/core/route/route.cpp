@@ -23,7 +23,6 @@ constexpr float kDeg = kPi / 180.0f;
 constexpr int kActionCount = 7;  // AS1..AS7: index 0..6
 constexpr double kTie = 1e-9;
 
-glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
 
 // x less the nearest whole number of turns: in [-pi, pi] (std::remainder without the
 // library call, which the planner makes for every candidate move).
