@@ -61,6 +61,10 @@ class OutOfMemory : public ::testing::Test {
   void SetUp() override {
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer has its own operator new";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    GTEST_SKIP() << "AddressSanitizer has its own operator new";
+#endif
 #endif
   }
 };
