@@ -5,11 +5,6 @@
 
 namespace meihua::ui {
 
-DirectState& direct_state() {
-  static DirectState s;
-  return s;
-}
-
 void DirectState::select_item(int index, bool extend) {
   if (index < 0) {
     item_first = item_last = -1;
@@ -160,6 +155,13 @@ void discard_plan(DirectState& s) {
   s.has_plan = false;
   s.plan = {};
   s.plan_path.clear();
+}
+
+void reset_directing(DirectState& s) {
+  discard_plan(s);
+  s.pick = PolePick::none;
+  s.select_item(-1, false);
+  s.selected_pole = -1;
 }
 
 }  // namespace meihua::ui

@@ -49,8 +49,6 @@ struct DirectState {
   void prune(const Performance& doc);
 };
 
-DirectState& direct_state();
-
 // Starts picking the selected item's target poles (refused without one, or for a
 // gesture, which stands where it is) or a route's goal.
 Result start_pole_pick(EditorModel& model, DirectState& s, PolePick what);
@@ -70,5 +68,7 @@ void plan_to_goal(EditorModel& model, DirectState& s);
 // undoable edit.
 Result accept_plan(EditorModel& model, DirectState& s);
 void discard_plan(DirectState& s);
+// After another document is loaded or made: no plan, no pick, nothing selected.
+void reset_directing(DirectState& s);
 
 }  // namespace meihua::ui

@@ -1,5 +1,7 @@
 #include "ui/routine_commands.h"
 
+#include "ui/model_caches.h"
+
 #include "core/choreography/choreography.h"
 #include "core/choreography/routine_edits.h"
 
@@ -38,23 +40,9 @@ bool feasible_prefix(const Performance& doc, Performance* prefix, GeneratedRouti
   }
 }
 
-// The generation of the document as the last routine or stage command left it (each
-// command knows it already), so the next command does not generate the whole routine
-// again to learn it: keyed by the model, its epoch and the history revision.
-struct GenerationCache {
-  const EditorModel* model = nullptr;
-  uint64_t epoch = 0, revision = 0;
-  size_t prefix = 0;  // items that generate
-  GeneratedRoutine g;
-  bool valid = false;
-};
-GenerationCache& cache() {
-  static GenerationCache c;
-  return c;
-}
 // feasible_prefix of model.doc, from the cache when it knows the current state.
 bool current_prefix(const EditorModel& model, Performance* prefix, GeneratedRoutine* g) {
-  GenerationCache& c = cache();
+  GenerationCache& c = model.caches.get().generation;
   if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
       c.prefix <= model.doc.routine.size()) {
     *prefix = model.doc;
@@ -67,13 +55,27 @@ bool current_prefix(const EditorModel& model, Performance* prefix, GeneratedRout
   return feasible_prefix(model.doc, prefix, g);
 }
 void remember(const EditorModel& model, size_t prefix, GeneratedRoutine g) {
-  GenerationCache& c = cache();
+  GenerationCache& c = model.caches.get().generation;
   c.model = &model;
   c.epoch = model.epoch;
   c.revision = model.history.revision();
   c.prefix = prefix;
   c.g = std::move(g);
   c.valid = true;
+}
+
+// After a routine or stage edit went in: remembers its generation (`prefix` items
+// generate), refreshes the model, and says in the status which hand edits it dropped and,
+// when the routine no longer generates to its end (`truncated`), which item cannot be
+// generated and its fix.
+void report_change(EditorModel& model, size_t prefix, GeneratedRoutine g, const std::string& dropped, bool truncated) {
+  if (!g.states.empty()) remember(model, prefix, std::move(g));
+  model.refresh();
+  model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
+  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
+    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
+                                                           (p.fix.empty() ? p.reason : p.fix));
+  }
 }
 
 // Changes `cur` (a feasible prefix document, generation g) to the longest generating
@@ -121,13 +123,7 @@ Result change(EditorModel& model, std::vector<RoutineItem> routine, std::string_
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : error);
-  if (!g.states.empty()) remember(model, prefix, std::move(g));
-  model.refresh();
-  model.status = dropped.empty() ? "" : "dropped hand edits: " + dropped;
-  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
-    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
-                                                           (p.fix.empty() ? p.reason : p.fix));
-  }
+  report_change(model, prefix, std::move(g), dropped, truncated);
   return {};
 }
 
@@ -211,13 +207,8 @@ Result change_poles(EditorModel& model, std::vector<Pole> poles, int start_left,
     return true;
   }, merge);
   if (!done) return fail(model, error.empty() ? std::string(label) + ": nothing changed" : std::string(label) + ": " + error);
-  if (!result_g.states.empty()) remember(model, result_g.states.size() - 1, std::move(result_g));
-  model.refresh();
-  model.status = dropped_text.empty() ? "" : "dropped hand edits: " + dropped_text;
-  if (const ItemProblem p = truncated ? first_problem(model.doc, model.doc.routine) : ItemProblem{}; p.index >= 0) {
-    model.status += (model.status.empty() ? "" : "; ") + ("routine[" + std::to_string(p.index) + "] cannot be generated: " +
-                                                           (p.fix.empty() ? p.reason : p.fix));
-  }
+  const size_t prefix = result_g.states.empty() ? 0 : result_g.states.size() - 1;
+  report_change(model, prefix, std::move(result_g), dropped_text, truncated);
   return {};
 }
 
@@ -275,7 +266,7 @@ Result set_routine(EditorModel& model, std::vector<RoutineItem> routine, std::st
 std::string edits_dropped_by(const EditorModel& model, const std::vector<RoutineItem>& routine) {
   GeneratedRoutine g;
   Performance prefix;
-  const GenerationCache& cached = cache();
+  const GenerationCache& cached = model.caches.get().generation;
   if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
       cached.prefix == model.doc.routine.size()) {
     g = cached.g;  // what the last command generated (a copy: the cache stays)
@@ -292,7 +283,7 @@ std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t ind
   std::vector<std::string> out;
   Performance prefix;
   GeneratedRoutine g;
-  const GenerationCache& cached = cache();
+  const GenerationCache& cached = model.caches.get().generation;
   if (cached.valid && cached.model == &model && cached.epoch == model.epoch && cached.revision == model.history.revision() &&
       cached.prefix <= model.doc.routine.size()) {
     prefix = model.doc;
@@ -309,7 +300,7 @@ std::vector<std::string> hand_edits_of_item(const EditorModel& model, size_t ind
 }
 
 ItemProblem current_problem(const EditorModel& model) {
-  const GenerationCache& c = cache();
+  const GenerationCache& c = model.caches.get().generation;
   if (c.valid && c.model == &model && c.epoch == model.epoch && c.revision == model.history.revision() &&
       c.prefix == model.doc.routine.size()) {
     return {};  // the last command generated every item

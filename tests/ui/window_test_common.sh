@@ -5,12 +5,14 @@
 #
 #   run_under_xvfb WORK_DIR "$0" "$@"
 # Outside Xvfb: skips the test (exit 77; under CI=true fails) when xvfb-run or xdotool is
-# missing, makes a
-# fresh WORK_DIR and a private XDG_RUNTIME_DIR, and runs the calling script again inside
+# missing, makes a fresh WORK_DIR and a private XDG_RUNTIME_DIR, and runs the calling script again inside
 # a 1280x720 Xvfb (it does not return). Inside (MEIHUA_XVFB_INNER=1): returns at once.
 # GLIBC_TUNABLES comes from MEIHUA_XVFB_TUNABLES (set by tests/cli/edit.cmake and ./run):
 # it keeps Xvfb's frame-sized malloc buffers, without which Xvfb spends ~25 ms of CPU
-# faulting in each 1280x720 frame.
+# faulting in each 1280x720 frame. Auto-repeat starts after 10 s (-ardelay): a key that
+# press() holds must not repeat when a loaded machine is slow to send its release (a
+# repeated ctrl+Z undoes twice); no test relies on auto-repeat.
+
 # Skips the test (exit 77) with REASON, except under CI=true, where what a test needs
 # missing is a failure (exit 1): a CI run must not go green without its window tests.
 skip_or_fail() {
@@ -29,7 +31,7 @@ run_under_xvfb() {
   export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work/xdg-runtime}
   mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
   exec env MEIHUA_XVFB_INNER=1 GLIBC_TUNABLES="${MEIHUA_XVFB_TUNABLES:-}" \
-    xvfb-run -a -s "-screen 0 1280x720x24" bash "$@"
+    xvfb-run -a -s "-screen 0 1280x720x24 -ardelay 10000" bash "$@"
 }
 
 # Lets a few frames pass (lavapipe frames are slow on a loaded machine); default 0.8 s.
