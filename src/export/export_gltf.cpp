@@ -1,6 +1,7 @@
 #include "export/export_gltf.h"
 
 #include "core/mesh/mesh.h"
+#include "core/io/file_io.h"
 #include "export/export_file.h"
 
 #include <tiny_gltf.h>
@@ -11,6 +12,9 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <streambuf>
+#include <string_view>
+#include <vector>
 
 namespace meihua {
 namespace {
@@ -198,15 +202,17 @@ std::vector<double> quat_d(const glm::vec4& q) {
 
 }  // namespace
 
-std::optional<Error> build_gltf(const Performance& performance, const GltfExportOptions& options,
-                                      std::string& bytes, GltfExportReport* report_out) {
+namespace {
+
+// The asset as a tinygltf model (the binary buffer laid out), and the report but its
+// byte count.
+std::optional<Error> build_gltf_model(const Performance& performance, const GltfExportOptions& options,
+                                      tinygltf::Model& model, GltfExportReport& report) {
   if (options.lod < 6 || options.lod > 512) return "--lod must be in [6, 512] (segments around each ring)";
   const Skeleton skeleton;
-  GltfExportReport report;
   if (auto err = bake_animation(performance, skeleton, options.bake, report.bake)) return err;
   const AnimationBake& bake = report.bake;
 
-  tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = std::string("meihua ") + MEIHUA_VERSION;
   Builder b(model);
@@ -376,7 +382,52 @@ std::optional<Error> build_gltf(const Performance& performance, const GltfExport
   model.scenes.push_back(std::move(scene));
   model.defaultScene = 0;
   report.materials = model.materials.size();
+  return std::nullopt;
+}
 
+// An output stream into a file being saved (core/io/file_io.h), a megabyte at a time:
+// the serialised asset goes to the file instead of a second copy in memory. The first
+// write error is kept and stops the rest.
+class SaveStreamBuf : public std::streambuf {
+ public:
+  explicit SaveStreamBuf(AtomicFile& file) : file_(file), buf_(1 << 20) { setp(buf_.data(), buf_.data() + buf_.size()); }
+  std::optional<Error> flush_all() {
+    sync();
+    return error_;
+  }
+  size_t written() const { return written_ + static_cast<size_t>(pptr() - pbase()); }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (sync() != 0) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override {
+    const size_t n = static_cast<size_t>(pptr() - pbase());
+    if (n > 0 && !error_) error_ = file_.write(std::string_view(pbase(), n));
+    written_ += n;
+    setp(buf_.data(), buf_.data() + buf_.size());
+    return error_ ? -1 : 0;
+  }
+
+ private:
+  AtomicFile& file_;
+  std::vector<char> buf_;
+  size_t written_ = 0;
+  std::optional<Error> error_;
+};
+
+}  // namespace
+
+std::optional<Error> build_gltf(const Performance& performance, const GltfExportOptions& options,
+                                      std::string& bytes, GltfExportReport* report_out) {
+  tinygltf::Model model;
+  GltfExportReport report;
+  if (auto err = build_gltf_model(performance, options, model, report)) return err;
   tinygltf::TinyGLTF writer;
   std::ostringstream os;
   if (!writer.WriteGltfSceneToStream(&model, os, !options.binary, options.binary)) return "tinygltf could not serialise the asset";
@@ -387,10 +438,24 @@ std::optional<Error> build_gltf(const Performance& performance, const GltfExport
 }
 
 std::optional<Error> export_gltf(const Performance& performance, const std::string& path,
-                                       const GltfExportOptions& options, GltfExportReport* report) {
-  std::string bytes;
-  if (auto err = build_gltf(performance, options, bytes, report)) return err;
-  return write_export_file(path, bytes);
+                                       const GltfExportOptions& options, GltfExportReport* report_out) {
+  // The target is checked (and its temporary made) before the work; the asset is
+  // serialised straight into it, so the buffer is held once, not twice.
+  AtomicFile file;
+  if (auto e = file.open(path)) return e;
+  tinygltf::Model model;
+  GltfExportReport report;
+  if (auto err = build_gltf_model(performance, options, model, report)) return err;
+  SaveStreamBuf sb(file);
+  std::ostream os(&sb);
+  tinygltf::TinyGLTF writer;
+  const bool serialised = writer.WriteGltfSceneToStream(&model, os, !options.binary, options.binary);
+  if (auto e = sb.flush_all()) return e;
+  if (!serialised) return "tinygltf could not serialise the asset";
+  report.bytes = sb.written();
+  if (auto e = file.commit()) return e;
+  if (report_out) *report_out = std::move(report);
+  return std::nullopt;
 }
 
 }  // namespace meihua

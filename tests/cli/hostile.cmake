@@ -159,3 +159,11 @@ add_test(NAME cli.hostile.bvh_streams COMMAND bash -c "
   $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60 >/dev/null
   $<TARGET_FILE:hostile_peak_memory> 0.7 \"$d/out.bvh\" 0 $<TARGET_FILE:meihua> export \"$d/long.json\" --bvh \"$d/out.bvh\" --fps 60")
 set_tests_properties(cli.hostile.bvh_streams PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
+
+# A glTF export is serialised straight into its file: at --lod 256 (a 112 MB .glb) the
+# peak stays under 4 times the file (a second copy of the asset in memory was more).
+add_test(NAME cli.hostile.gltf_memory COMMAND bash -c "
+  set -e; d='${_hostile_scratch}/gltf_memory'; rm -rf \"$d\"; mkdir -p \"$d\"
+  $<TARGET_FILE:meihua> export --gltf \"$d/big.glb\" --lod 256 --frames 0:0 >/dev/null
+  $<TARGET_FILE:hostile_peak_memory> 4 \"$d/big.glb\" 0 $<TARGET_FILE:meihua> export --gltf \"$d/big.glb\" --lod 256 --frames 0:0")
+set_tests_properties(cli.hostile.gltf_memory PROPERTIES ENVIRONMENT "${MEIHUA_CLI_ENV}" TIMEOUT 300)
