@@ -147,21 +147,13 @@ std::string frame_range_seconds(const Performance& performance, double fps, int6
   return "";
 }
 
-std::optional<Error> bake_animation(const Performance& performance, const Skeleton& skeleton,
-                                          const BakeOptions& o, AnimationBake& out) {
-  if (!(o.fps > 0.0 && o.fps <= 1000.0)) return "the frame rate must be in (0, 1000] frames per second";
-  const double duration = performance.timeline.duration();
-  const double start = o.start;
-  const double end = o.end < 0.0 ? duration : o.end;
-  if (!(start >= 0.0) || !(end >= start) || !std::isfinite(end)) return "the time range to export is empty or invalid";
-  if (!(o.tolerance > 0.0)) return "the tolerance must be > 0";
-  auto progress = [&](double f) {
-    if (o.progress) o.progress(std::clamp(f, 0.0, 1.0));
-  };
+namespace {
 
-  // ---- cuts: the range ends and every key time inside (plus ramps before hold steps)
+// The times every curve has a key at: the range's ends and every key time inside it
+// (plus the start of the ramp before each hold step, whose (ramp, step) span goes to
+// `steps`), at least kMinCutGap apart.
+std::vector<double> bake_cuts(const Performance& performance, double start, double end, std::vector<TimeSpan>& steps) {
   std::vector<double> cuts{start, end};
-  std::vector<TimeSpan> steps;  // (ramp start, step time): not checked against the sampler
   for (const Track& track : performance.timeline.tracks) {
     for (size_t k = 0; k < track.keys.size(); ++k) {
       const double t = track.keys[k].time;
@@ -185,6 +177,111 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
     if (end > start) kept.push_back(end);
     cuts = std::move(kept);
   }
+  return cuts;
+}
+
+// A time the curves are sampled at: a cut or a frame.
+struct BakePoint {
+  double t = 0.0;           // performance seconds
+  bool cut = false;
+  double prev_cut = 0.0, next_cut = 0.0;  // the cuts around it (itself when a cut)
+  double prev_cut_before = 0.0, next_cut_after = 0.0;  // a cut's neighbouring cuts
+  Values value{}, left{}, right{};        // value and slopes (per second) either side
+  Positions world{};
+  Values mid{};             // halfway to the next point
+  Positions mid_world{};
+  bool fresh = false;       // its slopes need (re)computing
+};
+
+// The cuts and every frame of the range not within `frame_gap` of one, in time order,
+// each with the cuts around it.
+std::vector<BakePoint> bake_points(const std::vector<double>& cuts, double start, double end, double fps, int frames,
+                                   double frame_gap) {
+  std::vector<BakePoint> pts;
+  std::vector<std::pair<double, bool>> all;
+  for (double t : cuts) all.push_back({t, true});
+  for (int f = 0; f < frames; ++f) {
+    const double tf = start + f / fps;
+    const auto it = std::lower_bound(cuts.begin(), cuts.end(), tf);
+    const bool near_next = it != cuts.end() && *it - tf < frame_gap;
+    const bool near_prev = it != cuts.begin() && tf - *(it - 1) < frame_gap;
+    if (!near_next && !near_prev && tf < end) all.push_back({tf, false});
+  }
+  std::sort(all.begin(), all.end());
+  for (const auto& [t, cut] : all) {
+    BakePoint p;
+    p.t = t;
+    p.cut = cut;
+    pts.push_back(p);
+  }
+  double last = start;
+  for (BakePoint& p : pts) {
+    if (p.cut) last = p.t;
+    p.prev_cut = last;
+  }
+  double next = end;
+  for (size_t i = pts.size(); i-- > 0;) {
+    if (pts[i].cut) next = pts[i].t;
+    pts[i].next_cut = next;
+  }
+  return pts;
+}
+
+// The error of the curves in `out` against the sampler (the joints' and the lion head's
+// world positions) at every point and midway between points, outside the step ramps.
+void measure_bake_error(const Skeleton& skeleton, const std::vector<TimeSpan>& steps, const std::vector<BakePoint>& pts,
+                        const std::vector<double>& times, const std::vector<float>& ftimes, double start,
+                        AnimationBake& out) {
+  const size_t n = pts.size();
+  const auto bind = skeleton.bind_local();
+  const auto parents = skeleton.parents();
+  auto measure = [&](float t, const Positions& truth) {
+    for (const TimeSpan& s : steps) {
+      if (t > s.start && t < s.end) return;
+    }
+    std::array<glm::mat4, kJointCount> model;
+    for (int j = 0; j < kJointCount; ++j) {
+      Transform local = bind[static_cast<size_t>(j)];
+      if (j == joint::pelvis) local.translation = glm::vec3(evaluate_curve(out.curves[kPelvisTranslation], t));
+      local.rotation = glm::normalize(vec_quat(evaluate_curve(out.curves[static_cast<size_t>(rotation_curve(j))], t)));
+      const int p = parents[static_cast<size_t>(j)];
+      model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : model[static_cast<size_t>(p)] * local.matrix();
+    }
+    for (int j = 0; j <= kJointCount; ++j) {
+      const glm::vec3 p = j < kJointCount ? glm::vec3(model[static_cast<size_t>(j)][3])
+                                          : glm::vec3(evaluate_curve(out.curves[kLionTranslation], t));
+      const double e = glm::length(p - truth[static_cast<size_t>(j)]);
+      if (e > out.max_error) {
+        out.max_error = e;
+        out.max_error_time = t;
+        out.max_error_target = j;
+      }
+    }
+    ++out.check_points;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    measure(ftimes[i], pts[i].world);
+    if (i + 1 < n) measure(static_cast<float>(0.5 * (times[i] + times[i + 1]) - start), pts[i].mid_world);
+  }
+}
+
+}  // namespace
+
+std::optional<Error> bake_animation(const Performance& performance, const Skeleton& skeleton,
+                                          const BakeOptions& o, AnimationBake& out) {
+  if (!(o.fps > 0.0 && o.fps <= 1000.0)) return "the frame rate must be in (0, 1000] frames per second";
+  const double duration = performance.timeline.duration();
+  const double start = o.start;
+  const double end = o.end < 0.0 ? duration : o.end;
+  if (!(start >= 0.0) || !(end >= start) || !std::isfinite(end)) return "the time range to export is empty or invalid";
+  if (!(o.tolerance > 0.0)) return "the tolerance must be > 0";
+  auto progress = [&](double f) {
+    if (o.progress) o.progress(std::clamp(f, 0.0, 1.0));
+  };
+
+  // ---- cuts: the range ends and every key time inside (plus ramps before hold steps)
+  std::vector<TimeSpan> steps;  // (ramp start, step time): not checked against the sampler
+  const std::vector<double> cuts = bake_cuts(performance, start, end, steps);
 
   // ---- baked times: the cuts and every frame not too close to one
   const int frames = frame_count(end - start, o.fps);
@@ -197,46 +294,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
            std::to_string(kMaxBakeFrames);
   }
   const double frame_gap = std::min(kMinCutGap, 0.25 / o.fps);
-  struct Point {
-    double t = 0.0;           // performance seconds
-    bool cut = false;
-    double prev_cut = 0.0, next_cut = 0.0;  // the cuts around it (itself when a cut)
-    double prev_cut_before = 0.0, next_cut_after = 0.0;  // a cut's neighbouring cuts
-    Values value{}, left{}, right{};        // value and slopes (per second) either side
-    Positions world{};
-    Values mid{};             // halfway to the next point
-    Positions mid_world{};
-    bool fresh = false;       // its slopes need (re)computing
-  };
-  std::vector<Point> pts;
-  {
-    std::vector<std::pair<double, bool>> all;
-    for (double t : cuts) all.push_back({t, true});
-    for (int f = 0; f < frames; ++f) {
-      const double tf = start + f / o.fps;
-      const auto it = std::lower_bound(cuts.begin(), cuts.end(), tf);
-      const bool near_next = it != cuts.end() && *it - tf < frame_gap;
-      const bool near_prev = it != cuts.begin() && tf - *(it - 1) < frame_gap;
-      if (!near_next && !near_prev && tf < end) all.push_back({tf, false});
-    }
-    std::sort(all.begin(), all.end());
-    for (const auto& [t, cut] : all) {
-      Point p;
-      p.t = t;
-      p.cut = cut;
-      pts.push_back(p);
-    }
-    double last = start;
-    for (Point& p : pts) {
-      if (p.cut) last = p.t;
-      p.prev_cut = last;
-    }
-    double next = end;
-    for (size_t i = pts.size(); i-- > 0;) {
-      if (pts[i].cut) next = pts[i].t;
-      pts[i].next_cut = next;
-    }
-  }
+  std::vector<BakePoint> pts = bake_points(cuts, start, end, o.fps, frames, frame_gap);
 
   // ---- sample: values at the points and midway, slopes at the points
   PoseSource source(performance, skeleton);
@@ -267,7 +325,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
   // central elsewhere. The stencil reaches neither past the cuts around the point nor
   // past `near` (after refinement: the smaller gap to its neighbours), so a bend between
   // two points does not blur the slopes beside it.
-  auto slopes = [&](Point& p, double near) {
+  auto slopes = [&](BakePoint& p, double near) {
     if (p.cut) {
       const double gap_left = p.t - p.prev_cut_before, gap_right = p.next_cut_after - p.t;
       if (gap_right > 0.0) one_sided(p.t, std::min({0.01, gap_right / 3.5, near / 3.5}), p.value, p.right);
@@ -288,13 +346,13 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
       p.right = p.left;
     }
   };
-  auto near_gap = [](const std::vector<Point>& v, size_t i) {
+  auto near_gap = [](const std::vector<BakePoint>& v, size_t i) {
     double g = 1e300;
     if (i > 0) g = std::min(g, v[i].t - v[i - 1].t);
     if (i + 1 < v.size()) g = std::min(g, v[i + 1].t - v[i].t);
     return g;
   };
-  auto sample_mid = [&](Point& a, const Point& b) {
+  auto sample_mid = [&](BakePoint& a, const BakePoint& b) {
     source.sample(0.5 * (a.t + b.t), a.mid, &a.mid_world);
     align(a.mid, a.value);
   };
@@ -321,7 +379,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
   }
   const size_t initial = pts.size();
   for (size_t i = 0; i < pts.size(); ++i) {
-    Point& p = pts[i];
+    BakePoint& p = pts[i];
     source.sample(p.t, p.value, &p.world);
     if (i > 0) align(p.value, pts[i - 1].value);
     // Frames and cuts take the widest stencil their cuts allow (float samples make a
@@ -346,14 +404,14 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
                                                                       static_cast<float>(end - start)));
   if (o.interpolation != KeyInterpolation::linear) {
     for (int round = 0; round < 12; ++round) {
-      std::vector<Point> refined;
+      std::vector<BakePoint> refined;
       refined.reserve(pts.size());
       bool split = false;
       for (size_t i = 0; i < pts.size(); ++i) {
         refined.push_back(pts[i]);
         if (i + 1 == pts.size()) break;
-        const Point& a = pts[i];
-        const Point& b = pts[i + 1];
+        const BakePoint& a = pts[i];
+        const BakePoint& b = pts[i + 1];
         const float td = static_cast<float>(b.t - a.t);
         bool bad = false;
         bool in_step = false;  // a hold key's ramp stays a ramp
@@ -367,7 +425,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
         }
         if (!bad) continue;
         split = true;
-        Point m;
+        BakePoint m;
         m.t = 0.5 * (a.t + b.t);
         m.cut = false;
         m.prev_cut = a.cut ? a.t : a.prev_cut;
@@ -388,7 +446,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
         if (!pts[i].fresh) continue;
         slopes(pts[i], near_gap(pts, i));
       }
-      for (Point& p : pts) p.fresh = false;
+      for (BakePoint& p : pts) p.fresh = false;
     }
   }
   progress(0.8);
@@ -507,36 +565,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
   }
 
   // ---- the error of the curves against the sampler, at every check point
-  const auto bind = skeleton.bind_local();
-  const auto parents = skeleton.parents();
-  auto measure = [&](float t, const Positions& truth) {
-    for (const TimeSpan& s : steps) {
-      if (t > s.start && t < s.end) return;
-    }
-    std::array<glm::mat4, kJointCount> model;
-    for (int j = 0; j < kJointCount; ++j) {
-      Transform local = bind[static_cast<size_t>(j)];
-      if (j == joint::pelvis) local.translation = glm::vec3(evaluate_curve(out.curves[kPelvisTranslation], t));
-      local.rotation = glm::normalize(vec_quat(evaluate_curve(out.curves[static_cast<size_t>(rotation_curve(j))], t)));
-      const int p = parents[static_cast<size_t>(j)];
-      model[static_cast<size_t>(j)] = p < 0 ? local.matrix() : model[static_cast<size_t>(p)] * local.matrix();
-    }
-    for (int j = 0; j <= kJointCount; ++j) {
-      const glm::vec3 p = j < kJointCount ? glm::vec3(model[static_cast<size_t>(j)][3])
-                                          : glm::vec3(evaluate_curve(out.curves[kLionTranslation], t));
-      const double e = glm::length(p - truth[static_cast<size_t>(j)]);
-      if (e > out.max_error) {
-        out.max_error = e;
-        out.max_error_time = t;
-        out.max_error_target = j;
-      }
-    }
-    ++out.check_points;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    measure(ftimes[i], pts[i].world);
-    if (i + 1 < n) measure(static_cast<float>(0.5 * (times[i] + times[i + 1]) - start), pts[i].mid_world);
-  }
+  measure_bake_error(skeleton, steps, pts, times, ftimes, start, out);
   progress(1.0);
   return std::nullopt;
 }
