@@ -265,6 +265,248 @@ void measure_bake_error(const Skeleton& skeleton, const std::vector<TimeSpan>& s
   }
 }
 
+// Samples the performance for the bake: values, world positions and slopes.
+class BakeSampler {
+ public:
+  BakeSampler(const Performance& performance, const Skeleton& skeleton) : source_(performance, skeleton) {}
+  void sample(double t, Values& v, Positions* world) { source_.sample(t, v, world); }
+
+  // Slopes of a point whose value is set: one-sided at a cut (the slope may jump there),
+  // central elsewhere. The stencil reaches neither past the cuts around the point nor
+  // past `near` (after refinement: the smaller gap to its neighbours), so a bend between
+  // two points does not blur the slopes beside it.
+  void slopes(BakePoint& p, double near) {
+    if (p.cut) {
+      const double gap_left = p.t - p.prev_cut_before, gap_right = p.next_cut_after - p.t;
+      if (gap_right > 0.0) one_sided(p.t, std::min({0.01, gap_right / 3.5, near / 3.5}), p.value, p.right);
+      if (gap_left > 0.0) {
+        // From the left limit: at a key that steps (after a hold) the value at t is the
+        // right-hand one.
+        Values limit;
+        source_.sample(p.t - 1e-7, limit, nullptr);
+        align(limit, p.value);
+        one_sided(p.t - 1e-7, -std::min({0.01, gap_left / 3.5, near / 3.5}), limit, p.left);
+      }
+      if (gap_right <= 0.0) p.right = p.left;
+      if (gap_left <= 0.0) p.left = p.right;
+      if (gap_left <= 0.0 && gap_right <= 0.0) p.left = p.right = Values{};
+    } else {
+      const double room = std::min(p.t - p.prev_cut, p.next_cut - p.t);
+      central(p.t, std::min({0.005, room / 2.5, near / 2.5}), p.value, p.left);
+      p.right = p.left;
+    }
+  }
+
+  // The value and world positions halfway from `a` to `b`, into `a`.
+  void sample_mid(BakePoint& a, const BakePoint& b) {
+    source_.sample(0.5 * (a.t + b.t), a.mid, &a.mid_world);
+    align(a.mid, a.value);
+  }
+
+ private:
+  // Slope at t from four samples on one side (third order: exact for cubics), h > 0
+  // going right, < 0 going left; or the fourth-order central difference (h > 0).
+  void one_sided(double t, double h, const Values& ref, Values& d) {
+    tmp_[0] = ref;
+    for (int k = 1; k < 4; ++k) {
+      source_.sample(t + k * h, tmp_[k], nullptr);
+      align(tmp_[k], ref);
+    }
+    for (size_t c = 0; c < static_cast<size_t>(kCurveCount); ++c) {
+      d[c] = (-11.0f * tmp_[0][c] + 18.0f * tmp_[1][c] - 9.0f * tmp_[2][c] + 2.0f * tmp_[3][c]) / static_cast<float>(6.0 * h);
+    }
+  }
+  void central(double t, double h, const Values& ref, Values& d) {
+    const double offs[4] = {-2 * h, -h, h, 2 * h};
+    for (int k = 0; k < 4; ++k) {
+      source_.sample(t + offs[k], tmp_[k], nullptr);
+      align(tmp_[k], ref);
+    }
+    for (size_t c = 0; c < static_cast<size_t>(kCurveCount); ++c) {
+      d[c] = (tmp_[0][c] - 8.0f * tmp_[1][c] + 8.0f * tmp_[2][c] - tmp_[3][c]) / static_cast<float>(12.0 * h);
+    }
+  }
+
+  PoseSource source_;
+  Values tmp_[4];
+};
+
+// Cuts on either side of each cut, for its one-sided stencils.
+void set_neighbour_cuts(std::vector<BakePoint>& pts, double start, double end) {
+  for (size_t i = 0; i < pts.size(); ++i) {
+    pts[i].prev_cut_before = start;
+    pts[i].next_cut_after = end;
+  }
+  double last = pts.empty() ? start : pts.front().t;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].cut) {
+      pts[i].prev_cut_before = i == 0 ? pts[i].t : last;
+      last = pts[i].t;
+    }
+  }
+  double next = pts.empty() ? end : pts.back().t;
+  for (size_t i = pts.size(); i-- > 0;) {
+    if (pts[i].cut) {
+      pts[i].next_cut_after = i + 1 == pts.size() ? pts[i].t : next;
+      next = pts[i].t;
+    }
+  }
+}
+
+// How far each curve may be off: `tolerance` metres at the joint positions it moves.
+std::array<double, kCurveCount> curve_tolerances(double tolerance, const Skeleton& skeleton) {
+  std::array<double, kCurveCount> out{};
+  out[kPelvisTranslation] = tolerance;
+  out[kLionTranslation] = tolerance;
+  out[kLionRotation] = tolerance / kLionReach;
+  for (int j = 0; j < kJointCount; ++j) {
+    out[static_cast<size_t>(rotation_curve(j))] = tolerance / std::max(0.1, reach_below(skeleton, j));
+  }
+  return out;
+}
+
+// The smaller gap from point i to its neighbours.
+double near_gap(const std::vector<BakePoint>& v, size_t i) {
+  double g = 1e300;
+  if (i > 0) g = std::min(g, v[i].t - v[i - 1].t);
+  if (i + 1 < v.size()) g = std::min(g, v[i + 1].t - v[i].t);
+  return g;
+}
+
+// One round of refinement: every interval whose Hermite piece misses its midpoint (and
+// is longer than 2 x min_piece, outside the step ramps) is split there, and the new
+// points and their neighbours get their slopes. Whether any was split.
+bool refine_once(std::vector<BakePoint>& pts, BakeSampler& sampler, const std::vector<TimeSpan>& steps,
+                 const std::array<double, kCurveCount>& tolerance, double start, double min_piece) {
+  std::vector<BakePoint> refined;
+  refined.reserve(pts.size());
+  bool split = false;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    refined.push_back(pts[i]);
+    if (i + 1 == pts.size()) break;
+    const BakePoint& a = pts[i];
+    const BakePoint& b = pts[i + 1];
+    const float td = static_cast<float>(b.t - a.t);
+    bool bad = false;
+    bool in_step = false;  // a hold key's ramp stays a ramp
+    for (const TimeSpan& st : steps) in_step = in_step || (a.t - start >= st.start - 1e-9 && b.t - start <= st.end + 1e-9);
+    if (in_step) continue;
+    for (int c = 0; c < kCurveCount && !bad && b.t - a.t > 2.0 * min_piece; ++c) {
+      const size_t cc = static_cast<size_t>(c);
+      glm::vec4 v = hermite(a.value[cc], a.right[cc], b.value[cc], b.left[cc], td, 0.5f);
+      if (is_rotation(c)) v = glm::normalize(v);
+      bad = value_error(c, v, a.mid[cc]) > tolerance[cc];
+    }
+    if (!bad) continue;
+    split = true;
+    BakePoint m;
+    m.t = 0.5 * (a.t + b.t);
+    m.cut = false;
+    m.prev_cut = a.cut ? a.t : a.prev_cut;
+    m.next_cut = b.cut ? b.t : b.next_cut;
+    m.value = a.mid;
+    m.world = a.mid_world;
+    m.fresh = true;
+    refined.back().fresh = true;
+    sampler.sample_mid(refined.back(), m);
+    sampler.sample_mid(m, b);
+    refined.push_back(m);
+    pts[i + 1].fresh = true;
+  }
+  if (!split) return false;
+  pts = std::move(refined);
+  // Slopes of the new points and of their neighbours, with the stencils the new gaps allow.
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].fresh) continue;
+    sampler.slopes(pts[i], near_gap(pts, i));
+  }
+  for (BakePoint& p : pts) p.fresh = false;
+  return true;
+}
+
+// Which points of curve `c` become keys: all of them (linear, cubicspline) or, for
+// `automatic`, the cuts where one Hermite piece matches every check point from the
+// previous key (found by doubling, then bisection) and every point where none does (the
+// spans baked, into `report`).
+std::vector<bool> keys_to_keep(int c, KeyInterpolation interpolation, const std::vector<BakePoint>& pts,
+                               const std::vector<double>& times, const std::vector<float>& ftimes,
+                               const std::vector<int>& cut_index, const std::array<double, kCurveCount>& tolerance,
+                               double start, CurveReport& report) {
+  const size_t n = pts.size();
+  const size_t cuts_n = cut_index.size();
+  // Whether one Hermite piece over baked times [a, b] matches every check point in it.
+  auto fits = [&](size_t a, size_t b) {
+    const size_t cc = static_cast<size_t>(c);
+    const float td = ftimes[b] - ftimes[a];
+    const glm::vec4 &p0 = pts[a].value[cc], &m0 = pts[a].right[cc], &p1 = pts[b].value[cc], &m1 = pts[b].left[cc];
+    auto at = [&](float t) {
+      const glm::vec4 v = hermite(p0, m0, p1, m1, td, (t - ftimes[a]) / td);
+      return is_rotation(c) ? glm::normalize(v) : v;
+    };
+    for (size_t i = a; i < b; ++i) {
+      if (i > a && value_error(c, at(ftimes[i]), pts[i].value[cc]) > tolerance[cc]) return false;
+      const float tm = static_cast<float>(0.5 * (times[i] + times[i + 1]) - start);
+      if (value_error(c, at(tm), pts[i].mid[cc]) > tolerance[cc]) return false;
+    }
+    return true;
+  };
+  std::vector<bool> keep(n, interpolation != KeyInterpolation::automatic);
+  if (interpolation == KeyInterpolation::automatic && n > 0) {
+    keep[0] = keep[n - 1] = true;
+    auto bake_between = [&](size_t a, size_t b) {
+      for (size_t i = a; i <= b; ++i) keep[i] = true;
+      const TimeSpan span{times[a] - start, times[b] - start};
+      if (!report.baked.empty() && report.baked.back().end >= span.start) {
+        report.baked.back().end = span.end;
+      } else {
+        report.baked.push_back(span);
+      }
+    };
+    size_t k = 0;
+    while (k + 1 < cuts_n) {
+      const size_t a = static_cast<size_t>(cut_index[k]);
+      auto fits_to = [&](size_t m) { return fits(a, static_cast<size_t>(cut_index[m])); };
+      if (!fits_to(k + 1)) {
+        bake_between(a, static_cast<size_t>(cut_index[k + 1]));
+        ++k;
+        continue;
+      }
+      // The longest run of cuts one piece matches: doubling, then bisection.
+      size_t good = k + 1, bad = cuts_n, step = 2;
+      while (k + step < cuts_n) {
+        if (fits_to(k + step)) {
+          good = k + step;
+          step *= 2;
+        } else {
+          bad = k + step;
+          break;
+        }
+      }
+      if (bad == cuts_n && good < cuts_n - 1) {
+        if (fits_to(cuts_n - 1)) {
+          good = cuts_n - 1;
+        } else {
+          bad = cuts_n - 1;
+        }
+      }
+      while (bad < cuts_n && bad - good > 1) {
+        const size_t m = (good + bad) / 2;
+        if (fits_to(m)) {
+          good = m;
+        } else {
+          bad = m;
+        }
+      }
+      keep[static_cast<size_t>(cut_index[good])] = true;
+      ++report.exact_pieces;
+      k = good;
+    }
+  } else if (n > 1) {
+    report.baked.push_back({0.0, times[n - 1] - start});
+  }
+  return keep;
+}
+
 }  // namespace
 
 std::optional<Error> bake_animation(const Performance& performance, const Skeleton& skeleton,
@@ -297,105 +539,21 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
   std::vector<BakePoint> pts = bake_points(cuts, start, end, o.fps, frames, frame_gap);
 
   // ---- sample: values at the points and midway, slopes at the points
-  PoseSource source(performance, skeleton);
-  Values tmp[4];
-  // Slope at t from four samples on one side (third order: exact for cubics), h > 0
-  // going right, < 0 going left; or the fourth-order central difference (h > 0).
-  auto one_sided = [&](double t, double h, const Values& ref, Values& d) {
-    tmp[0] = ref;
-    for (int k = 1; k < 4; ++k) {
-      source.sample(t + k * h, tmp[k], nullptr);
-      align(tmp[k], ref);
-    }
-    for (size_t c = 0; c < static_cast<size_t>(kCurveCount); ++c) {
-      d[c] = (-11.0f * tmp[0][c] + 18.0f * tmp[1][c] - 9.0f * tmp[2][c] + 2.0f * tmp[3][c]) / static_cast<float>(6.0 * h);
-    }
-  };
-  auto central = [&](double t, double h, const Values& ref, Values& d) {
-    const double offs[4] = {-2 * h, -h, h, 2 * h};
-    for (int k = 0; k < 4; ++k) {
-      source.sample(t + offs[k], tmp[k], nullptr);
-      align(tmp[k], ref);
-    }
-    for (size_t c = 0; c < static_cast<size_t>(kCurveCount); ++c) {
-      d[c] = (tmp[0][c] - 8.0f * tmp[1][c] + 8.0f * tmp[2][c] - tmp[3][c]) / static_cast<float>(12.0 * h);
-    }
-  };
-  // Slopes of a point whose value is set: one-sided at a cut (the slope may jump there),
-  // central elsewhere. The stencil reaches neither past the cuts around the point nor
-  // past `near` (after refinement: the smaller gap to its neighbours), so a bend between
-  // two points does not blur the slopes beside it.
-  auto slopes = [&](BakePoint& p, double near) {
-    if (p.cut) {
-      const double gap_left = p.t - p.prev_cut_before, gap_right = p.next_cut_after - p.t;
-      if (gap_right > 0.0) one_sided(p.t, std::min({0.01, gap_right / 3.5, near / 3.5}), p.value, p.right);
-      if (gap_left > 0.0) {
-        // From the left limit: at a key that steps (after a hold) the value at t is the
-        // right-hand one.
-        Values limit;
-        source.sample(p.t - 1e-7, limit, nullptr);
-        align(limit, p.value);
-        one_sided(p.t - 1e-7, -std::min({0.01, gap_left / 3.5, near / 3.5}), limit, p.left);
-      }
-      if (gap_right <= 0.0) p.right = p.left;
-      if (gap_left <= 0.0) p.left = p.right;
-      if (gap_left <= 0.0 && gap_right <= 0.0) p.left = p.right = Values{};
-    } else {
-      const double room = std::min(p.t - p.prev_cut, p.next_cut - p.t);
-      central(p.t, std::min({0.005, room / 2.5, near / 2.5}), p.value, p.left);
-      p.right = p.left;
-    }
-  };
-  auto near_gap = [](const std::vector<BakePoint>& v, size_t i) {
-    double g = 1e300;
-    if (i > 0) g = std::min(g, v[i].t - v[i - 1].t);
-    if (i + 1 < v.size()) g = std::min(g, v[i + 1].t - v[i].t);
-    return g;
-  };
-  auto sample_mid = [&](BakePoint& a, const BakePoint& b) {
-    source.sample(0.5 * (a.t + b.t), a.mid, &a.mid_world);
-    align(a.mid, a.value);
-  };
-  // Cuts on either side of each cut, for its one-sided stencils.
-  for (size_t i = 0; i < pts.size(); ++i) {
-    pts[i].prev_cut_before = start;
-    pts[i].next_cut_after = end;
-  }
-  {
-    double last = pts.empty() ? start : pts.front().t;
-    for (size_t i = 0; i < pts.size(); ++i) {
-      if (pts[i].cut) {
-        pts[i].prev_cut_before = i == 0 ? pts[i].t : last;
-        last = pts[i].t;
-      }
-    }
-    double next = pts.empty() ? end : pts.back().t;
-    for (size_t i = pts.size(); i-- > 0;) {
-      if (pts[i].cut) {
-        pts[i].next_cut_after = i + 1 == pts.size() ? pts[i].t : next;
-        next = pts[i].t;
-      }
-    }
-  }
+  BakeSampler sampler(performance, skeleton);
+  set_neighbour_cuts(pts, start, end);
   const size_t initial = pts.size();
   for (size_t i = 0; i < pts.size(); ++i) {
     BakePoint& p = pts[i];
-    source.sample(p.t, p.value, &p.world);
+    sampler.sample(p.t, p.value, &p.world);
     if (i > 0) align(p.value, pts[i - 1].value);
     // Frames and cuts take the widest stencil their cuts allow (float samples make a
     // narrow one noisy); only refinement narrows it, where the motion bends.
-    slopes(p, 1e300);
-    if (i > 0) sample_mid(pts[i - 1], p);
+    sampler.slopes(p, 1e300);
+    if (i > 0) sampler.sample_mid(pts[i - 1], p);
     if (i % 64 == 0) progress(0.7 * static_cast<double>(i) / static_cast<double>(initial));
   }
 
-  std::array<double, kCurveCount> tolerance{};
-  tolerance[kPelvisTranslation] = o.tolerance;
-  tolerance[kLionTranslation] = o.tolerance;
-  tolerance[kLionRotation] = o.tolerance / kLionReach;
-  for (int j = 0; j < kJointCount; ++j) {
-    tolerance[static_cast<size_t>(rotation_curve(j))] = o.tolerance / std::max(0.1, reach_below(skeleton, j));
-  }
+  const std::array<double, kCurveCount> tolerance = curve_tolerances(o.tolerance, skeleton);
   // Where the motion bends sharply between two frames (a joint reaching its limit), one
   // Hermite piece per frame misses it: such an interval is split at its midpoint until
   // each piece matches its midpoint (down to kMinCutGap). Linear keys stay at the frames.
@@ -404,49 +562,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
                                                                       static_cast<float>(end - start)));
   if (o.interpolation != KeyInterpolation::linear) {
     for (int round = 0; round < 12; ++round) {
-      std::vector<BakePoint> refined;
-      refined.reserve(pts.size());
-      bool split = false;
-      for (size_t i = 0; i < pts.size(); ++i) {
-        refined.push_back(pts[i]);
-        if (i + 1 == pts.size()) break;
-        const BakePoint& a = pts[i];
-        const BakePoint& b = pts[i + 1];
-        const float td = static_cast<float>(b.t - a.t);
-        bool bad = false;
-        bool in_step = false;  // a hold key's ramp stays a ramp
-        for (const TimeSpan& st : steps) in_step = in_step || (a.t - start >= st.start - 1e-9 && b.t - start <= st.end + 1e-9);
-        if (in_step) continue;
-        for (int c = 0; c < kCurveCount && !bad && b.t - a.t > 2.0 * min_piece; ++c) {
-          const size_t cc = static_cast<size_t>(c);
-          glm::vec4 v = hermite(a.value[cc], a.right[cc], b.value[cc], b.left[cc], td, 0.5f);
-          if (is_rotation(c)) v = glm::normalize(v);
-          bad = value_error(c, v, a.mid[cc]) > tolerance[cc];
-        }
-        if (!bad) continue;
-        split = true;
-        BakePoint m;
-        m.t = 0.5 * (a.t + b.t);
-        m.cut = false;
-        m.prev_cut = a.cut ? a.t : a.prev_cut;
-        m.next_cut = b.cut ? b.t : b.next_cut;
-        m.value = a.mid;
-        m.world = a.mid_world;
-        m.fresh = true;
-        refined.back().fresh = true;
-        sample_mid(refined.back(), m);
-        sample_mid(m, b);
-        refined.push_back(m);
-        pts[i + 1].fresh = true;
-      }
-      if (!split) break;
-      pts = std::move(refined);
-      // Slopes of the new points and of their neighbours, with the stencils the new gaps allow.
-      for (size_t i = 0; i < pts.size(); ++i) {
-        if (!pts[i].fresh) continue;
-        slopes(pts[i], near_gap(pts, i));
-      }
-      for (BakePoint& p : pts) p.fresh = false;
+      if (!refine_once(pts, sampler, steps, tolerance, start, min_piece)) break;
     }
   }
   progress(0.8);
@@ -465,27 +581,9 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
   }
 
   // ---- key each curve
-  // Whether one Hermite piece over baked times [a, b] matches every check point in it.
-  auto fits = [&](int c, size_t a, size_t b) {
-    const size_t cc = static_cast<size_t>(c);
-    const float td = ftimes[b] - ftimes[a];
-    const glm::vec4 &p0 = pts[a].value[cc], &m0 = pts[a].right[cc], &p1 = pts[b].value[cc], &m1 = pts[b].left[cc];
-    auto at = [&](float t) {
-      const glm::vec4 v = hermite(p0, m0, p1, m1, td, (t - ftimes[a]) / td);
-      return is_rotation(c) ? glm::normalize(v) : v;
-    };
-    for (size_t i = a; i < b; ++i) {
-      if (i > a && value_error(c, at(ftimes[i]), pts[i].value[cc]) > tolerance[cc]) return false;
-      const float tm = static_cast<float>(0.5 * (times[i] + times[i + 1]) - start);
-      if (value_error(c, at(tm), pts[i].mid[cc]) > tolerance[cc]) return false;
-    }
-    return true;
-  };
-
   out = AnimationBake{};
   out.duration = end - start;
   out.frames = frames;
-  const size_t cuts_n = cut_index.size();
   for (int c = 0; c < kCurveCount; ++c) {
     AnimCurve curve;
     curve.path = is_rotation(c) ? AnimCurve::Path::rotation : AnimCurve::Path::translation;
@@ -493,60 +591,7 @@ std::optional<Error> bake_animation(const Performance& performance, const Skelet
     // A single key (a range of one instant) cannot be a cubic spline, which needs two.
     curve.cubic = o.interpolation != KeyInterpolation::linear && n > 1;
     CurveReport report;
-    std::vector<bool> keep(n, o.interpolation != KeyInterpolation::automatic);
-    if (o.interpolation == KeyInterpolation::automatic && n > 0) {
-      keep[0] = keep[n - 1] = true;
-      auto bake_between = [&](size_t a, size_t b) {
-        for (size_t i = a; i <= b; ++i) keep[i] = true;
-        const TimeSpan span{times[a] - start, times[b] - start};
-        if (!report.baked.empty() && report.baked.back().end >= span.start) {
-          report.baked.back().end = span.end;
-        } else {
-          report.baked.push_back(span);
-        }
-      };
-      size_t k = 0;
-      while (k + 1 < cuts_n) {
-        const size_t a = static_cast<size_t>(cut_index[k]);
-        auto fits_to = [&](size_t m) { return fits(c, a, static_cast<size_t>(cut_index[m])); };
-        if (!fits_to(k + 1)) {
-          bake_between(a, static_cast<size_t>(cut_index[k + 1]));
-          ++k;
-          continue;
-        }
-        // The longest run of cuts one piece matches: doubling, then bisection.
-        size_t good = k + 1, bad = cuts_n, step = 2;
-        while (k + step < cuts_n) {
-          if (fits_to(k + step)) {
-            good = k + step;
-            step *= 2;
-          } else {
-            bad = k + step;
-            break;
-          }
-        }
-        if (bad == cuts_n && good < cuts_n - 1) {
-          if (fits_to(cuts_n - 1)) {
-            good = cuts_n - 1;
-          } else {
-            bad = cuts_n - 1;
-          }
-        }
-        while (bad < cuts_n && bad - good > 1) {
-          const size_t m = (good + bad) / 2;
-          if (fits_to(m)) {
-            good = m;
-          } else {
-            bad = m;
-          }
-        }
-        keep[static_cast<size_t>(cut_index[good])] = true;
-        ++report.exact_pieces;
-        k = good;
-      }
-    } else if (n > 1) {
-      report.baked.push_back({0.0, times[n - 1] - start});
-    }
+    const std::vector<bool> keep = keys_to_keep(c, o.interpolation, pts, times, ftimes, cut_index, tolerance, start, report);
     for (size_t i = 0; i < n; ++i) {
       if (!keep[i]) continue;
       curve.times.push_back(ftimes[i]);
