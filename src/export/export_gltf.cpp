@@ -204,6 +204,127 @@ std::vector<double> quat_d(const glm::vec4& q) {
 
 namespace {
 
+// Node 22: the skinned performer at `lod` segments a ring, its costume colours as
+// materials, and its skin.
+void add_performer(tinygltf::Model& model, Builder& b, const Skeleton& skeleton, int lod,
+                   std::map<std::string, int>& materials, GltfExportReport& report) {
+  MeshDetail detail;
+  detail.segments = lod;
+  const SkinnedMesh mesh = build_performer_mesh(skeleton, detail);
+  report.performer_vertices = mesh.vertex_count();
+  report.performer_triangles = mesh.triangle_count();
+  tinygltf::Mesh out;
+  out.name = "performer";
+  const int position = b.vec3s(mesh.positions, true);
+  const int normal = b.vec3s(mesh.normals, false);
+  const int joints = b.accessor(b.view(mesh.joints.data(), mesh.joints.size() * 4, kArrayBuffer),
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, mesh.joints.size());
+  const int weights = b.accessor(b.view(mesh.weights.data(), mesh.weights.size() * sizeof(glm::vec4), kArrayBuffer),
+                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, mesh.weights.size());
+  // Colours that cover at least 0.5 % of the body are its costume parts; the blends at
+  // the hairline join the nearest.
+  for (auto& [color, idx] : split_by_color(mesh.colors, mesh.indices, 0.005)) {
+    tinygltf::Primitive p;
+    p.attributes = {{"POSITION", position}, {"NORMAL", normal}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}};
+    p.indices = b.indices(idx, mesh.vertex_count());
+    const std::string name = "costume_" + hex_color(color);
+    auto it = materials.find(name);
+    p.material = it != materials.end() ? it->second : (materials[name] = b.material(name, color, 0.8f));
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    out.primitives.push_back(std::move(p));
+  }
+  model.meshes.push_back(std::move(out));
+
+  tinygltf::Skin skin;
+  skin.name = "performer";
+  skin.skeleton = joint::pelvis;
+  for (int j = 0; j < kJointCount; ++j) skin.joints.push_back(j);
+  const auto ibm = skeleton.inverse_bind_model();
+  skin.inverseBindMatrices = b.accessor(b.view(ibm.data(), ibm.size() * sizeof(glm::mat4), 0),
+                                        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, ibm.size());
+  model.skins.push_back(std::move(skin));
+
+  tinygltf::Node n;
+  n.name = "performer";
+  n.mesh = static_cast<int>(model.meshes.size()) - 1;
+  n.skin = 0;
+  model.nodes.push_back(std::move(n));
+}
+
+// Node 23 (`stage_node`): the poles (a mesh per size) and the floor mat under them.
+void add_stage(tinygltf::Model& model, Builder& b, const Performance& performance, int stage_node,
+               std::map<std::string, int>& materials) {
+  model.nodes.emplace_back();
+  model.nodes.back().name = "stage";
+  std::map<std::pair<float, float>, int> pole_meshes;
+  glm::vec2 lo(1e9f), hi(-1e9f);
+  for (const Pole& pole : performance.poles) {
+    const auto key = std::make_pair(pole.radius, pole.height);
+    auto it = pole_meshes.find(key);
+    if (it == pole_meshes.end()) {
+      char name[64];
+      std::snprintf(name, sizeof name, "pole_r%.3f_h%.3f", pole.radius, pole.height);
+      it = pole_meshes.emplace(key, add_rigid_mesh(b, build_pole_mesh(pole.radius, pole.height, 28), name, "pole", false, materials)).first;
+    }
+    tinygltf::Node n;
+    n.name = "pole_" + std::to_string(pole.id);
+    n.mesh = it->second;
+    n.translation = {pole.ground.x, 0.0, pole.ground.y};
+    model.nodes.push_back(std::move(n));
+    model.nodes[static_cast<size_t>(stage_node)].children.push_back(static_cast<int>(model.nodes.size()) - 1);
+    lo = glm::min(lo, pole.ground);
+    hi = glm::max(hi, pole.ground);
+  }
+  if (performance.poles.empty()) lo = hi = glm::vec2(0.0f);
+  // The mat the renderer draws: the poles' footprint and 0.9 m around it.
+  const glm::vec2 centre = (lo + hi) * 0.5f, half = (hi - lo) * 0.5f + glm::vec2(0.9f);
+  Mesh mat = build_floor_grid(1.0f, 20);
+  for (glm::vec3& p : mat.positions) p = glm::vec3(centre.x + p.x * half.x, 0.0f, centre.y + p.z * half.y);
+  tinygltf::Node n;
+  n.name = "floor_mat";
+  n.mesh = add_rigid_mesh(b, mat, "floor_mat", "floor_mat", false, materials);
+  model.nodes.push_back(std::move(n));
+  model.nodes[static_cast<size_t>(stage_node)].children.push_back(static_cast<int>(model.nodes.size()) - 1);
+}
+
+// The animation: a sampler and channel a curve, key times shared between curves.
+void add_animation(tinygltf::Model& model, Builder& b, const AnimationBake& bake, int lion_node, GltfExportReport& report) {
+  tinygltf::Animation anim;
+  anim.name = "performance";
+  std::map<std::vector<float>, int> inputs;  // shared key times
+  for (const AnimCurve& c : bake.curves) {
+    if (c.times.empty()) continue;
+    auto it = inputs.find(c.times);
+    if (it == inputs.end()) {
+      const int acc = b.accessor(b.view(c.times.data(), c.times.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                 TINYGLTF_TYPE_SCALAR, c.times.size(), {c.times.front()}, {c.times.back()});
+      it = inputs.emplace(c.times, acc).first;
+    }
+    int output;
+    if (c.path == AnimCurve::Path::translation) {
+      std::vector<glm::vec3> v;
+      v.reserve(c.values.size());
+      for (const glm::vec4& x : c.values) v.emplace_back(x);
+      output = b.vec3s(v, false, 0);
+    } else {
+      output = b.accessor(b.view(c.values.data(), c.values.size() * sizeof(glm::vec4), 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                          TINYGLTF_TYPE_VEC4, c.values.size());
+    }
+    tinygltf::AnimationSampler s;
+    s.input = it->second;
+    s.output = output;
+    s.interpolation = c.cubic ? "CUBICSPLINE" : "LINEAR";
+    anim.samplers.push_back(std::move(s));
+    tinygltf::AnimationChannel ch;
+    ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    ch.target_node = c.target == kLionHeadTarget ? lion_node : c.target;
+    ch.target_path = c.path == AnimCurve::Path::translation ? "translation" : "rotation";
+    anim.channels.push_back(std::move(ch));
+    report.keys += c.times.size();
+  }
+  model.animations.push_back(std::move(anim));
+}
+
 // The asset as a tinygltf model (the binary buffer laid out), and the report but its
 // byte count.
 std::optional<Error> build_gltf_model(const Performance& performance, const GltfExportOptions& options,
@@ -258,123 +379,14 @@ std::optional<Error> build_gltf_model(const Performance& performance, const Gltf
 
   // ---- node 22: the skinned performer
   const int performer_node = kJointCount + 1;
-  {
-    MeshDetail detail;
-    detail.segments = options.lod;
-    const SkinnedMesh mesh = build_performer_mesh(skeleton, detail);
-    report.performer_vertices = mesh.vertex_count();
-    report.performer_triangles = mesh.triangle_count();
-    tinygltf::Mesh out;
-    out.name = "performer";
-    const int position = b.vec3s(mesh.positions, true);
-    const int normal = b.vec3s(mesh.normals, false);
-    const int joints = b.accessor(b.view(mesh.joints.data(), mesh.joints.size() * 4, kArrayBuffer),
-                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, mesh.joints.size());
-    const int weights = b.accessor(b.view(mesh.weights.data(), mesh.weights.size() * sizeof(glm::vec4), kArrayBuffer),
-                                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, mesh.weights.size());
-    // Colours that cover at least 0.5 % of the body are its costume parts; the blends at
-    // the hairline join the nearest.
-    for (auto& [color, idx] : split_by_color(mesh.colors, mesh.indices, 0.005)) {
-      tinygltf::Primitive p;
-      p.attributes = {{"POSITION", position}, {"NORMAL", normal}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}};
-      p.indices = b.indices(idx, mesh.vertex_count());
-      const std::string name = "costume_" + hex_color(color);
-      auto it = materials.find(name);
-      p.material = it != materials.end() ? it->second : (materials[name] = b.material(name, color, 0.8f));
-      p.mode = TINYGLTF_MODE_TRIANGLES;
-      out.primitives.push_back(std::move(p));
-    }
-    model.meshes.push_back(std::move(out));
-
-    tinygltf::Skin skin;
-    skin.name = "performer";
-    skin.skeleton = joint::pelvis;
-    for (int j = 0; j < kJointCount; ++j) skin.joints.push_back(j);
-    const auto ibm = skeleton.inverse_bind_model();
-    skin.inverseBindMatrices = b.accessor(b.view(ibm.data(), ibm.size() * sizeof(glm::mat4), 0),
-                                          TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, ibm.size());
-    model.skins.push_back(std::move(skin));
-
-    tinygltf::Node n;
-    n.name = "performer";
-    n.mesh = static_cast<int>(model.meshes.size()) - 1;
-    n.skin = 0;
-    model.nodes.push_back(std::move(n));
-  }
+  add_performer(model, b, skeleton, options.lod, materials, report);
 
   // ---- node 23: the stage: poles and the floor mat under them
   const int stage_node = kJointCount + 2;
-  {
-    model.nodes.emplace_back();
-    model.nodes.back().name = "stage";
-    std::map<std::pair<float, float>, int> pole_meshes;
-    glm::vec2 lo(1e9f), hi(-1e9f);
-    for (const Pole& pole : performance.poles) {
-      const auto key = std::make_pair(pole.radius, pole.height);
-      auto it = pole_meshes.find(key);
-      if (it == pole_meshes.end()) {
-        char name[64];
-        std::snprintf(name, sizeof name, "pole_r%.3f_h%.3f", pole.radius, pole.height);
-        it = pole_meshes.emplace(key, add_rigid_mesh(b, build_pole_mesh(pole.radius, pole.height, 28), name, "pole", false, materials)).first;
-      }
-      tinygltf::Node n;
-      n.name = "pole_" + std::to_string(pole.id);
-      n.mesh = it->second;
-      n.translation = {pole.ground.x, 0.0, pole.ground.y};
-      model.nodes.push_back(std::move(n));
-      model.nodes[static_cast<size_t>(stage_node)].children.push_back(static_cast<int>(model.nodes.size()) - 1);
-      lo = glm::min(lo, pole.ground);
-      hi = glm::max(hi, pole.ground);
-    }
-    if (performance.poles.empty()) lo = hi = glm::vec2(0.0f);
-    // The mat the renderer draws: the poles' footprint and 0.9 m around it.
-    const glm::vec2 centre = (lo + hi) * 0.5f, half = (hi - lo) * 0.5f + glm::vec2(0.9f);
-    Mesh mat = build_floor_grid(1.0f, 20);
-    for (glm::vec3& p : mat.positions) p = glm::vec3(centre.x + p.x * half.x, 0.0f, centre.y + p.z * half.y);
-    tinygltf::Node n;
-    n.name = "floor_mat";
-    n.mesh = add_rigid_mesh(b, mat, "floor_mat", "floor_mat", false, materials);
-    model.nodes.push_back(std::move(n));
-    model.nodes[static_cast<size_t>(stage_node)].children.push_back(static_cast<int>(model.nodes.size()) - 1);
-  }
+  add_stage(model, b, performance, stage_node, materials);
 
   // ---- the animation
-  {
-    tinygltf::Animation anim;
-    anim.name = "performance";
-    std::map<std::vector<float>, int> inputs;  // shared key times
-    for (const AnimCurve& c : bake.curves) {
-      if (c.times.empty()) continue;
-      auto it = inputs.find(c.times);
-      if (it == inputs.end()) {
-        const int acc = b.accessor(b.view(c.times.data(), c.times.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                   TINYGLTF_TYPE_SCALAR, c.times.size(), {c.times.front()}, {c.times.back()});
-        it = inputs.emplace(c.times, acc).first;
-      }
-      int output;
-      if (c.path == AnimCurve::Path::translation) {
-        std::vector<glm::vec3> v;
-        v.reserve(c.values.size());
-        for (const glm::vec4& x : c.values) v.emplace_back(x);
-        output = b.vec3s(v, false, 0);
-      } else {
-        output = b.accessor(b.view(c.values.data(), c.values.size() * sizeof(glm::vec4), 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                            TINYGLTF_TYPE_VEC4, c.values.size());
-      }
-      tinygltf::AnimationSampler s;
-      s.input = it->second;
-      s.output = output;
-      s.interpolation = c.cubic ? "CUBICSPLINE" : "LINEAR";
-      anim.samplers.push_back(std::move(s));
-      tinygltf::AnimationChannel ch;
-      ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
-      ch.target_node = c.target == kLionHeadTarget ? lion_node : c.target;
-      ch.target_path = c.path == AnimCurve::Path::translation ? "translation" : "rotation";
-      anim.channels.push_back(std::move(ch));
-      report.keys += c.times.size();
-    }
-    model.animations.push_back(std::move(anim));
-  }
+  add_animation(model, b, bake, lion_node, report);
 
   tinygltf::Scene scene;
   scene.name = performance.name;
