@@ -10,6 +10,7 @@
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
+#include "core/io/file_io.h"
 #include "core/io/performance_io.h"
 #include "render/image_io.h"
 #include "render/offscreen.h"
@@ -167,6 +168,8 @@ int render_to_directory(const RenderOptions& o, RenderStats* stats) {
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
+  // The temporaries a killed render left (each frame's save does not look for them).
+  remove_stale_temporaries_in_folder(o.out_dir);
   if (ec || !std::filesystem::is_directory(o.out_dir)) {
     throw CommandError(kExitFailure, "render: cannot create output directory " + o.out_dir + " (" + ec.message() + ")");
   }

@@ -30,6 +30,12 @@ std::string format_name(int format) {
   }
 }
 
+std::string minutes(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60.0);
+  return buf;
+}
+
 // Reads every frame of an opened file into mono samples. `name` labels errors.
 AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name) {
   AudioResult result;
@@ -59,10 +65,9 @@ AudioResult read_open_file(SNDFILE* file, const SF_INFO& info, std::string_view 
   // libsndfile gives the largest count when it cannot find the end (a truncated OGG).
   if (info.frames == SF_COUNT_MAX) return fail("cannot tell its length: the file is truncated or damaged");
   if (info.frames > kMaxAudioFrames) {
-    // The length is what the header says; a truncated or damaged file can claim any, so
-    // it is not put as minutes of audio.
-    return fail("the header gives a length of " + std::to_string(info.frames) + " sample frames, more than the " +
-                std::to_string(kMaxAudioFrames) + " (10 min at 48 kHz) meihua reads (a file that long, or a damaged one)");
+    return fail(minutes(static_cast<double>(info.frames) / info.samplerate) + " of audio at " +
+                std::to_string(info.samplerate) + " Hz is longer than the " + std::to_string(kMaxAudioFrames) +
+                " sample frames (10 min at 48 kHz) meihua reads");
   }
   DecodedAudio audio;
   audio.sample_rate = info.samplerate;

@@ -262,6 +262,28 @@ TEST(SaveFile, ConcurrentSavesOfOneFileAllSucceed) {
   EXPECT_TRUE(temporaries(dir).empty());
 }
 
+// Unsynced saves (rendered frames) do not sweep the folder each time; one sweep of the
+// folder removes the stale temporaries of every target, and not a live one.
+TEST(SaveFile, OneSweepRemovesTheStaleTemporariesOfAFolder) {
+  const std::string dir = scratch_dir("sweep");
+  write_text(dir + "/.frame_00001.png.Ab12Cd.meihua-tmp", "half a fr");
+  write_text(dir + "/.frame_00002.png.Ef34Gh.meihua-tmp", "half a fr");
+  write_text(dir + "/.frame_00003.png.notours", "x");
+  const std::string live = dir + "/.frame_00004.png.LiVe00.meihua-tmp";
+  write_text(live, "being written");
+  const int fd = ::open(live.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  ASSERT_EQ(write_file_atomically(dir + "/frame_00001.png", "png", false), std::nullopt);
+  EXPECT_TRUE(fs::exists(dir + "/.frame_00001.png.Ab12Cd.meihua-tmp"));  // an unsynced save does not sweep
+  remove_stale_temporaries_in_folder(dir);
+  EXPECT_FALSE(fs::exists(dir + "/.frame_00001.png.Ab12Cd.meihua-tmp"));
+  EXPECT_FALSE(fs::exists(dir + "/.frame_00002.png.Ef34Gh.meihua-tmp"));
+  EXPECT_TRUE(fs::exists(dir + "/.frame_00003.png.notours"));
+  EXPECT_TRUE(fs::exists(live));
+  ::close(fd);
+}
+
 // An AtomicFile never committed leaves the target as it was and no temporary.
 TEST(SaveFile, AnAbandonedSaveChangesNothing) {
   const std::string dir = scratch_dir("abandon");

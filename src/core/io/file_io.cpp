@@ -6,11 +6,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <random>
+#include <vector>
 
 namespace meihua {
 namespace {
@@ -291,6 +293,24 @@ std::string resolve_save_target(const std::string& path) {
   return target;
 }
 
+void remove_stale_temporaries_in_folder(const std::string& folder) {
+  DIR* d = ::opendir(folder.c_str());
+  if (!d) return;
+  std::vector<std::string> bases;
+  const size_t tail = 1 + kTempRandomChars + std::string_view(kTempSuffix).size();
+  while (const dirent* e = ::readdir(d)) {
+    const std::string_view name = e->d_name;
+    if (name.size() <= tail + 1 || name[0] != '.' || name.substr(name.size() - std::string_view(kTempSuffix).size()) != kTempSuffix) continue;
+    // ".BASE.XXXXXX.meihua-tmp": the target's name is what lies between.
+    const std::string base(name.substr(1, name.size() - 1 - tail));
+    if (is_save_temporary_name(name, base)) bases.push_back(base);
+  }
+  ::closedir(d);
+  std::sort(bases.begin(), bases.end());
+  bases.erase(std::unique(bases.begin(), bases.end()), bases.end());
+  for (const std::string& base : bases) remove_stale_temporaries(folder, base);
+}
+
 void remove_stale_save_temporaries(const std::string& path) {
   if (path.empty()) return;
   const std::string target = resolve_save_target(path);
@@ -324,7 +344,9 @@ std::optional<Error> AtomicFile::open(const std::string& path, bool sync) {
   struct stat old {};
   existed_ = ::stat(target_.c_str(), &old) == 0 && S_ISREG(old.st_mode);
 
-  remove_stale_temporaries(folder_, base);
+  // (Unsynced saves - rendered frames, many to one folder - leave this to one sweep of the
+  // folder by their writer: remove_stale_temporaries_in_folder.)
+  if (sync) remove_stale_temporaries(folder_, base);
 
   int err = 0;
   fd_ = create_locked_temporary(folder_, base, tmp_, err);

@@ -58,8 +58,9 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile() { abandon(); }
 
-  // `sync`: fsync the data before the rename and the folder after it (the performance
-  // file and exports; rendered frames skip it).
+  // `sync`: fsync the data before the rename and the folder after it, and first remove the
+  // stale temporaries of the target (the performance file, exports, screenshots);
+  // rendered frames skip both (see remove_stale_temporaries_in_folder).
   std::optional<Error> open(const std::string& path, bool sync = true);
   std::optional<Error> write(std::string_view bytes);
   std::optional<Error> commit();
@@ -93,6 +94,11 @@ std::string resolve_save_target(const std::string& path);
 // every save does first. For a file that is removed rather than saved again (an editor's
 // autosave file once the document is saved), so nothing of it stays behind.
 void remove_stale_save_temporaries(const std::string& path);
+
+// Removes the temporaries of any target in `folder` that no live save holds (for a writer
+// of many files to one folder, such as the render's frames, whose unsynced saves do not
+// each sweep the folder). Shortened names of long targets are left to their own saves.
+void remove_stale_temporaries_in_folder(const std::string& folder);
 
 // Whether `name` (a file name, no folder) is one of our temporaries for target `base`.
 bool is_save_temporary_name(std::string_view name, std::string_view base);
