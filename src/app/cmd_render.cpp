@@ -81,6 +81,7 @@ int64_t last_render_frame(const Performance& performance, double fps) {
 
 #if MEIHUA_HAS_RENDER
 #include "render/performance_scene.h"
+#include "core/io/file_io.h"
 #include "core/io/performance_io.h"
 #include "render/image_io.h"
 #include "render/offscreen.h"
@@ -252,6 +253,8 @@ RenderPlan plan_render(const RenderOptions& o) {
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
+  // The temporaries a killed render left (each frame's save does not look for them).
+  remove_stale_temporaries_in_folder(o.out_dir);
   if (ec || !std::filesystem::is_directory(o.out_dir)) {
     throw CommandError(kExitFailure, "render: cannot create output directory " + o.out_dir + " (" + ec.message() + ")");
   }

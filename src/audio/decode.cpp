@@ -31,6 +31,12 @@ std::string format_name(int format) {
   }
 }
 
+std::string minutes(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60.0);
+  return buf;
+}
+
 // Checks an opened file's header, then reads every frame into mono samples, handing
 // them to `on_block` kChunkFrames at a time. `name` labels errors. Closes `file`.
 std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::string_view name,
@@ -61,10 +67,9 @@ std::optional<Error> stream_open_file(SNDFILE* file, const SF_INFO& info, std::s
   // libsndfile gives the largest count when it cannot find the end (a truncated OGG).
   if (info.frames == SF_COUNT_MAX) return fail("cannot tell its length: the file is truncated or damaged");
   if (info.frames > kMaxAudioFrames) {
-    // The length is what the header says; a truncated or damaged file can claim any, so
-    // it is not put as minutes of audio.
-    return fail("the header gives a length of " + std::to_string(info.frames) + " sample frames, more than the " +
-                std::to_string(kMaxAudioFrames) + " (10 min at 48 kHz) meihua reads (a file that long, or a damaged one)");
+    return fail(minutes(static_cast<double>(info.frames) / info.samplerate) + " of audio at " +
+                std::to_string(info.samplerate) + " Hz is longer than the " + std::to_string(kMaxAudioFrames) +
+                " sample frames (10 min at 48 kHz) meihua reads");
   }
   on_open(AudioInfo{info.samplerate, info.channels, format, static_cast<int64_t>(info.frames)});
   if (!on_block) {  // the header only
