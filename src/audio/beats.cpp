@@ -334,44 +334,43 @@ std::optional<double> quadratic_at_zero(const std::vector<std::pair<double, doub
   return d0 / d;
 }
 
-BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const BeatOptions& options) {
-  BeatTracking out;
-  if (!(options.min_bpm > 0.0) || !(options.max_bpm > options.min_bpm)) {
-    out.error = "the tempo range must satisfy 0 < min_bpm < max_bpm";
-    return out;
-  }
-  const double fr = signal.frame_rate;
-  const std::vector<float> o = onset_strength(signal);
-  const std::vector<size_t> peaks = onset_peaks(o, fr);
-  if (peaks.size() < kMinOnsets) {
-    out.error = "found " + std::to_string(peaks.size()) + " onsets, too few for a tempo (at least " +
-                std::to_string(kMinOnsets) + " are needed)";
-    return out;
-  }
-  const size_t n = o.size();
-  const double lag_min = 60.0 * fr / options.max_bpm, lag_max = 60.0 * fr / options.min_bpm;
-
-  // Step 2: the windows' autocorrelations and the global beat level.
-  const size_t win = std::min(n, static_cast<size_t>(kWindowSeconds * fr));
-  const size_t hop = std::max<size_t>(1, static_cast<size_t>(kWindowHopSeconds * fr));
-  const size_t max_lag = std::min(win - 1, static_cast<size_t>(4.0 * lag_max) + 2);
+// The onset signal's autocorrelations over windows of kWindowSeconds every
+// kWindowHopSeconds (the last window ends at the signal's end), each normalised by its
+// value at lag 0.
+struct Windows {
   std::vector<size_t> starts;
-  for (size_t s = 0; s + win <= n; s += hop) starts.push_back(s);
-  if (starts.empty() || starts.back() + win < n) starts.push_back(n - win);
+  size_t win = 0;
   std::vector<std::vector<float>> acf;
-  for (size_t s : starts) {
-    std::vector<float> a = autocorrelation(o, s, win, max_lag);
+};
+
+Windows window_autocorrelations(const std::vector<float>& o, double fr, double lag_max) {
+  const size_t n = o.size();
+  Windows w;
+  w.win = std::min(n, static_cast<size_t>(kWindowSeconds * fr));
+  const size_t hop = std::max<size_t>(1, static_cast<size_t>(kWindowHopSeconds * fr));
+  const size_t max_lag = std::min(w.win - 1, static_cast<size_t>(4.0 * lag_max) + 2);
+  for (size_t s = 0; s + w.win <= n; s += hop) w.starts.push_back(s);
+  if (w.starts.empty() || w.starts.back() + w.win < n) w.starts.push_back(n - w.win);
+  for (size_t s : w.starts) {
+    std::vector<float> a = autocorrelation(o, s, w.win, max_lag);
     if (a[0] > 0.0f) {
       const float a0 = a[0];
       for (float& v : a) v /= a0;
     }
-    acf.push_back(std::move(a));
+    w.acf.push_back(std::move(a));
   }
-  const double step = 0.25;  // lag resolution of the search, frames
+  return w;
+}
+
+constexpr double kLagStep = 0.25;  // lag resolution of the searches, frames
+
+// Step 2: the beat level of the whole signal, the lag (frames) of the best salience
+// summed over the windows.
+double global_beat_lag(const Windows& w, double lag_min, double lag_max, double fr) {
   std::vector<double> lags;
-  for (double l = lag_min; l <= lag_max + 1e-9; l += step) lags.push_back(l);
+  for (double l = lag_min; l <= lag_max + 1e-9; l += kLagStep) lags.push_back(l);
   std::vector<double> total(lags.size(), 0.0);
-  for (const auto& a : acf) {
+  for (const auto& a : w.acf) {
     for (size_t i = 0; i < lags.size(); ++i) total[i] += salience(a, lags[i], fr);
   }
   size_t best_i = 0;
@@ -382,99 +381,110 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
       best_i = i;
     }
   }
-  const double best_lag = lags.empty() ? lag_min : lags[best_i];
-  // Step 3: the local period, a Viterbi path over the windows.
-  std::vector<double> local;  // one per window
-  {
-    std::vector<double> cand;
-    for (double l = best_lag / 1.3; l <= best_lag * 1.3; l += step) {
-      if (l >= lag_min * 0.95 && l <= lag_max * 1.05) cand.push_back(l);
-    }
-    if (cand.empty()) cand.push_back(best_lag);
-    const size_t W = acf.size(), C = cand.size();
-    std::vector<double> score(C), next(C);
-    std::vector<std::vector<uint16_t>> back(W, std::vector<uint16_t>(C, 0));
-    auto emission = [&](size_t w) {
-      std::vector<double> e(C);
-      double m = 1e-12;
-      for (size_t c = 0; c < C; ++c) {
-        e[c] = std::max(0.0, at_lag(acf[w], cand[c]) + 0.5 * at_lag(acf[w], 2.0 * cand[c]));
-        m = std::max(m, e[c]);
-      }
-      for (double& v : e) v /= m;
-      return e;
-    };
-    constexpr double kChangeCost = 400.0;  // per squared log of the ratio of the periods
-    score = emission(0);
-    for (size_t w = 1; w < W; ++w) {
-      const std::vector<double> e = emission(w);
-      for (size_t c = 0; c < C; ++c) {
-        double best = -1e300;
-        uint16_t arg = 0;
-        // Changes beyond 8 % between windows are not considered.
-        const double lo = cand[c] / 1.08, hi = cand[c] * 1.08;
-        for (size_t p = 0; p < C; ++p) {
-          if (cand[p] < lo || cand[p] > hi) continue;
-          const double r = std::log(cand[c] / cand[p]);
-          const double v = score[p] - kChangeCost * r * r;
-          if (v > best) {
-            best = v;
-            arg = static_cast<uint16_t>(p);
-          }
-        }
-        next[c] = best + e[c];
-        back[w][c] = arg;
-      }
-      score.swap(next);
-    }
-    std::vector<size_t> path(W);
-    path[W - 1] = static_cast<size_t>(std::max_element(score.begin(), score.end()) - score.begin());
-    for (size_t w = W - 1; w > 0; --w) path[w - 1] = back[w][path[w]];
-    for (size_t w = 0; w < W; ++w) local.push_back(cand[path[w]]);
-  }
-  // The rival levels, window by window at its own period: half and double the tempo and
-  // the ternary neighbours, each at its best within 3 % (a level is a peak, not a point),
-  // against the window's own level.
-  double half = 0.0, twice = 0.0, rival = 0.0;
-  {
-    double own = 0.0, h = 0.0, d = 0.0, worst = 0.0;
-    for (size_t w = 0; w < acf.size(); ++w) {
-      auto level = [&](double factor) {
-        double m = 0.0;
-        for (double f = 0.97; f <= 1.03 + 1e-9; f += 0.005) m = std::max(m, salience(acf[w], local[w] * factor * f, fr));
-        return m;
-      };
-      const double o1 = level(1.0), h1 = level(2.0), d1 = level(0.5);
-      own += o1;
-      h += h1;
-      d += d1;
-      worst += std::max({h1, d1, level(1.5), level(2.0 / 3.0)});
-    }
-    own = std::max(own, 1e-12);
-    half = h / own;
-    twice = d / own;
-    rival = worst / own;
-  }
-  // The period at every frame: between the windows' centres, linearly.
-  std::vector<float> period(n);
-  {
-    std::vector<double> centre;
-    for (size_t s : starts) centre.push_back(static_cast<double>(s) + 0.5 * static_cast<double>(win));
-    for (size_t i = 0, w = 0; i < n; ++i) {
-      const double x = static_cast<double>(i);
-      while (w + 1 < centre.size() && centre[w + 1] < x) ++w;
-      if (x <= centre.front()) {
-        period[i] = static_cast<float>(local.front());
-      } else if (w + 1 >= centre.size()) {
-        period[i] = static_cast<float>(local.back());
-      } else {
-        const double f = (x - centre[w]) / (centre[w + 1] - centre[w]);
-        period[i] = static_cast<float>(local[w] + f * (local[w + 1] - local[w]));
-      }
-    }
-  }
+  return lags.empty() ? lag_min : lags[best_i];
+}
 
-  // Step 4: dynamic programming (Ellis 2007) with the local period.
+// Step 3: the local period of each window (frames), a Viterbi path over the windows
+// among the periods within a factor 1.3 of the global one, paying for each change.
+std::vector<double> local_periods(const Windows& w, double best_lag, double lag_min, double lag_max) {
+  std::vector<double> cand;
+  for (double l = best_lag / 1.3; l <= best_lag * 1.3; l += kLagStep) {
+    if (l >= lag_min * 0.95 && l <= lag_max * 1.05) cand.push_back(l);
+  }
+  if (cand.empty()) cand.push_back(best_lag);
+  const size_t W = w.acf.size(), C = cand.size();
+  std::vector<double> score(C), next(C);
+  std::vector<std::vector<uint16_t>> back(W, std::vector<uint16_t>(C, 0));
+  auto emission = [&](size_t k) {
+    std::vector<double> e(C);
+    double m = 1e-12;
+    for (size_t c = 0; c < C; ++c) {
+      e[c] = std::max(0.0, at_lag(w.acf[k], cand[c]) + 0.5 * at_lag(w.acf[k], 2.0 * cand[c]));
+      m = std::max(m, e[c]);
+    }
+    for (double& v : e) v /= m;
+    return e;
+  };
+  constexpr double kChangeCost = 400.0;  // per squared log of the ratio of the periods
+  score = emission(0);
+  for (size_t k = 1; k < W; ++k) {
+    const std::vector<double> e = emission(k);
+    for (size_t c = 0; c < C; ++c) {
+      double best = -1e300;
+      uint16_t arg = 0;
+      // Changes beyond 8 % between windows are not considered.
+      const double lo = cand[c] / 1.08, hi = cand[c] * 1.08;
+      for (size_t p = 0; p < C; ++p) {
+        if (cand[p] < lo || cand[p] > hi) continue;
+        const double r = std::log(cand[c] / cand[p]);
+        const double v = score[p] - kChangeCost * r * r;
+        if (v > best) {
+          best = v;
+          arg = static_cast<uint16_t>(p);
+        }
+      }
+      next[c] = best + e[c];
+      back[k][c] = arg;
+    }
+    score.swap(next);
+  }
+  std::vector<size_t> path(W);
+  path[W - 1] = static_cast<size_t>(std::max_element(score.begin(), score.end()) - score.begin());
+  for (size_t k = W - 1; k > 0; --k) path[k - 1] = back[k][path[k]];
+  std::vector<double> local;
+  for (size_t k = 0; k < W; ++k) local.push_back(cand[path[k]]);
+  return local;
+}
+
+// The rival levels, window by window at its own period: half and double the tempo and
+// the ternary neighbours, each at its best within 3 % (a level is a peak, not a point),
+// against the window's own level.
+struct Rivals {
+  double half = 0.0, twice = 0.0, worst = 0.0;
+};
+
+Rivals rival_levels(const Windows& w, const std::vector<double>& local, double fr) {
+  double own = 0.0, h = 0.0, d = 0.0, worst = 0.0;
+  for (size_t k = 0; k < w.acf.size(); ++k) {
+    auto level = [&](double factor) {
+      double m = 0.0;
+      for (double f = 0.97; f <= 1.03 + 1e-9; f += 0.005) m = std::max(m, salience(w.acf[k], local[k] * factor * f, fr));
+      return m;
+    };
+    const double o1 = level(1.0), h1 = level(2.0), d1 = level(0.5);
+    own += o1;
+    h += h1;
+    d += d1;
+    worst += std::max({h1, d1, level(1.5), level(2.0 / 3.0)});
+  }
+  own = std::max(own, 1e-12);
+  return {h / own, d / own, worst / own};
+}
+
+// The period at every frame of an n-frame signal: between the windows' centres, linearly.
+std::vector<float> period_per_frame(const Windows& w, const std::vector<double>& local, size_t n) {
+  std::vector<float> period(n);
+  std::vector<double> centre;
+  for (size_t s : w.starts) centre.push_back(static_cast<double>(s) + 0.5 * static_cast<double>(w.win));
+  for (size_t i = 0, k = 0; i < n; ++i) {
+    const double x = static_cast<double>(i);
+    while (k + 1 < centre.size() && centre[k + 1] < x) ++k;
+    if (x <= centre.front()) {
+      period[i] = static_cast<float>(local.front());
+    } else if (k + 1 >= centre.size()) {
+      period[i] = static_cast<float>(local.back());
+    } else {
+      const double f = (x - centre[k]) / (centre[k + 1] - centre[k]);
+      period[i] = static_cast<float>(local[k] + f * (local[k + 1] - local[k]));
+    }
+  }
+  return period;
+}
+
+// Step 4: dynamic programming (Ellis 2007) with the local period: the beat frames, in
+// order, back from the best cumulative score in the last period.
+std::vector<size_t> dynamic_beat_frames(const std::vector<float>& o, const std::vector<float>& period) {
+  const size_t n = o.size();
   std::vector<float> cumulative(n, 0.0f);
   std::vector<int32_t> previous(n, -1);
   constexpr double kTightness = 100.0;
@@ -514,50 +524,18 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   std::vector<size_t> frames;
   for (int64_t i = last; i >= 0; i = previous[static_cast<size_t>(i)]) frames.push_back(static_cast<size_t>(i));
   std::reverse(frames.begin(), frames.end());
+  return frames;
+}
 
-  // Step 5: on the onsets, then trimmed and smoothed.
-  const double hit_level = 0.5;  // a beat is on an onset when the signal near it passes this
-  auto hit_at = [&](size_t f) {
-    double m = 0.0;
-    for (size_t j = f > 2 ? f - 2 : 0; j < std::min(n, f + 3); ++j) m = std::max(m, static_cast<double>(o[j]));
-    return m >= hit_level;
-  };
-  // Beats from the first onset to the last one.
-  const double first_onset = signal.frame_time(static_cast<double>(peaks.front()));
-  const double last_onset = signal.frame_time(static_cast<double>(peaks.back()));
-  struct Beat {
-    double frame_time;
-    std::optional<double> refined;
-    bool hit;
-  };
-  std::vector<Beat> beats;
-  for (size_t f : frames) {
-    const double t = signal.frame_time(static_cast<double>(f));
-    if (t < first_onset - 0.06 || t > last_onset + 0.06) continue;
-    beats.push_back({t, std::nullopt, hit_at(f)});
-  }
-  while (!beats.empty() && !beats.front().hit) beats.erase(beats.begin());
-  while (!beats.empty() && !beats.back().hit) beats.pop_back();
-  if (beats.size() < 2) {
-    out.error = "no regular beat: the onsets do not follow a pulse";
-    return out;
-  }
-  std::vector<double> shifts;
-  for (Beat& b : beats) {
-    b.refined = refine(b.frame_time);
-    if (b.refined) shifts.push_back(*b.refined - b.frame_time);
-  }
-  const double shift = shifts.empty() ? 0.0 : percentile(shifts, 0.5);
-  std::vector<double> raw;
-  for (const Beat& b : beats) raw.push_back(b.refined ? *b.refined : b.frame_time + shift);
-  // Smoothing: the local quadratic over +-4 beats, without the points more than 30 ms off
-  // a first fit; a beat keeps its own time when the fit is not possible.
+// Step 5's smoothing: each beat moved to the local quadratic over +-4 beats (a line near
+// the ends, where the window is one-sided), fitted without the points more than 30 ms
+// off a first fit; a beat keeps its own time when the fit is not possible. Increasing.
+std::vector<double> smooth_beat_times(const std::vector<double>& raw) {
   std::vector<double> smooth(raw.size());
   for (size_t i = 0; i < raw.size(); ++i) {
     std::vector<std::pair<double, double>> xy;
     const size_t a = i >= 4 ? i - 4 : 0, b = std::min(raw.size(), i + 5);
     for (size_t j = a; j < b; ++j) xy.emplace_back(static_cast<double>(j) - static_cast<double>(i), raw[j] - raw[i]);
-    // Near the ends, where the window is one-sided, a quadratic would extrapolate: a line.
     const bool inner = i >= 4 && i + 4 < raw.size();
     auto local_fit = [&](const std::vector<std::pair<double, double>>& pts) -> std::optional<double> {
       if (inner) return quadratic_at_zero(pts);
@@ -583,6 +561,90 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   for (size_t i = 1; i < smooth.size(); ++i) {
     if (!(smooth[i] > smooth[i - 1])) smooth[i] = raw[i] > smooth[i - 1] ? raw[i] : smooth[i - 1] + 1e-3;
   }
+  return smooth;
+}
+
+// A beat the dynamic programming found: its frame's time, the stroke's time when one
+// was found near it, and whether the signal near it passes the hit level.
+struct FoundBeat {
+  double frame_time;
+  std::optional<double> refined;
+  bool hit;
+};
+
+// The share of beats on an onset whose distance to the neighbours is within 10 % of the
+// local period.
+double beat_regularity(const OnsetSignal& signal, const std::vector<FoundBeat>& beats, const std::vector<double>& raw,
+                       const std::vector<float>& period) {
+  const double fr = signal.frame_rate;
+  const size_t n = period.size();
+  size_t regular = 0;
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const size_t f = static_cast<size_t>(std::clamp(std::round((beats[i].frame_time - signal.frame_delay) * fr), 0.0,
+                                                    static_cast<double>(n - 1)));
+    const double p = period[f] / fr;
+    bool ok = beats[i].hit;
+    if (i > 0) ok = ok && std::fabs(raw[i] - raw[i - 1] - p) <= 0.1 * p;
+    if (i + 1 < beats.size()) ok = ok && std::fabs(raw[i + 1] - raw[i] - p) <= 0.1 * p;
+    if (ok) ++regular;
+  }
+  return static_cast<double>(regular) / static_cast<double>(beats.size());
+}
+
+BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const BeatOptions& options) {
+  BeatTracking out;
+  if (!(options.min_bpm > 0.0) || !(options.max_bpm > options.min_bpm)) {
+    out.error = "the tempo range must satisfy 0 < min_bpm < max_bpm";
+    return out;
+  }
+  const double fr = signal.frame_rate;
+  const std::vector<float> o = onset_strength(signal);
+  const std::vector<size_t> peaks = onset_peaks(o, fr);
+  if (peaks.size() < kMinOnsets) {
+    out.error = "found " + std::to_string(peaks.size()) + " onsets, too few for a tempo (at least " +
+                std::to_string(kMinOnsets) + " are needed)";
+    return out;
+  }
+  const size_t n = o.size();
+  const double lag_min = 60.0 * fr / options.max_bpm, lag_max = 60.0 * fr / options.min_bpm;
+  const Windows windows = window_autocorrelations(o, fr, lag_max);
+  const double best_lag = global_beat_lag(windows, lag_min, lag_max, fr);
+  const std::vector<double> local = local_periods(windows, best_lag, lag_min, lag_max);
+  const Rivals rivals = rival_levels(windows, local, fr);
+  const std::vector<float> period = period_per_frame(windows, local, n);
+  const std::vector<size_t> frames = dynamic_beat_frames(o, period);
+
+  // Step 5: on the onsets, then trimmed and smoothed.
+  const double hit_level = 0.5;  // a beat is on an onset when the signal near it passes this
+  auto hit_at = [&](size_t f) {
+    double m = 0.0;
+    for (size_t j = f > 2 ? f - 2 : 0; j < std::min(n, f + 3); ++j) m = std::max(m, static_cast<double>(o[j]));
+    return m >= hit_level;
+  };
+  // Beats from the first onset to the last one.
+  const double first_onset = signal.frame_time(static_cast<double>(peaks.front()));
+  const double last_onset = signal.frame_time(static_cast<double>(peaks.back()));
+  std::vector<FoundBeat> beats;
+  for (size_t f : frames) {
+    const double t = signal.frame_time(static_cast<double>(f));
+    if (t < first_onset - 0.06 || t > last_onset + 0.06) continue;
+    beats.push_back({t, std::nullopt, hit_at(f)});
+  }
+  while (!beats.empty() && !beats.front().hit) beats.erase(beats.begin());
+  while (!beats.empty() && !beats.back().hit) beats.pop_back();
+  if (beats.size() < 2) {
+    out.error = "no regular beat: the onsets do not follow a pulse";
+    return out;
+  }
+  std::vector<double> shifts;
+  for (FoundBeat& b : beats) {
+    b.refined = refine(b.frame_time);
+    if (b.refined) shifts.push_back(*b.refined - b.frame_time);
+  }
+  const double shift = shifts.empty() ? 0.0 : percentile(shifts, 0.5);
+  std::vector<double> raw;
+  for (const FoundBeat& b : beats) raw.push_back(b.refined ? *b.refined : b.frame_time + shift);
+  const std::vector<double> smooth = smooth_beat_times(raw);
 
   BeatResult r;
   r.onset_count = peaks.size();
@@ -599,23 +661,11 @@ BeatTracking track_signal(const OnsetSignal& signal, const Refine& refine, const
   if (!fit_line(line, a, b)) b = best_lag / fr;
   r.bpm = 60.0 / b;
   r.offset = r.beats.front();
-  // Regularity: beats on an onset whose distance to the neighbours is within 10 % of the
-  // local period.
-  size_t regular = 0;
-  for (size_t i = 0; i < beats.size(); ++i) {
-    const size_t f = static_cast<size_t>(std::clamp(std::round((beats[i].frame_time - signal.frame_delay) * fr), 0.0,
-                                                    static_cast<double>(n - 1)));
-    const double p = period[f] / fr;
-    bool ok = beats[i].hit;
-    if (i > 0) ok = ok && std::fabs(raw[i] - raw[i - 1] - p) <= 0.1 * p;
-    if (i + 1 < beats.size()) ok = ok && std::fabs(raw[i + 1] - raw[i] - p) <= 0.1 * p;
-    if (ok) ++regular;
-  }
-  const double regularity = static_cast<double>(regular) / static_cast<double>(beats.size());
-  const double level_margin = std::clamp((1.0 - rival) / 0.3, 0.0, 1.0);
+  const double regularity = beat_regularity(signal, beats, raw, period);
+  const double level_margin = std::clamp((1.0 - rivals.worst) / 0.3, 0.0, 1.0);
   r.confidence = std::clamp(level_margin * regularity, 0.0, 1.0);
-  r.half_tempo_strength = half;
-  r.double_tempo_strength = twice;
+  r.half_tempo_strength = rivals.half;
+  r.double_tempo_strength = rivals.twice;
   out.result = std::move(r);
   return out;
 }

@@ -381,22 +381,182 @@ TempoSettings tempo_through_beats(std::span<const double> beats, int beats_per_b
   return s;
 }
 
-FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats) {
-  FitReport out;
-  if (beats.size() < 2) {
-    out.error = "fit to the drum needs at least two beats, got " + std::to_string(beats.size());
-    return out;
-  }
+namespace {
+
+// The beats a fit accepts: at least two, increasing, each gap a tempo of 20 to 400 BPM.
+std::optional<Error> check_fit_beats(std::span<const double> beats) {
+  if (beats.size() < 2) return Error("fit to the drum needs at least two beats, got " + std::to_string(beats.size()));
   for (size_t k = 0; k + 1 < beats.size(); ++k) {
     const double gap = beats[k + 1] - beats[k];
     if (!(gap > 0.0) || !std::isfinite(gap)) {
-      out.error = fmt::format("beat {:.0f} ({:.3f} s) does not come after the one before it", double(k + 1), beats[k + 1]);
-      return out;
+      return Error(fmt::format("beat {:.0f} ({:.3f} s) does not come after the one before it", double(k + 1), beats[k + 1]));
     }
     if (60.0 / gap < kMinBpm || 60.0 / gap > kMaxBpm) {
-      out.error = fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k), double(k + 1), gap);
-      return out;
+      return Error(fmt::format("beats {:.0f} and {:.0f} are {:.3f} s apart: a tempo outside 20 to 400 BPM", double(k),
+                               double(k + 1), gap));
     }
+  }
+  return std::nullopt;
+}
+
+// A body item's plan in whole beats: the beats before its accent and after it (a stand:
+// its whole length), as designed and at the least the posers allow (phases at most twice
+// as fast, a jump's flight and 0.15 s before its landing, a beat after).
+struct FitPlan {
+  size_t index;
+  bool stand;
+  double pre, post;  // as designed, whole beats
+  double least_pre, least_post;
+};
+
+std::vector<FitPlan> plan_fit(const Performance& performance, const Performance& design, const TempoMap& tempo) {
+  std::vector<FitPlan> plans;
+  for (size_t i = 0; i < performance.routine.size(); ++i) {
+    if (performance.routine[i].kind == RoutineItem::Kind::gesture) continue;  // the hands run alongside
+    const ItemReport& d = design.reports[i];
+    const double spb = 60.0 / tempo.bpm_at_time(std::max(d.start, tempo.time_at(0.0)));
+    const double length_b = (d.end - d.start) / spb;
+    FitPlan p{i, d.accent < 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (p.stand) {
+      p.pre = std::max(1.0, std::round(length_b));
+      p.least_pre = std::max(1.0, std::ceil(0.5 * length_b));
+    } else {
+      const double pre_b = (d.accent - d.start) / spb, post_b = (d.end - d.accent) / spb;
+      const double least = std::max(0.5 * pre_b, (d.flight + 0.15) / spb);
+      p.pre = std::max(std::ceil(least - 1e-9), std::round(pre_b));
+      p.least_pre = std::max(1.0, std::ceil(least - 1e-9));
+      p.post = std::max(1.0, std::round(post_b));
+      p.least_post = 1.0;
+    }
+    plans.push_back(p);
+  }
+  return plans;
+}
+
+// Where plan k ends, starting at beat `start`: a stand on a whole beat, else the accent on
+// the first whole beat (beat 0 or later) its least length reaches, then its beats after.
+// `accent` (may be null) gets the accent's beat.
+double plan_end(const FitPlan& p, size_t k, double start, double* accent = nullptr) {
+  if (p.stand) {
+    double end = std::max(std::round(start + p.pre), std::ceil(start + p.least_pre - 1e-9));
+    if (k == 0 && end < 0.0) end = 0.0;
+    return end;
+  }
+  double a = std::max(0.0, std::round(start + p.pre));
+  while (a - start < p.least_pre - 1e-9) a += 1.0;
+  if (accent) *accent = a;
+  return a + p.post;
+}
+
+double fitted_end(const std::vector<FitPlan>& plans, double start_beat) {
+  double end = start_beat;
+  for (size_t k = 0; k < plans.size(); ++k) end = plan_end(plans[k], k, end);
+  return end;
+}
+
+// Keeps the routine inside the recording: while it would end after `last_beat`, takes a
+// beat from the item furthest above its least length (relative to its design), until it
+// fits or none can give one. Returns the beat it then ends on.
+double shorten_to_fit(std::vector<FitPlan>& plans, double start_beat, double last_beat) {
+  double end_beat = fitted_end(plans, start_beat);
+  while (end_beat > last_beat + 1e-9) {
+    FitPlan* give = nullptr;
+    bool from_pre = true;
+    double most = 0.0;
+    for (FitPlan& p : plans) {
+      const double designed = p.pre + p.post;
+      if (p.pre - 1.0 >= p.least_pre - 1e-9 && (p.pre - p.least_pre) / designed > most) {
+        most = (p.pre - p.least_pre) / designed;
+        give = &p;
+        from_pre = true;
+      }
+      if (!p.stand && p.post - 1.0 >= p.least_post - 1e-9 && (p.post - p.least_post) / designed > most) {
+        most = (p.post - p.least_post) / designed;
+        give = &p;
+        from_pre = false;
+      }
+    }
+    if (!give) break;
+    (from_pre ? give->pre : give->post) -= 1.0;
+    const double shorter = fitted_end(plans, start_beat);
+    if (shorter >= end_beat) {
+      // Rounding kept the length: make that beat unavailable and look again.
+      (from_pre ? give->least_pre : give->least_post) = (from_pre ? give->pre : give->post) + 1.0;
+      (from_pre ? give->pre : give->post) += 1.0;
+      continue;
+    }
+    end_beat = shorter;
+  }
+  return end_beat;
+}
+
+// Sets the items of `next` to the plans' lengths and accents from `start_beat`, and each
+// gesture to whole beats alongside the body item it starts with: its designed length, but
+// ending by the drum's last beat when at least half of it fits there.
+void apply_fit(Performance& next, const Performance& design, const TempoMap& tempo, const std::vector<FitPlan>& plans,
+               double start_beat, double last_beat, FitReport& out) {
+  double start = start_beat;
+  size_t gesture_from = 0;  // the gestures before plans[k] start with it
+  auto fit_gestures = [&](size_t until, double at) {
+    for (; gesture_from < until; ++gesture_from) {
+      RoutineItem& g = next.routine[gesture_from];
+      if (g.kind != RoutineItem::Kind::gesture) continue;
+      const ItemReport& d = design.reports[gesture_from];
+      const double length_b = (d.end - d.start) * tempo.bpm_at_beat(std::max(at, 0.0)) / 60.0;
+      double beats_g = std::max(1.0, std::round(length_b));
+      if (at + beats_g > last_beat + 1e-9 && last_beat - at >= std::max(1.0, std::ceil(0.5 * length_b))) {
+        beats_g = std::floor(last_beat - at + 1e-9);
+      }
+      g.beats = beats_g;
+      g.timing = ItemTiming{};
+      out.overrun_beats = std::max(out.overrun_beats, at + beats_g - last_beat);
+    }
+  };
+  for (size_t k = 0; k < plans.size(); ++k) {
+    const FitPlan& p = plans[k];
+    RoutineItem& item = next.routine[p.index];
+    fit_gestures(p.index, start);
+    item.timing = ItemTiming{};
+    double accent = 0.0;
+    const double end = plan_end(p, k, start, &accent);
+    if (!p.stand) {
+      item.timing.accent = accent - start;
+      ++out.items;
+    }
+    item.beats = end - start;
+    start = end;
+  }
+  fit_gestures(next.routine.size(), start);
+}
+
+// The worst contact of a generated performance from the drum's beats, counting the beats
+// inside the recording only: contacts after its last beat (half a beat of slack) are
+// counted apart, not measured against invented beats.
+void measure_fit(const Performance& next, std::span<const double> beats, FitReport& out) {
+  const double slack = 0.5 * (beats[beats.size() - 1] - beats[beats.size() - 2]);
+  for (const ItemReport& r : next.reports) {
+    for (double c : r.contacts) {
+      if (c > beats.back() + slack) {
+        ++out.contacts_after;
+        continue;
+      }
+      const auto it = std::lower_bound(beats.begin(), beats.end(), c);
+      double d = 1e300;
+      if (it != beats.end()) d = std::min(d, *it - c);
+      if (it != beats.begin()) d = std::min(d, c - *(it - 1));
+      out.worst = std::max(out.worst, d);
+    }
+  }
+  out.outlasts = std::max(0.0, next.timeline.duration() - beats.back());
+}
+
+}  // namespace
+
+FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::span<const double> beats) {
+  FitReport out;
+  if (auto bad = check_fit_beats(beats)) {
+    out.error = std::move(bad);
+    return out;
   }
   // The tempo map through the beats: beat k of the map within kBeatTolerance of beats[k],
   // a new tempo only where no one tempo keeps the next beat within it. So a steady drum
@@ -427,151 +587,20 @@ FitReport fit_to_beats(Performance& performance, const Skeleton& skeleton, std::
     out.error = e->message;
     return out;
   }
-  // Each body item's plan in whole beats: the beats before its accent and after it (a
-  // stand: its whole length), as designed and at the least the posers allow (phases at
-  // most twice as fast, a jump's flight and 0.15 s before its landing, a beat after).
-  struct Plan {
-    size_t index;
-    bool stand;
-    double pre, post;          // as designed, whole beats
-    double least_pre, least_post;
-  };
-  std::vector<Plan> plans;
-  const double first_start = tempo.beat_at(design.reports.empty() ? 0.0 : design.reports[0].start);
-  const double start_beat = first_start;
-  for (size_t i = 0; i < performance.routine.size(); ++i) {
-    if (performance.routine[i].kind == RoutineItem::Kind::gesture) continue;  // the hands run alongside
-    const ItemReport& d = design.reports[i];
-    const double spb = 60.0 / tempo.bpm_at_time(std::max(d.start, tempo.time_at(0.0)));
-    const double length_b = (d.end - d.start) / spb;
-    Plan p{i, d.accent < 0.0, 0.0, 0.0, 0.0, 0.0};
-    if (p.stand) {
-      p.pre = std::max(1.0, std::round(length_b));
-      p.least_pre = std::max(1.0, std::ceil(0.5 * length_b));
-    } else {
-      const double pre_b = (d.accent - d.start) / spb, post_b = (d.end - d.accent) / spb;
-      const double least = std::max(0.5 * pre_b, (d.flight + 0.15) / spb);
-      p.pre = std::max(std::ceil(least - 1e-9), std::round(pre_b));
-      p.least_pre = std::max(1.0, std::ceil(least - 1e-9));
-      p.post = std::max(1.0, std::round(post_b));
-      p.least_post = 1.0;
-    }
-    plans.push_back(p);
-  }
-  // The first accent on a beat of the drum (beat 0 or later).
-  auto total_beats = [&] {
-    double start = start_beat, end = start;
-    for (size_t k = 0; k < plans.size(); ++k) {
-      const Plan& p = plans[k];
-      if (p.stand) {
-        end = std::max(std::round(start + p.pre), std::ceil(start + p.least_pre - 1e-9));
-        if (k == 0 && end < 0.0) end = 0.0;
-      } else {
-        double accent = std::max(0.0, std::round(start + p.pre));
-        while (accent - start < p.least_pre - 1e-9) accent += 1.0;
-        end = accent + p.post;
-      }
-      start = end;
-    }
-    return end;
-  };
-  // Keep the routine inside the recording: while it would end after the drum's last
-  // beat, take a beat from the item furthest above its least length (relative to its
-  // design), until it fits or none can give one.
+  std::vector<FitPlan> plans = plan_fit(performance, design, tempo);
+  const double start_beat = tempo.beat_at(design.reports.empty() ? 0.0 : design.reports[0].start);
   const double last_beat = static_cast<double>(beats.size() - 1);
-  double end_beat = total_beats();
-  while (end_beat > last_beat + 1e-9) {
-    Plan* give = nullptr;
-    bool from_pre = true;
-    double most = 0.0;
-    for (Plan& p : plans) {
-      const double designed = p.pre + p.post;
-      if (p.pre - 1.0 >= p.least_pre - 1e-9 && (p.pre - p.least_pre) / designed > most) {
-        most = (p.pre - p.least_pre) / designed;
-        give = &p;
-        from_pre = true;
-      }
-      if (!p.stand && p.post - 1.0 >= p.least_post - 1e-9 && (p.post - p.least_post) / designed > most) {
-        most = (p.post - p.least_post) / designed;
-        give = &p;
-        from_pre = false;
-      }
-    }
-    if (!give) break;
-    (from_pre ? give->pre : give->post) -= 1.0;
-    const double shorter = total_beats();
-    if (shorter >= end_beat) {
-      // Rounding kept the length: make that beat unavailable and look again.
-      (from_pre ? give->least_pre : give->least_post) = (from_pre ? give->pre : give->post) + 1.0;
-      (from_pre ? give->pre : give->post) += 1.0;
-      continue;
-    }
-    end_beat = shorter;
-  }
+  const double end_beat = shorten_to_fit(plans, start_beat, last_beat);
   out.overrun_beats = std::max(0.0, end_beat - last_beat);
   Performance next = performance;
   next.tempo = tempo;
-  double start = start_beat;
-  size_t gesture_from = 0;  // the gestures before plans[k] start with it
-  // A gesture runs alongside the body item it starts with: whole beats, its designed
-  // length, but ending by the drum's last beat when at least half of it fits there.
-  auto fit_gestures = [&](size_t until, double at) {
-    for (; gesture_from < until; ++gesture_from) {
-      RoutineItem& g = next.routine[gesture_from];
-      if (g.kind != RoutineItem::Kind::gesture) continue;
-      const ItemReport& d = design.reports[gesture_from];
-      const double length_b = (d.end - d.start) * tempo.bpm_at_beat(std::max(at, 0.0)) / 60.0;
-      double beats_g = std::max(1.0, std::round(length_b));
-      if (at + beats_g > last_beat + 1e-9 && last_beat - at >= std::max(1.0, std::ceil(0.5 * length_b))) {
-        beats_g = std::floor(last_beat - at + 1e-9);
-      }
-      g.beats = beats_g;
-      g.timing = ItemTiming{};
-      out.overrun_beats = std::max(out.overrun_beats, at + beats_g - last_beat);
-    }
-  };
-  for (size_t k = 0; k < plans.size(); ++k) {
-    const Plan& p = plans[k];
-    RoutineItem& item = next.routine[p.index];
-    fit_gestures(p.index, start);
-    item.timing = ItemTiming{};
-    if (p.stand) {
-      double end = std::max(std::round(start + p.pre), std::ceil(start + p.least_pre - 1e-9));
-      if (k == 0 && end < 0.0) end = 0.0;
-      item.beats = end - start;
-      start = end;
-      continue;
-    }
-    double accent = std::max(0.0, std::round(start + p.pre));
-    while (accent - start < p.least_pre - 1e-9) accent += 1.0;
-    item.timing.accent = accent - start;
-    item.beats = accent + p.post - start;
-    start = accent + p.post;
-    ++out.items;
-  }
-  fit_gestures(next.routine.size(), start);
+  apply_fit(next, design, tempo, plans, start_beat, last_beat, out);
   if (auto e = generate_timeline(next, skeleton)) {
     out.error = e->message;
     out.items = 0;
     return out;
   }
-  // The worst contact counts the drum's beats only: contacts after its last beat (half a
-  // beat of slack) are counted apart, not measured against invented beats.
-  const double slack = 0.5 * (beats[beats.size() - 1] - beats[beats.size() - 2]);
-  for (const ItemReport& r : next.reports) {
-    for (double c : r.contacts) {
-      if (c > beats.back() + slack) {
-        ++out.contacts_after;
-        continue;
-      }
-      const auto it = std::lower_bound(beats.begin(), beats.end(), c);
-      double d = 1e300;
-      if (it != beats.end()) d = std::min(d, *it - c);
-      if (it != beats.begin()) d = std::min(d, c - *(it - 1));
-      out.worst = std::max(out.worst, d);
-    }
-  }
-  out.outlasts = std::max(0.0, next.timeline.duration() - beats.back());
+  measure_fit(next, beats, out);
   next.edits.clear();
   performance = std::move(next);
   return out;
