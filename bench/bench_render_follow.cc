@@ -12,33 +12,35 @@
 namespace meihua::render {
 namespace {
 
-// One follow camera per rendered frame, playing the built-in demo at its fps.
-void BM_FollowCamera(benchmark::State& state) {
+// Calls `camera` (a PerformanceScene camera of a time) once per iteration, at the demo's
+// frame times in turn.
+template <typename Camera>
+void time_cameras(benchmark::State& state, Camera camera) {
   const PerformanceScene scene;
   const float aspect = 16.0f / 9.0f;
   const OrbitCamera from = scene.frame(0.0, aspect).camera;
   const std::vector<double> times = bench::frame_times(scene.performance());
   size_t i = 0;
   for (auto _ : state) {
-    const OrbitCamera cam = scene.follow_camera(times[i], from, aspect);
+    const OrbitCamera cam = camera(scene, times[i], from, aspect);
     i = i + 1 == times.size() ? 0 : i + 1;
     benchmark::DoNotOptimize(cam.target);
   }
+}
+
+// One follow camera per rendered frame, playing the built-in demo at its fps.
+void BM_FollowCamera(benchmark::State& state) {
+  time_cameras(state, [](const PerformanceScene& s, double t, const OrbitCamera& from, float aspect) {
+    return s.follow_camera(t, from, aspect);
+  });
 }
 BENCHMARK(BM_FollowCamera)->Unit(benchmark::kMicrosecond);
 
 // The framed performer at one instant: one pose sample and its bounds (the window's unit).
 void BM_FramedPerformer(benchmark::State& state) {
-  const PerformanceScene scene;
-  const float aspect = 16.0f / 9.0f;
-  const OrbitCamera from = scene.frame(0.0, aspect).camera;
-  const std::vector<double> times = bench::frame_times(scene.performance());
-  size_t i = 0;
-  for (auto _ : state) {
-    const OrbitCamera cam = scene.framed_performer(times[i], from, aspect);
-    i = i + 1 == times.size() ? 0 : i + 1;
-    benchmark::DoNotOptimize(cam.target);
-  }
+  time_cameras(state, [](const PerformanceScene& s, double t, const OrbitCamera& from, float aspect) {
+    return s.framed_performer(t, from, aspect);
+  });
 }
 BENCHMARK(BM_FramedPerformer)->Unit(benchmark::kMicrosecond);
 

@@ -187,6 +187,34 @@ std::optional<nlohmann::json> read_manifest(const std::string& dir, const char* 
   return j;
 }
 
+// The frames, image size and (when `need_fps`) rate a manifest records, checked: `who`
+// starts the messages.
+struct ManifestFrames {
+  FarmChunks chunks;
+  uint32_t width = 0, height = 0;
+  double fps = 0.0;
+};
+
+ManifestFrames manifest_frames(const nlohmann::json& m, const std::string& dir, const char* who, bool need_fps) {
+  ManifestFrames f;
+  try {
+    f.chunks.first = m["frames"].at("first").get<int64_t>();
+    f.chunks.last = m["frames"].at("last").get<int64_t>();
+    f.chunks.chunk = m["frames"].at("chunk").get<int64_t>();
+    f.width = m["size"][0].get<uint32_t>();
+    f.height = m["size"][1].get<uint32_t>();
+    if (need_fps) f.fps = m.at("fps").get<double>();
+  } catch (const nlohmann::json::exception&) {
+    throw CommandError(kExitUsage, std::string(who) + ": " + dir + "/" + kManifest + " is not a meihua farm manifest");
+  }
+  const FarmChunks& c = f.chunks;
+  if (c.first < 0 || c.last < c.first || c.chunk < 1 || c.count() > kMaxFarmChunks ||
+      (need_fps && (!(f.fps > 0.0) || f.fps > 1000.0))) {
+    throw CommandError(kExitUsage, std::string(who) + ": " + dir + "/" + kManifest + (need_fps ? " has an impossible frame range or rate" : " has an impossible frame range"));
+  }
+  return f;
+}
+
 void write_text(const std::string& path, const std::string& text) {
   if (auto e = write_file_atomically(path, text)) throw CommandError(kExitFailure, "farm submit: " + e->message);
 }
@@ -466,20 +494,9 @@ int run_status(const std::string& dir_arg, bool json) {
   if (!m) {
     throw CommandError(kExitUsage, "farm status: " + dir_arg + " has no " + kManifest + " (run meihua farm submit --out " + dir_arg + " first)");
   }
-  FarmChunks chunks;
-  uint32_t width = 0, height = 0;
-  try {
-    chunks.first = (*m)["frames"].at("first").get<int64_t>();
-    chunks.last = (*m)["frames"].at("last").get<int64_t>();
-    chunks.chunk = (*m)["frames"].at("chunk").get<int64_t>();
-    width = (*m)["size"][0].get<uint32_t>();
-    height = (*m)["size"][1].get<uint32_t>();
-  } catch (const nlohmann::json::exception&) {
-    throw CommandError(kExitUsage, "farm status: " + dir + "/" + kManifest + " is not a meihua farm manifest");
-  }
-  if (chunks.first < 0 || chunks.last < chunks.first || chunks.chunk < 1 || chunks.count() > kMaxFarmChunks) {
-    throw CommandError(kExitUsage, "farm status: " + dir + "/" + kManifest + " has an impossible frame range");
-  }
+  const ManifestFrames mf = manifest_frames(*m, dir, "farm status", false);
+  const FarmChunks& chunks = mf.chunks;
+  const uint32_t width = mf.width, height = mf.height;
   nlohmann::json s;
   s["dir"] = dir;
   s["frames_expected"] = chunks.last - chunks.first + 1;
@@ -544,22 +561,10 @@ int run_mux(const std::string& dir_arg) {
   if (!m->value("video", nlohmann::json()).is_string()) {
     throw CommandError(kExitUsage, "farm mux: " + dir + " was submitted without --video");
   }
-  FarmChunks chunks;
-  uint32_t width = 0, height = 0;
-  double fps = 0.0;
-  try {
-    chunks.first = (*m)["frames"].at("first").get<int64_t>();
-    chunks.last = (*m)["frames"].at("last").get<int64_t>();
-    chunks.chunk = (*m)["frames"].at("chunk").get<int64_t>();
-    width = (*m)["size"][0].get<uint32_t>();
-    height = (*m)["size"][1].get<uint32_t>();
-    fps = m->at("fps").get<double>();
-  } catch (const nlohmann::json::exception&) {
-    throw CommandError(kExitUsage, "farm mux: " + dir + "/" + kManifest + " is not a meihua farm manifest");
-  }
-  if (chunks.first < 0 || chunks.last < chunks.first || chunks.chunk < 1 || !(fps > 0.0) || fps > 1000.0) {
-    throw CommandError(kExitUsage, "farm mux: " + dir + "/" + kManifest + " has an impossible frame range or rate");
-  }
+  const ManifestFrames mf = manifest_frames(*m, dir, "farm mux", true);
+  const FarmChunks& chunks = mf.chunks;
+  const uint32_t width = mf.width, height = mf.height;
+  const double fps = mf.fps;
   const int64_t total = chunks.last - chunks.first + 1;
   const int64_t present = frames_present(chunks, dir, width, height);
   if (present != total) {
