@@ -5,7 +5,10 @@
 set -euo pipefail
 meihua=$1 dir=$2
 rm -rf "$dir"; mkdir -p "$dir"
-command -v ffmpeg >/dev/null || { echo "no ffmpeg: skipped"; exit 0; }
+if ! command -v ffmpeg >/dev/null; then
+  [ "${CI:-}" = true ] && { echo "FAIL: no ffmpeg under CI=true (./run deps installs it)"; exit 1; }
+  echo "no ffmpeg: skipped"; exit 0
+fi
 cd "$dir"
 "$meihua" render --out frames --frames 0:2 --size 64x36 --video "Bob's dance.mp4" >/dev/null
 [ -s "Bob's dance.mp4" ] || { echo "no Bob's dance.mp4"; exit 1; }
