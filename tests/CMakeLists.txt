@@ -59,19 +59,16 @@ foreach(f ${cli_tests})
   include(${f})
 endforeach()
 
-# What the sanitizer stage of `./run test` builds and runs: the meihua executable, the core
-# and render test executables, and the tools the command-line tests start. `./run` builds
-# this one target, so a new test file joins the stage without any change to the script.
+# What the sanitizer stage of `./run test` builds and runs: the meihua executable and every
+# target of this folder but the audio and ui test executables (the stage runs the core,
+# render and command-line tests), so a new test file or a new helper program a
+# command-line test starts joins the stage without any change to the script.
 add_custom_target(meihua_sanitizer_stage)
 add_dependencies(meihua_sanitizer_stage meihua)
-foreach(dir core render)
-  get_property(exes GLOBAL PROPERTY MEIHUA_TEST_EXECUTABLES_${dir})
-  if(exes)
-    add_dependencies(meihua_sanitizer_stage ${exes})
-  endif()
-endforeach()
-foreach(tool meihua_make_drum)
-  if(TARGET ${tool})
-    add_dependencies(meihua_sanitizer_stage ${tool})
+get_property(test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(t ${test_targets})
+  get_target_property(type ${t} TYPE)
+  if(type STREQUAL "EXECUTABLE" AND NOT t MATCHES "^test_(audio|ui)_")
+    add_dependencies(meihua_sanitizer_stage ${t})
   endif()
 endforeach()
