@@ -29,6 +29,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   exit $SKIP
 fi
 
+# slurmd (Debian's Slurm 22.05) initialises its cgroup plugin whatever the proctrack and
+# task plugins are, and cannot start without a mounted cgroup filesystem (some
+# containers and chroots have none): say so instead of waiting for a node that never
+# comes up.
+if ! awk '$3 == "cgroup" || $3 == "cgroup2" { found = 1 } END { exit !found }' /proc/mounts; then
+  [ "${CI:-}" = true ] && fail "no cgroup filesystem is mounted (/sys/fs/cgroup): slurmd cannot start without one"
+  note "skipped: no cgroup filesystem is mounted (/sys/fs/cgroup), which slurmd needs"
+  exit $SKIP
+fi
+
 # A short path: munge's socket must fit in a sockaddr_un.
 T=$(mktemp -d /tmp/meihua-farm.XXXXXX)
 chmod 700 "$T"
