@@ -264,4 +264,13 @@ SynthTrack drum_track(const DrumOptions& opts) {
   return out;
 }
 
+DecodedAudio as_decoded_audio(const SynthTrack& track) {
+  DecodedAudio a;
+  a.samples = track.samples;
+  a.sample_rate = track.sample_rate;
+  a.channels = 1;
+  a.format = "WAV";
+  return a;
+}
+
 }  // namespace meihua::audio

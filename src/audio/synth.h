@@ -3,6 +3,8 @@
 // arguments give the same samples.
 #pragma once
 
+#include "audio/decode.h"
+
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +15,9 @@ struct SynthTrack {
   int sample_rate = 44100;
   std::vector<double> beats;   // the true beat times, seconds
 };
+
+// The track as a decoded mono WAV recording would give it (what the trackers take).
+DecodedAudio as_decoded_audio(const SynthTrack& track);
 
 // A metronome: a 3 ms, 2 kHz click on every beat (the first of each bar a little louder,
 // at 2.6 kHz), over low noise at -60 dB.

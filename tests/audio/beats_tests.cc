@@ -21,15 +21,6 @@ std::string temp_path(const std::string& name) {
   return std::string(MEIHUA_BINARY_DIR) + "/tests/beats_" + std::to_string(::getpid()) + "_" + name;
 }
 
-DecodedAudio as_audio(const SynthTrack& t) {
-  DecodedAudio a;
-  a.samples = t.samples;
-  a.sample_rate = t.sample_rate;
-  a.channels = 1;
-  a.format = "WAV";
-  return a;
-}
-
 struct Accuracy {
   double bpm_error = 0.0;
   double worst_beat_ms = 0.0;
@@ -55,7 +46,7 @@ Accuracy measure(const BeatResult& r, const SynthTrack& truth, double bpm) {
 class BeatsAtTempo : public ::testing::TestWithParam<double> {};
 
 void check(const SynthTrack& track, double bpm, const char* what) {
-  const BeatTracking bt = track_beats(as_audio(track));
+  const BeatTracking bt = track_beats(as_decoded_audio(track));
   ASSERT_TRUE(bt.result) << message_of(bt.error);
   const Accuracy a = measure(*bt.result, track, bpm);
   std::printf("%s %.0f BPM: found %.3f BPM (error %.4f), worst beat %.2f ms, confidence %.3f, %zu/%zu beats\n",
@@ -95,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(Tempi, BeatsAtTempo, ::testing::Values(80.0, 100.0, 120
 TEST(Beats, FractionalTempoAt48kHzWithALatePickup) {
   // Not a round tempo, another sample rate, a first beat well into the track.
   const SynthTrack track = drum_pattern(97.3, 1.23, 20.0, 48000, 3);
-  const BeatTracking bt = track_beats(as_audio(track));
+  const BeatTracking bt = track_beats(as_decoded_audio(track));
   ASSERT_TRUE(bt.result) << message_of(bt.error);
   const Accuracy a = measure(*bt.result, track, 97.3);
   EXPECT_LT(a.bpm_error, 0.5);
@@ -176,7 +167,7 @@ TEST(Beats, SilenceAndTooFewHitsAreAnErrorNotABeat) {
   EXPECT_NE(message_of(bt.error).find("too few"), std::string::npos) << message_of(bt.error);
   // Three clicks only.
   const SynthTrack three = click_track(120.0, 0.5, 1.9);
-  EXPECT_FALSE(track_beats(as_audio(three)).result);
+  EXPECT_FALSE(track_beats(as_decoded_audio(three)).result);
 }
 
 TEST(Beats, IrregularOnsetsGiveLowConfidence) {

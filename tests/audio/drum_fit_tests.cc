@@ -24,15 +24,6 @@ const Skeleton& skeleton() {
   return sk;
 }
 
-DecodedAudio as_audio(const SynthTrack& t) {
-  DecodedAudio a;
-  a.samples = t.samples;
-  a.sample_rate = t.sample_rate;
-  a.channels = 1;
-  a.format = "WAV";
-  return a;
-}
-
 DrumOptions drum_options(DrumStyle style, std::vector<double> beats, double seconds) {
   DrumOptions s;
   s.style = style;
@@ -55,7 +46,7 @@ struct Fitted {
 
 Fitted fit(const SynthTrack& track) {
   Fitted f;
-  const BeatTracking bt = track_beats(as_audio(track));
+  const BeatTracking bt = track_beats(as_decoded_audio(track));
   EXPECT_TRUE(bt.result) << message_of(bt.error);
   if (!bt.result) return f;
   f.detected = bt.result->beats;

@@ -86,22 +86,13 @@ double share_within(const std::vector<double>& truth, const std::vector<double>&
   return truth.empty() ? 0.0 : static_cast<double>(found) / static_cast<double>(truth.size());
 }
 
-DecodedAudio as_audio(const SynthTrack& t) {
-  DecodedAudio a;
-  a.samples = t.samples;
-  a.sample_rate = t.sample_rate;
-  a.channels = 1;
-  a.format = "WAV";
-  return a;
-}
-
 class DrumSet : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DrumSet, TempoAndBeatsMatchTheTrueBeats) {
   const Case& c = GetParam();
   const SynthTrack track = drum_track(c.opts);
   ASSERT_GE(track.beats.size(), 20u);
-  const BeatTracking bt = track_beats(as_audio(track));
+  const BeatTracking bt = track_beats(as_decoded_audio(track));
   ASSERT_TRUE(bt.result) << message_of(bt.error);
   const BeatResult& r = *bt.result;
   Score s;
@@ -131,8 +122,8 @@ TEST_P(DrumSet, TempoAndBeatsMatchTheTrueBeats) {
 TEST_P(DrumSet, AtLeastAsGoodAsAubiosTracker) {
   const Case& c = GetParam();
   const SynthTrack track = drum_track(c.opts);
-  const BeatTracking ours = track_beats(as_audio(track));
-  const BeatTracking theirs = track_beats_aubio(as_audio(track));
+  const BeatTracking ours = track_beats(as_decoded_audio(track));
+  const BeatTracking theirs = track_beats_aubio(as_decoded_audio(track));
   ASSERT_TRUE(ours.result);
   ASSERT_TRUE(theirs.result) << message_of(theirs.error);
   const double o15 = share_within(track.beats, ours.result->beats, 0.015);
@@ -156,11 +147,11 @@ namespace {
 // clicks at 160 BPM: 80 is as good a reading), high on the lion-dance drum whose
 // half-tempo pulse (the accents on 1 and 3) is weaker than its beat.
 TEST(DrumSetConfidence, LowWhenHalfOrDoubleIsNearlyAsStrong) {
-  const BeatTracking clicks = track_beats(as_audio(click_track(160.0, 0.2, 20.0)));
+  const BeatTracking clicks = track_beats(as_decoded_audio(click_track(160.0, 0.2, 20.0)));
   ASSERT_TRUE(clicks.result);
   EXPECT_GT(std::max(clicks.result->half_tempo_strength, clicks.result->double_tempo_strength), 0.85);
   EXPECT_LT(clicks.result->confidence, 0.5);
-  const BeatTracking lion = track_beats(as_audio(drum_track(drum_options(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0))));
+  const BeatTracking lion = track_beats(as_decoded_audio(drum_track(drum_options(DrumStyle::lion_dance, steady_beats(110.0, 0.53, 30.0), 30.0))));
   ASSERT_TRUE(lion.result);
   EXPECT_LT(lion.result->half_tempo_strength, 0.7);
   EXPECT_GT(lion.result->confidence, 0.8);
